@@ -1,0 +1,29 @@
+// Stage 2: the boundary complex BC0 (the paper's Section 4, Algorithm 1).
+#pragma once
+
+#include <cstdint>
+#include <vector>
+
+#include "connect2d/triangulation.hpp"
+#include "connect2d/types.hpp"
+
+namespace connect2d {
+
+struct BoundaryComplex {
+  std::vector<std::uint8_t> contains;  // per half-edge of the triangulation (both twins set)
+  std::vector<Index> component;        // per input index: its connected component (a representative)
+  std::size_t edge_count = 0;
+  std::size_t component_count = 0;
+
+  bool has(Triangulation::HalfEdge h) const { return contains[static_cast<std::size_t>(h)] != 0; }
+};
+
+// Greedy BC0: Delaunay edges by ascending length (ties by vertex indices); an edge is taken when it
+// joins two components or touches a vertex with fewer than two edges; stops once every vertex has
+// two edges and, in Mode::single, the graph is connected. Mode::components drops the
+// connectedness condition (local closure). O(n log n).
+BoundaryComplex boundary_complex(const Triangulation& t, const std::vector<Point>& points, Mode mode);
+
+std::vector<Edge> edges_of(const Triangulation& t, const BoundaryComplex& bc);
+
+}  // namespace connect2d

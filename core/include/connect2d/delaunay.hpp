@@ -1,0 +1,57 @@
+// Stage 1: the Delaunay graph DG(P), behind one interface with two engines.
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "connect2d/triangulation.hpp"
+#include "connect2d/types.hpp"
+
+namespace connect2d {
+
+struct DelaunayOptions {
+  DelaunayEngine engine = DelaunayEngine::automatic;
+  // With `automatic`, inputs with more points than this go straight to CGAL: cv::Subdiv2D's
+  // point location slows down and its float in-circle test breaks down on very dense input.
+  std::size_t cgal_above = 200000;
+  // Seeds the biased randomised insertion order used for cv::Subdiv2D.
+  std::uint64_t seed = 0x436f6e6e65637432ULL;
+};
+
+struct DelaunayResult {
+  Triangulation triangulation;
+  // (dropped, kept) for points that coincide at the engine's precision; kept is the lowest index.
+  std::vector<std::pair<Index, Index>> duplicates;
+  DelaunayEngine engine = DelaunayEngine::subdiv2d;  // the engine whose triangulation this is
+  std::string fallback_reason;                       // why `automatic` left subdiv2d, if it did
+  std::size_t hull_vertices = 0;
+};
+
+// Triangulates `points`. Throws Error for non-finite coordinates, fewer than 3 distinct points, all
+// points collinear, or when no available engine produces a triangulation that passes its checks.
+DelaunayResult delaunay(const std::vector<Point>& points, const DelaunayOptions& options = {});
+
+bool engine_available(DelaunayEngine engine);
+
+// Checks that `t` is a complete triangulation of the non-duplicate points: every triangle
+// counter-clockwise (exact), twins consistent, every point present, the boundary a single convex
+// loop, and 2n - 2 - h triangles for n points of which h lie on the hull. Returns an empty string
+// when valid, otherwise what is wrong.
+std::string check_triangulation(const Triangulation& t, const std::vector<Point>& points,
+                                std::size_t distinct_points);
+
+namespace detail {
+// Engines, each in its own translation unit. They see only distinct points, listed in `order`
+// (indices into `points`), and fill `out.triangles` with input indices; they throw on failure.
+void triangulate_subdiv2d(const std::vector<Point>& points, const std::vector<Index>& order,
+                          std::uint64_t seed, Triangulation& out,
+                          std::vector<std::pair<Index, Index>>& merged);
+void triangulate_cgal(const std::vector<Point>& points, const std::vector<Index>& order, Triangulation& out);
+// Biased randomised insertion order: seeded shuffle, then rounds of doubling size, each round
+// sorted along a Hilbert curve (Amenta, Choi and Rote, "Incremental constructions con BRIO").
+std::vector<Index> brio_order(const std::vector<Point>& points, std::vector<Index> ids, std::uint64_t seed);
+}  // namespace detail
+
+}  // namespace connect2d

@@ -1,0 +1,74 @@
+// connect2d: closed boundaries through unorganised 2D points.
+//
+// Implements Connect2D (Ohrhallinger and Mudur, "An Efficient Algorithm for Determining an
+// Aesthetic Shape Connecting Unorganised 2D Points", 2013): Delaunay graph -> BC0 -> enclosing
+// boundary -> inflating -> sculpturing, O(n log n) overall. Pure and deterministic: the same points
+// and options give the same result.
+#pragma once
+
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "connect2d/types.hpp"
+
+namespace connect2d {
+
+struct Options {
+  Mode mode = Mode::single;
+  DelaunayEngine delaunay = DelaunayEngine::automatic;
+  // Keep the intermediate graphs (BC0, enclosing boundary, inflated boundary) in Result::stages.
+  bool stages = false;
+  // With DelaunayEngine::automatic, inputs larger than this use CGAL directly.
+  std::size_t cgal_above = 200000;
+  // Seeds the insertion order of the subdiv2d engine. Results do not depend on it for inputs in
+  // general position; it exists so that every run is reproducible.
+  std::uint64_t seed = 0x436f6e6e65637432ULL;
+};
+
+struct StageTimes {
+  double delaunay_ms = 0;
+  double boundary_complex_ms = 0;
+  double enclosing_boundary_ms = 0;
+  double inflate_ms = 0;
+  double sculpture_ms = 0;
+  double total_ms = 0;
+};
+
+struct Stats {
+  std::size_t points = 0;           // input points
+  std::size_t distinct_points = 0;  // after merging duplicates
+  std::size_t triangles = 0;
+  std::size_t hull_points = 0;
+  std::size_t boundary_complex_edges = 0;
+  std::size_t boundary_complex_components = 0;
+  std::size_t enclosing_triangles = 0;  // triangles inside B_e before inflating
+  std::size_t inflated_triangles = 0;   // triangles added by inflating (and hole filling)
+  std::size_t sculptured_triangles = 0;
+  double boundary_length = 0;
+  DelaunayEngine engine = DelaunayEngine::subdiv2d;  // the engine that produced the triangulation
+  std::string fallback_reason;                       // why `auto` did not use subdiv2d, if so
+  StageTimes times;
+};
+
+struct Stages {
+  std::vector<Edge> boundary_complex;    // BC0
+  std::vector<Edge> enclosing_boundary;  // B_e of BC0
+  std::vector<Edge> inflated_boundary;   // B_e after inflating (BC_infl without interior points)
+};
+
+struct Result {
+  std::vector<Curve> curves;
+  std::vector<Index> uncovered;                     // points on no curve (ascending)
+  std::vector<std::pair<Index, Index>> duplicates;  // (dropped, kept)
+  Stats stats;
+  std::optional<Stages> stages;
+};
+
+// Throws connect2d::Error for degenerate input (fewer than 3 distinct points, all collinear,
+// non-finite coordinates) and when the requested engine is unavailable or fails.
+Result reconstruct(const std::vector<Point>& points, const Options& options = {});
+
+}  // namespace connect2d

@@ -1,0 +1,157 @@
+#include "connect2d/boundary.hpp"
+
+#include <algorithm>
+
+#include "connect2d/predicates.hpp"
+
+namespace connect2d {
+
+using HalfEdge = Triangulation::HalfEdge;
+
+Boundary::Boundary(const Triangulation& t, const std::vector<Point>& points, std::vector<std::uint8_t> inside,
+                   const BoundaryComplex* complex)
+    : t_(&t),
+      points_(&points),
+      complex_(complex),
+      inside_(std::move(inside)),
+      runs_(t.vertex_count(), 0),
+      wires_(t.vertex_count(), 0) {
+  const auto half_edges = static_cast<HalfEdge>(t.twin.size());
+  for (HalfEdge h = 0; h < half_edges; ++h) {
+    const std::uint32_t tri = Triangulation::triangle_of(h);
+    // Triangle `tri` starts a run at origin(h) when the triangle clockwise of it (across h) is not inside.
+    if (inside_[tri] && !inside_or_false(t.twin_of(h))) ++runs_[t.origin(h)];
+    const HalfEdge o = t.twin_of(h);
+    if ((o == Triangulation::none || h < o) && is_wire(h)) {
+      ++wires_[t.origin(h)];
+      ++wires_[t.target(h)];
+    }
+  }
+  for (auto f : inside_) inside_count_ += f != 0;
+}
+
+bool Boundary::inside_or_false(HalfEdge h) const {
+  return h != Triangulation::none && inside_[Triangulation::triangle_of(h)] != 0;
+}
+
+bool Boundary::is_wire(HalfEdge h) const {
+  return complex_ != nullptr && complex_->has(h) && !inside_[Triangulation::triangle_of(h)] &&
+         !inside_or_false(t_->twin_of(h));
+}
+
+bool Boundary::on_boundary(HalfEdge h) const {
+  const bool here = inside_[Triangulation::triangle_of(h)] != 0;
+  const bool there = inside_or_false(t_->twin_of(h));
+  return here != there || is_wire(h);
+}
+
+VertexClass Boundary::classify(Index v) const {
+  const HalfEdge h = t_->vertex_edge[v];
+  if (h == Triangulation::none) return VertexClass::unused;
+  const std::uint32_t u = runs_[v] + wires_[v];
+  if (u == 0) return inside_[Triangulation::triangle_of(h)] ? VertexClass::interior : VertexClass::unused;
+  return u == 1 ? VertexClass::manifold : VertexClass::non_conforming;
+}
+
+double Boundary::edge_length(HalfEdge h) const {
+  return distance((*points_)[t_->origin(h)], (*points_)[t_->target(h)]);
+}
+
+double Boundary::delta_length(std::uint32_t tri) const {
+  double delta = 0;
+  for (HalfEdge k = 0; k < 3; ++k) {
+    const HalfEdge h = 3 * static_cast<HalfEdge>(tri) + k;
+    const double len = edge_length(h);
+    delta += on_boundary(h) ? -len : len;
+  }
+  return delta;
+}
+
+void Boundary::toggle(std::uint32_t tri, bool add) {
+  const auto base = 3 * static_cast<HalfEdge>(tri);
+  for (HalfEdge k = 0; k < 3; ++k) {
+    const HalfEdge h = base + k;
+    if (is_wire(h)) {  // before adding: a wire edge of tri stops being one
+      --wires_[t_->origin(h)];
+      --wires_[t_->target(h)];
+    }
+  }
+  for (HalfEdge k = 0; k < 3; ++k) {
+    const HalfEdge out = base + k;                   // leaves origin(out) on the clockwise side of tri
+    const HalfEdge in = Triangulation::prev(out);    // enters origin(out) on the counter-clockwise side
+    const bool before = inside_or_false(t_->twin_of(out));  // the triangle clockwise of tri
+    const bool after = inside_or_false(t_->twin_of(in));    // the triangle counter-clockwise of tri
+    std::uint32_t& runs = runs_[t_->origin(out)];
+    // tri starts a run when `before` is outside; `after` starts one exactly when tri is outside.
+    if (add) {
+      runs = runs + (before ? 0u : 1u) - (after ? 1u : 0u);
+    } else {
+      runs = runs + (after ? 1u : 0u) - (before ? 0u : 1u);
+    }
+  }
+  inside_[tri] = add ? 1 : 0;
+  inside_count_ = add ? inside_count_ + 1 : inside_count_ - 1;
+  for (HalfEdge k = 0; k < 3; ++k) {
+    const HalfEdge h = base + k;
+    if (is_wire(h)) {  // after removing: a BC0 edge may be left with nothing inside on either side
+      ++wires_[t_->origin(h)];
+      ++wires_[t_->target(h)];
+    }
+  }
+}
+
+void Boundary::add(std::uint32_t tri) {
+  if (!inside_[tri]) toggle(tri, true);
+}
+
+void Boundary::remove(std::uint32_t tri) {
+  if (inside_[tri]) toggle(tri, false);
+}
+
+void Boundary::forget_complex() {
+  if (complex_ == nullptr) return;
+  complex_ = nullptr;
+  std::fill(wires_.begin(), wires_.end(), 0u);
+}
+
+std::vector<Edge> Boundary::edges() const {
+  std::vector<Edge> out;
+  const auto half_edges = static_cast<HalfEdge>(t_->twin.size());
+  for (HalfEdge h = 0; h < half_edges; ++h) {
+    const HalfEdge o = t_->twin_of(h);
+    if ((o == Triangulation::none || h < o) && on_boundary(h)) {
+      const Index a = t_->origin(h), b = t_->target(h);
+      out.push_back({std::min(a, b), std::max(a, b)});
+    }
+  }
+  std::sort(out.begin(), out.end(), [](const Edge& l, const Edge& r) {
+    return l.a != r.a ? l.a < r.a : l.b < r.b;
+  });
+  return out;
+}
+
+std::vector<Curve> Boundary::loops() const {
+  // Boundary half-edges with the inside on their left are the half-edges of inside triangles whose
+  // twin is not inside. On a manifold boundary each vertex has exactly one of them leaving it.
+  const auto half_edges = static_cast<HalfEdge>(t_->twin.size());
+  std::vector<HalfEdge> out_edge(t_->vertex_count(), Triangulation::none);
+  for (HalfEdge h = 0; h < half_edges; ++h) {
+    if (inside_[Triangulation::triangle_of(h)] && !inside_or_false(t_->twin_of(h))) out_edge[t_->origin(h)] = h;
+  }
+  std::vector<Curve> curves;
+  std::vector<std::uint8_t> seen(t_->vertex_count(), 0);
+  for (Index start = 0; start < out_edge.size(); ++start) {
+    if (out_edge[start] == Triangulation::none || seen[start]) continue;
+    Curve curve;
+    Index v = start;
+    while (!seen[v]) {
+      seen[v] = 1;
+      curve.indices.push_back(v);
+      v = t_->target(out_edge[v]);
+    }
+    curves.push_back(std::move(curve));
+  }
+  return curves;
+}
+
+}  // namespace connect2d

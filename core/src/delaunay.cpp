@@ -1,0 +1,191 @@
+// Stage 1 dispatcher: input checks, exact duplicates, engine choice, validation and fallback.
+#include "connect2d/delaunay.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <numeric>
+#include <string>
+
+#include "connect2d/predicates.hpp"
+
+namespace connect2d {
+namespace {
+
+struct Prepared {
+  std::vector<Index> distinct;  // indices of distinct points, ascending
+  std::vector<std::pair<Index, Index>> duplicates;
+};
+
+Prepared prepare(const std::vector<Point>& points) {
+  for (std::size_t i = 0; i < points.size(); ++i) {
+    if (!std::isfinite(points[i].x) || !std::isfinite(points[i].y)) {
+      throw Error(ErrorCode::non_finite,
+                  "point " + std::to_string(i) + " has a non-finite coordinate", static_cast<Index>(i));
+    }
+  }
+  std::vector<Index> order(points.size());
+  std::iota(order.begin(), order.end(), Index{0});
+  std::sort(order.begin(), order.end(), [&](Index a, Index b) {
+    const Point& p = points[a];
+    const Point& q = points[b];
+    if (p.x != q.x) return p.x < q.x;
+    if (p.y != q.y) return p.y < q.y;
+    return a < b;
+  });
+  Prepared out;
+  out.distinct.reserve(points.size());
+  for (std::size_t i = 0; i < order.size();) {
+    std::size_t j = i + 1;
+    while (j < order.size() && points[order[j]] == points[order[i]]) {
+      out.duplicates.emplace_back(order[j], order[i]);
+      ++j;
+    }
+    out.distinct.push_back(order[i]);
+    i = j;
+  }
+  if (out.distinct.size() < 3) {
+    throw Error(ErrorCode::too_few_points, "need at least 3 distinct points, got " +
+                                               std::to_string(out.distinct.size()));
+  }
+  const Point& a = points[out.distinct.front()];
+  const Point& b = points[out.distinct.back()];  // lexicographic extremes: distinct from a
+  const bool all_collinear = std::all_of(out.distinct.begin(), out.distinct.end(),
+                                         [&](Index i) { return orient2d(a, b, points[i]) == 0; });
+  if (all_collinear) throw Error(ErrorCode::collinear, "all points lie on one line");
+  std::sort(out.distinct.begin(), out.distinct.end());
+  std::sort(out.duplicates.begin(), out.duplicates.end());
+  return out;
+}
+
+bool run_engine(DelaunayEngine engine, const std::vector<Point>& points, const Prepared& prep,
+                const DelaunayOptions& options, DelaunayResult& result, std::string& failure) {
+  result = DelaunayResult{};
+  result.engine = engine;
+  std::vector<std::pair<Index, Index>> merged;
+  try {
+    if (engine == DelaunayEngine::subdiv2d) {
+      detail::triangulate_subdiv2d(points, prep.distinct, options.seed, result.triangulation, merged);
+    } else {
+      detail::triangulate_cgal(points, prep.distinct, result.triangulation);
+    }
+  } catch (const Error& e) {
+    if (e.code() == ErrorCode::engine_unavailable) throw;
+    failure = e.what();
+    return false;
+  } catch (const std::exception& e) {
+    failure = std::string(to_string(engine)) + " failed: " + e.what();
+    return false;
+  }
+  result.triangulation.index_vertices(points.size());
+  const std::size_t distinct = prep.distinct.size() - merged.size();
+  failure = check_triangulation(result.triangulation, points, distinct);
+  if (!failure.empty()) {
+    failure = std::string(to_string(engine)) + " triangulation rejected: " + failure;
+    return false;
+  }
+  std::size_t hull = 0;
+  for (auto h : result.triangulation.twin) hull += h == Triangulation::none;
+  result.hull_vertices = hull;
+  result.duplicates = prep.duplicates;
+  result.duplicates.insert(result.duplicates.end(), merged.begin(), merged.end());
+  std::sort(result.duplicates.begin(), result.duplicates.end());
+  return true;
+}
+
+}  // namespace
+
+bool engine_available(DelaunayEngine engine) {
+#ifdef CONNECT2D_HAVE_CGAL
+  (void)engine;
+  return true;
+#else
+  return engine != DelaunayEngine::cgal;
+#endif
+}
+
+DelaunayResult delaunay(const std::vector<Point>& points, const DelaunayOptions& options) {
+  if (points.size() > static_cast<std::size_t>(INT32_MAX / 6)) {
+    throw Error(ErrorCode::invalid_option, "too many points for one triangulation");
+  }
+  if (!engine_available(options.engine)) {
+    throw Error(ErrorCode::engine_unavailable, "this build has no CGAL engine (CONNECT2D_WITH_CGAL=OFF)");
+  }
+  const Prepared prep = prepare(points);
+  DelaunayResult result;
+  std::string failure;
+  if (options.engine != DelaunayEngine::automatic) {
+    if (!run_engine(options.engine, points, prep, options, result, failure)) {
+      throw Error(ErrorCode::triangulation_failed, failure);
+    }
+    return result;
+  }
+  const bool cgal = engine_available(DelaunayEngine::cgal);
+  if (!cgal || prep.distinct.size() <= options.cgal_above) {
+    if (run_engine(DelaunayEngine::subdiv2d, points, prep, options, result, failure)) return result;
+    if (!cgal) throw Error(ErrorCode::triangulation_failed, failure);
+  } else {
+    failure = "more than " + std::to_string(options.cgal_above) + " points";
+  }
+  const std::string reason = failure;
+  if (!run_engine(DelaunayEngine::cgal, points, prep, options, result, failure)) {
+    throw Error(ErrorCode::triangulation_failed, reason + "; " + failure);
+  }
+  result.fallback_reason = reason;
+  return result;
+}
+
+std::string check_triangulation(const Triangulation& t, const std::vector<Point>& points,
+                                std::size_t distinct_points) {
+  using HalfEdge = Triangulation::HalfEdge;
+  const auto half_edges = static_cast<HalfEdge>(t.twin.size());
+  if (t.twin.size() != 3 * t.triangles.size()) return "twin table size mismatch";
+  for (std::size_t i = 0; i < t.triangles.size(); ++i) {
+    const auto& tri = t.triangles[i];
+    for (Index v : tri) {
+      if (v >= points.size()) return "triangle " + std::to_string(i) + " has an out-of-range vertex";
+    }
+    if (orient2d(points[tri[0]], points[tri[1]], points[tri[2]]) <= 0) {
+      return "triangle " + std::to_string(i) + " is not counter-clockwise";
+    }
+  }
+  std::size_t hull_edges = 0;
+  HalfEdge some_hull_edge = Triangulation::none;
+  for (HalfEdge h = 0; h < half_edges; ++h) {
+    const HalfEdge o = t.twin_of(h);
+    if (o == Triangulation::none) {
+      ++hull_edges;
+      some_hull_edge = h;
+      continue;
+    }
+    if (o < 0 || o >= half_edges || t.twin_of(o) != h || t.origin(o) != t.target(h)) {
+      return "inconsistent neighbours at half-edge " + std::to_string(h);
+    }
+  }
+  std::size_t present = 0;
+  for (HalfEdge h : t.vertex_edge) present += h != Triangulation::none;
+  if (present != distinct_points) {
+    return std::to_string(distinct_points - std::min(present, distinct_points)) + " points missing";
+  }
+  if (hull_edges < 3 || some_hull_edge == Triangulation::none) return "no convex hull";
+  // Walk the boundary: it must be one loop through every boundary edge, turning left or straight.
+  std::size_t walked = 0;
+  HalfEdge h = some_hull_edge;
+  do {
+    const HalfEdge next = t.vertex_edge[t.target(h)];
+    if (next == Triangulation::none || t.twin_of(next) != Triangulation::none) return "broken hull loop";
+    if (orient2d(points[t.origin(h)], points[t.target(h)], points[t.target(next)]) < 0) {
+      return "boundary is not convex at point " + std::to_string(t.target(h)) +
+             " (convex-hull triangles missing)";
+    }
+    h = next;
+    if (++walked > hull_edges) return "boundary loop does not close";
+  } while (h != some_hull_edge);
+  if (walked != hull_edges) return "boundary has more than one loop";
+  const std::size_t expected = 2 * distinct_points - 2 - hull_edges;
+  if (t.triangles.size() != expected) {
+    return std::to_string(t.triangles.size()) + " triangles where 2n - 2 - h = " + std::to_string(expected);
+  }
+  return {};
+}
+
+}  // namespace connect2d

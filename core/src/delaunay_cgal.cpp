@@ -1,0 +1,55 @@
+// The CGAL engine: Delaunay_triangulation_2 with exact predicates. Only this file sees CGAL.
+#include "connect2d/delaunay.hpp"
+
+#ifdef CONNECT2D_HAVE_CGAL
+#include <CGAL/Delaunay_triangulation_2.h>
+#include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
+#include <CGAL/Triangulation_face_base_with_info_2.h>
+#include <CGAL/Triangulation_vertex_base_with_info_2.h>
+#endif
+
+namespace connect2d::detail {
+
+#ifdef CONNECT2D_HAVE_CGAL
+namespace {
+using Kernel = CGAL::Exact_predicates_inexact_constructions_kernel;
+using VertexBase = CGAL::Triangulation_vertex_base_with_info_2<Index, Kernel>;
+using FaceBase = CGAL::Triangulation_face_base_with_info_2<std::int32_t, Kernel>;
+using DataStructure = CGAL::Triangulation_data_structure_2<VertexBase, FaceBase>;
+using Delaunay = CGAL::Delaunay_triangulation_2<Kernel, DataStructure>;
+}  // namespace
+
+void triangulate_cgal(const std::vector<Point>& points, const std::vector<Index>& distinct, Triangulation& out) {
+  Delaunay dt;
+  {
+    std::vector<std::pair<Kernel::Point_2, Index>> input;
+    input.reserve(distinct.size());
+    for (Index i : distinct) input.emplace_back(Kernel::Point_2(points[i].x, points[i].y), i);
+    dt.insert(input.begin(), input.end());  // spatially sorted insertion
+  }
+  out.triangles.clear();
+  out.triangles.reserve(dt.number_of_faces());
+  std::int32_t id = 0;
+  for (auto f = dt.finite_faces_begin(); f != dt.finite_faces_end(); ++f) {
+    f->info() = id++;
+    out.triangles.push_back({f->vertex(0)->info(), f->vertex(1)->info(), f->vertex(2)->info()});
+  }
+  out.twin.assign(3 * out.triangles.size(), Triangulation::none);
+  for (auto f = dt.finite_faces_begin(); f != dt.finite_faces_end(); ++f) {
+    for (int k = 0; k < 3; ++k) {
+      // Our half-edge k is (vertex k, vertex k+1), opposite CGAL's vertex k+2.
+      const int opposite = (k + 2) % 3;
+      const auto n = f->neighbor(opposite);
+      if (dt.is_infinite(n)) continue;
+      const int mirror = dt.mirror_index(f, opposite);
+      out.twin[static_cast<std::size_t>(3 * f->info() + k)] = 3 * n->info() + (mirror + 1) % 3;
+    }
+  }
+}
+#else
+void triangulate_cgal(const std::vector<Point>&, const std::vector<Index>&, Triangulation&) {
+  throw Error(ErrorCode::engine_unavailable, "this build has no CGAL engine (CONNECT2D_WITH_CGAL=OFF)");
+}
+#endif
+
+}  // namespace connect2d::detail

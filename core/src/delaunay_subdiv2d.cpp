@@ -1,0 +1,153 @@
+// The cv::Subdiv2D engine. This is the only file that sees OpenCV's subdivision.
+//
+// cv::Subdiv2D stores float coordinates and compares against absolute tolerances (FLT_EPSILON), so
+// points are first mapped onto an integer grid of 2^24 cells per axis, centred on the origin and
+// scaled by a power of two: integer and dyadic inputs (pixel coordinates) map exactly, its
+// orientation tests on grid points are exact in double, and its vertex and on-edge tolerances can
+// never merge distinct grid points. Points that share a grid cell are merged and reported.
+// Its bounding triangle is placed far outside so that no convex-hull triangle is lost; the caller
+// verifies the result in the original coordinates and falls back to CGAL when it does not hold.
+#include <algorithm>
+#include <cmath>
+#include <numeric>
+#include <opencv2/imgproc.hpp>
+#include <string>
+
+#include "connect2d/delaunay.hpp"
+
+namespace connect2d::detail {
+namespace {
+
+constexpr double grid_half = 8388608.0;  // 2^23: grid coordinates lie in [-2^23, 2^23]
+// Half-size of cv::Subdiv2D's (integer) rectangle, 64 times the grid: its bounding triangle lies
+// several times further out still, far enough that hull triangles of ordinary inputs survive.
+constexpr int rect_half = 1 << 29;
+constexpr int first_real_vertex = 4;         // 0 is unused, 1..3 are the bounding triangle
+
+struct Grid {
+  double cx = 0, cy = 0, scale = 1;
+  cv::Point2f map(const Point& p) const {
+    return {static_cast<float>(std::nearbyint((p.x - cx) * scale)),
+            static_cast<float>(std::nearbyint((p.y - cy) * scale))};
+  }
+};
+
+Grid make_grid(const std::vector<Point>& points, const std::vector<Index>& ids) {
+  double minx = points[ids[0]].x, maxx = minx, miny = points[ids[0]].y, maxy = miny;
+  for (Index i : ids) {
+    minx = std::min(minx, points[i].x);
+    maxx = std::max(maxx, points[i].x);
+    miny = std::min(miny, points[i].y);
+    maxy = std::max(maxy, points[i].y);
+  }
+  Grid g;
+  g.cx = std::floor(0.5 * minx + 0.5 * maxx);
+  g.cy = std::floor(0.5 * miny + 0.5 * maxy);
+  const double reach = std::max({maxx - g.cx, g.cx - minx, maxy - g.cy, g.cy - miny});
+  int exponent = 0;
+  std::frexp(grid_half / reach, &exponent);  // grid_half / reach = m * 2^exponent, m in [0.5, 1)
+  g.scale = std::ldexp(1.0, exponent - 1);   // largest power of two with reach * scale <= 2^23
+  return g;
+}
+
+// Exposes which quad-edges are on cv::Subdiv2D's free list: their stale data must not be read.
+class Subdivision : public cv::Subdiv2D {
+ public:
+  using cv::Subdiv2D::Subdiv2D;
+  bool is_free(int edge) const { return qedges[static_cast<std::size_t>(edge >> 2)].isfree(); }
+};
+
+}  // namespace
+
+void triangulate_subdiv2d(const std::vector<Point>& points, const std::vector<Index>& distinct,
+                          std::uint64_t seed, Triangulation& out,
+                          std::vector<std::pair<Index, Index>>& merged) {
+  const Grid grid = make_grid(points, distinct);
+  std::vector<cv::Point2f> mapped(points.size());
+  for (Index i : distinct) mapped[i] = grid.map(points[i]);
+
+  // Merge points that share a grid cell, keeping the lowest index.
+  std::vector<Index> by_cell(distinct);
+  std::sort(by_cell.begin(), by_cell.end(), [&](Index a, Index b) {
+    const cv::Point2f &p = mapped[a], &q = mapped[b];
+    if (p.x != q.x) return p.x < q.x;
+    if (p.y != q.y) return p.y < q.y;
+    return a < b;
+  });
+  std::vector<Index> kept;
+  kept.reserve(by_cell.size());
+  for (std::size_t i = 0; i < by_cell.size();) {
+    std::size_t j = i + 1;
+    while (j < by_cell.size() && mapped[by_cell[j]] == mapped[by_cell[i]]) {
+      merged.emplace_back(by_cell[j], by_cell[i]);
+      ++j;
+    }
+    kept.push_back(by_cell[i]);
+    i = j;
+  }
+  std::vector<Index>().swap(by_cell);
+  if (kept.size() < 3) throw Error(ErrorCode::triangulation_failed, "fewer than 3 points at grid precision");
+
+  const std::vector<Index> order = brio_order(points, std::move(kept), seed);
+  Subdivision subdiv(cv::Rect(-rect_half, -rect_half, 2 * rect_half, 2 * rect_half));
+  std::vector<Index> input_of;  // cv::Subdiv2D vertex id -> input index
+  input_of.reserve(order.size() + first_real_vertex);
+  input_of.resize(first_real_vertex, 0);
+  for (Index i : order) {
+    const int id = subdiv.insert(mapped[i]);
+    if (id != static_cast<int>(input_of.size())) {
+      throw Error(ErrorCode::triangulation_failed, "cv::Subdiv2D merged or lost a point");
+    }
+    input_of.push_back(i);
+  }
+
+  std::vector<int> leading;
+  subdiv.getLeadingEdgeList(leading);
+  int max_edge = 0;
+  for (int e : leading) max_edge = std::max(max_edge, e);
+  // Directed cv::Subdiv2D edge -> our half-edge along the same edge, for linking neighbours.
+  std::vector<Triangulation::HalfEdge> half_edge_of(static_cast<std::size_t>(max_edge) + 8, Triangulation::none);
+  out.triangles.clear();
+  out.triangles.reserve(2 * order.size());
+  std::vector<std::array<int, 3>> cycles;
+  cycles.reserve(2 * order.size());
+  int orientation = 0;
+  for (int e0 : leading) {
+    if (subdiv.is_free(e0)) continue;
+    const int e1 = subdiv.getEdge(e0, cv::Subdiv2D::NEXT_AROUND_LEFT);
+    const int e2 = subdiv.getEdge(e1, cv::Subdiv2D::NEXT_AROUND_LEFT);
+    if (subdiv.getEdge(e2, cv::Subdiv2D::NEXT_AROUND_LEFT) != e0) continue;  // not a triangle
+    const std::array<int, 3> v{subdiv.edgeOrg(e0), subdiv.edgeOrg(e1), subdiv.edgeOrg(e2)};
+    if (*std::min_element(v.begin(), v.end()) < first_real_vertex) continue;  // touches the bounding triangle
+    const cv::Point2f &a = mapped[input_of[v[0]]], &b = mapped[input_of[v[1]]], &c = mapped[input_of[v[2]]];
+    const double area = (double(b.x) - a.x) * (double(c.y) - a.y) - (double(b.y) - a.y) * (double(c.x) - a.x);
+    const int sign = (area > 0) - (area < 0);
+    if (sign == 0) throw Error(ErrorCode::triangulation_failed, "cv::Subdiv2D produced a degenerate triangle");
+    if (orientation == 0) orientation = sign;
+    if (sign != orientation) throw Error(ErrorCode::triangulation_failed, "cv::Subdiv2D produced a folded triangle");
+    const auto t = static_cast<Triangulation::HalfEdge>(out.triangles.size());
+    std::array<int, 3> cycle{e0, e1, e2};
+    if (orientation > 0) {
+      out.triangles.push_back({input_of[v[0]], input_of[v[1]], input_of[v[2]]});
+    } else {
+      // Clockwise: reverse the vertex order. Our half-edge k then runs against cycle edge 2 - k.
+      out.triangles.push_back({input_of[v[0]], input_of[v[2]], input_of[v[1]]});
+      cycle = {e2, e1, e0};
+    }
+    for (int k = 0; k < 3; ++k) {
+      const auto edge = static_cast<std::size_t>(cycle[static_cast<std::size_t>(k)]);
+      if (edge >= half_edge_of.size()) half_edge_of.resize(edge + 8, Triangulation::none);
+      half_edge_of[edge] = 3 * t + k;
+    }
+    cycles.push_back(cycle);
+  }
+  out.twin.assign(3 * out.triangles.size(), Triangulation::none);
+  for (std::size_t t = 0; t < cycles.size(); ++t) {
+    for (std::size_t k = 0; k < 3; ++k) {
+      const auto sym = static_cast<std::size_t>(subdiv.symEdge(cycles[t][k]));
+      if (sym < half_edge_of.size()) out.twin[3 * t + k] = half_edge_of[sym];
+    }
+  }
+}
+
+}  // namespace connect2d::detail

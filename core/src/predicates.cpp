@@ -1,0 +1,102 @@
+#include "connect2d/predicates.hpp"
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <limits>
+
+namespace connect2d {
+namespace {
+
+// Error-free transformations: a + b = s + e and a * b = p + e exactly.
+inline void two_sum(double a, double b, double& s, double& e) {
+  s = a + b;
+  const double bv = s - a;
+  const double av = s - bv;
+  e = (a - av) + (b - bv);
+}
+
+inline void two_product(double a, double b, double& p, double& e) {
+  p = a * b;
+  e = std::fma(a, b, -p);
+}
+
+// Adds `b` to the nonoverlapping expansion `e` of length `n` in place (Shewchuk's Grow-Expansion).
+// The expansion keeps its components in increasing magnitude; the result has length n + 1.
+inline int grow_expansion(double* e, int n, double b) {
+  double q = b;
+  for (int i = 0; i < n; ++i) {
+    double s, err;
+    two_sum(q, e[i], s, err);
+    e[i] = err;
+    q = s;
+  }
+  e[n] = q;
+  return n + 1;
+}
+
+int exact_orient2d(const Point& a, const Point& b, const Point& c) {
+  // det = ax*by - ax*cy - ay*bx + ay*cx + bx*cy - by*cx, each product split into two exact terms.
+  const std::array<std::array<double, 3>, 6> terms{{
+      {a.x, b.y, 1.0}, {a.x, c.y, -1.0}, {a.y, b.x, -1.0},
+      {a.y, c.x, 1.0}, {b.x, c.y, 1.0},  {b.y, c.x, -1.0},
+  }};
+  std::array<double, 12> e{};
+  int n = 0;
+  for (const auto& t : terms) {
+    double p, err;
+    two_product(t[0] * t[2], t[1], p, err);
+    n = grow_expansion(e.data(), n, err);
+    n = grow_expansion(e.data(), n, p);
+  }
+  // Components may be zero; the sign of the expansion is that of its most significant nonzero one.
+  for (int i = n - 1; i >= 0; --i) {
+    if (e[static_cast<std::size_t>(i)] > 0) return 1;
+    if (e[static_cast<std::size_t>(i)] < 0) return -1;
+  }
+  return 0;
+}
+
+}  // namespace
+
+int orient2d(const Point& a, const Point& b, const Point& c) {
+  const double detleft = (a.x - c.x) * (b.y - c.y);
+  const double detright = (a.y - c.y) * (b.x - c.x);
+  const double det = detleft - detright;
+  // Shewchuk's bound for the first stage: (3 + 16 eps) eps |detleft| + |detright|.
+  constexpr double eps = std::numeric_limits<double>::epsilon() * 0.5;
+  constexpr double bound = (3.0 + 16.0 * eps) * eps;
+  const double errbound = bound * (std::fabs(detleft) + std::fabs(detright));
+  if (det > errbound) return 1;
+  if (-det > errbound) return -1;
+  return exact_orient2d(a, b, c);
+}
+
+namespace {
+bool on_segment(const Point& p, const Point& q, const Point& r) {
+  // r is collinear with pq; is it within the bounding box of pq?
+  return std::min(p.x, q.x) <= r.x && r.x <= std::max(p.x, q.x) && std::min(p.y, q.y) <= r.y &&
+         r.y <= std::max(p.y, q.y);
+}
+}  // namespace
+
+bool segments_intersect(const Point& p, const Point& q, const Point& r, const Point& s) {
+  const int o1 = orient2d(p, q, r);
+  const int o2 = orient2d(p, q, s);
+  const int o3 = orient2d(r, s, p);
+  const int o4 = orient2d(r, s, q);
+  if (o1 != o2 && o3 != o4 && o1 != 0 && o2 != 0 && o3 != 0 && o4 != 0) return true;
+  if (o1 == 0 && on_segment(p, q, r)) return true;
+  if (o2 == 0 && on_segment(p, q, s)) return true;
+  if (o3 == 0 && on_segment(r, s, p)) return true;
+  if (o4 == 0 && on_segment(r, s, q)) return true;
+  return o1 * o2 < 0 && o3 * o4 < 0;
+}
+
+double distance(const Point& a, const Point& b) {
+  const double dx = a.x - b.x;
+  const double dy = a.y - b.y;
+  return std::sqrt(dx * dx + dy * dy);
+}
+
+}  // namespace connect2d

@@ -1,0 +1,88 @@
+#include "connect2d/reconstruct.hpp"
+
+#include <algorithm>
+#include <chrono>
+
+#include "connect2d/boundary.hpp"
+#include "connect2d/boundary_complex.hpp"
+#include "connect2d/delaunay.hpp"
+#include "connect2d/enclosing_boundary.hpp"
+#include "connect2d/inflate.hpp"
+#include "connect2d/predicates.hpp"
+#include "connect2d/sculpture.hpp"
+
+namespace connect2d {
+namespace {
+
+class Stopwatch {
+ public:
+  double lap_ms() {
+    const auto now = std::chrono::steady_clock::now();
+    const double ms = std::chrono::duration<double, std::milli>(now - last_).count();
+    last_ = now;
+    return ms;
+  }
+
+ private:
+  std::chrono::steady_clock::time_point last_ = std::chrono::steady_clock::now();
+};
+
+}  // namespace
+
+Result reconstruct(const std::vector<Point>& points, const Options& options) {
+  Stopwatch clock;
+  Result result;
+  Stats& stats = result.stats;
+  stats.points = points.size();
+
+  DelaunayOptions dopt;
+  dopt.engine = options.delaunay;
+  dopt.cgal_above = options.cgal_above;
+  dopt.seed = options.seed;
+  DelaunayResult dg = delaunay(points, dopt);
+  const Triangulation& t = dg.triangulation;
+  result.duplicates = std::move(dg.duplicates);
+  stats.engine = dg.engine;
+  stats.fallback_reason = std::move(dg.fallback_reason);
+  stats.distinct_points = points.size() - result.duplicates.size();
+  stats.triangles = t.triangle_count();
+  stats.hull_points = dg.hull_vertices;
+  stats.times.delaunay_ms = clock.lap_ms();
+
+  const BoundaryComplex bc = boundary_complex(t, points, options.mode);
+  stats.boundary_complex_edges = bc.edge_count;
+  stats.boundary_complex_components = bc.component_count;
+  stats.times.boundary_complex_ms = clock.lap_ms();
+
+  Boundary boundary(t, points, enclosing_boundary(t, bc, options.mode), &bc);
+  stats.enclosing_triangles = boundary.inside_count();
+  if (options.stages) {
+    result.stages.emplace();
+    result.stages->boundary_complex = edges_of(t, bc);
+    result.stages->enclosing_boundary = boundary.edges();
+  }
+  stats.times.enclosing_boundary_ms = clock.lap_ms();
+
+  stats.inflated_triangles = inflate(boundary);
+  boundary.forget_complex();
+  if (options.mode == Mode::single) stats.inflated_triangles += fill_holes(boundary);
+  if (options.stages) result.stages->inflated_boundary = boundary.edges();
+  stats.times.inflate_ms = clock.lap_ms();
+
+  stats.sculptured_triangles = sculpture(boundary);
+  result.curves = boundary.loops();
+  for (Index v = 0; v < t.vertex_count(); ++v) {
+    if (boundary.classify(v) == VertexClass::interior) result.uncovered.push_back(v);
+  }
+  for (const Curve& c : result.curves) {
+    for (std::size_t i = 0; i < c.indices.size(); ++i) {
+      stats.boundary_length += distance(points[c.indices[i]], points[c.indices[(i + 1) % c.indices.size()]]);
+    }
+  }
+  stats.times.sculpture_ms = clock.lap_ms();
+  const StageTimes& s = stats.times;
+  stats.times.total_ms = s.delaunay_ms + s.boundary_complex_ms + s.enclosing_boundary_ms + s.inflate_ms + s.sculpture_ms;
+  return result;
+}
+
+}  // namespace connect2d

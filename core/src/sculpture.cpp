@@ -1,0 +1,55 @@
+#include "connect2d/sculpture.hpp"
+
+#include "candidate_queue.hpp"
+
+namespace connect2d {
+
+using HalfEdge = Triangulation::HalfEdge;
+
+namespace {
+
+// A sculpturing candidate is inside, has exactly one edge on B_e, and the vertex opposite that edge
+// is interior: removing it exposes that vertex and keeps B_e manifold.
+bool is_candidate(const Boundary& b, std::uint32_t tri) {
+  if (!b.inside(tri)) return false;
+  const Triangulation& t = b.triangulation();
+  int on = 0;
+  HalfEdge edge = 0;
+  for (HalfEdge k = 0; k < 3; ++k) {
+    const HalfEdge h = 3 * static_cast<HalfEdge>(tri) + k;
+    if (b.on_boundary(h)) {
+      ++on;
+      edge = h;
+    }
+  }
+  return on == 1 && b.classify(t.origin(Triangulation::prev(edge))) == VertexClass::interior;
+}
+
+}  // namespace
+
+std::size_t sculpture(Boundary& boundary) {
+  const Triangulation& t = boundary.triangulation();
+  detail::CandidateQueue queue(t.triangle_count());
+  auto offer = [&](std::uint32_t tri) {
+    if (is_candidate(boundary, tri)) queue.push(tri, boundary.delta_length(tri));
+  };
+  for (std::uint32_t tri = 0; tri < t.triangle_count(); ++tri) offer(tri);
+  std::size_t removed = 0;
+  std::uint32_t tri = 0;
+  while (queue.pop(tri)) {
+    // Entries of triangles whose opposite vertex has since been exposed are skipped here.
+    if (!is_candidate(boundary, tri)) continue;
+    boundary.remove(tri);
+    ++removed;
+    for (HalfEdge k = 0; k < 3; ++k) {
+      const HalfEdge o = t.twin_of(3 * static_cast<HalfEdge>(tri) + k);
+      if (o == Triangulation::none) continue;
+      const std::uint32_t n = Triangulation::triangle_of(o);
+      queue.invalidate(n);
+      offer(n);
+    }
+  }
+  return removed;
+}
+
+}  // namespace connect2d
