@@ -93,6 +93,66 @@ BoundaryComplex boundary_complex(const Triangulation& t, const std::vector<Point
   return bc;
 }
 
+std::size_t prune_boundary_complex(const Triangulation& t, const std::vector<Point>& points, Mode mode,
+                                   BoundaryComplex& bc) {
+  using HalfEdge = Triangulation::HalfEdge;
+  const std::size_t n = t.vertex_count();
+  std::vector<std::uint32_t> degree(n, 0);
+  std::vector<WeightedEdge> taken;
+  taken.reserve(bc.edge_count);
+  const auto half_edges = static_cast<HalfEdge>(t.twin.size());
+  for (HalfEdge h = 0; h < half_edges; ++h) {
+    const HalfEdge o = t.twin_of(h);
+    if (!bc.has(h) || (o != Triangulation::none && o < h)) continue;
+    ++degree[t.origin(h)];
+    ++degree[t.target(h)];
+    taken.push_back({distance(points[t.origin(h)], points[t.target(h)]), h});
+  }
+  auto key = [&](HalfEdge h) {
+    const Index a = t.origin(h), b = t.target(h);
+    return std::make_pair(std::min(a, b), std::max(a, b));
+  };
+  std::sort(taken.begin(), taken.end(), [&](const WeightedEdge& l, const WeightedEdge& r) {
+    if (l.length != r.length) return l.length > r.length;
+    return key(l.h) > key(r.h);
+  });
+  auto set = [&](HalfEdge h, std::uint8_t value) {
+    bc.contains[static_cast<std::size_t>(h)] = value;
+    const HalfEdge o = t.twin_of(h);
+    if (o != Triangulation::none) bc.contains[static_cast<std::size_t>(o)] = value;
+  };
+  std::vector<WeightedEdge> removed;
+  for (const WeightedEdge& e : taken) {
+    const Index a = t.origin(e.h), b = t.target(e.h);
+    if (degree[a] < 3 || degree[b] < 3) continue;
+    --degree[a];
+    --degree[b];
+    set(e.h, 0);
+    removed.push_back(e);
+  }
+  std::size_t restored = 0;
+  DisjointSets sets(n);
+  for (HalfEdge h = 0; h < half_edges; ++h) {
+    if (bc.has(h)) sets.unite(t.origin(h), t.target(h));
+  }
+  if (mode == Mode::single) {
+    for (auto it = removed.rbegin(); it != removed.rend(); ++it) {  // shortest first
+      if (sets.unite(t.origin(it->h), t.target(it->h))) {
+        set(it->h, 1);
+        ++restored;
+      }
+    }
+  }
+  std::size_t components = 0;
+  for (Index v = 0; v < n; ++v) {
+    bc.component[v] = sets.find(v);
+    components += t.vertex_edge[v] != Triangulation::none && bc.component[v] == v;
+  }
+  bc.component_count = components;
+  bc.edge_count -= removed.size() - restored;
+  return removed.size() - restored;
+}
+
 std::vector<Edge> edges_of(const Triangulation& t, const BoundaryComplex& bc) {
   std::vector<Edge> out;
   out.reserve(bc.edge_count);

@@ -57,14 +57,16 @@ Prepared prepare(const std::vector<Point>& points) {
   return out;
 }
 
+// With `strict`, a triangulation valid only at the engine's precision counts as a failure.
 bool run_engine(DelaunayEngine engine, const std::vector<Point>& points, const Prepared& prep,
-                const DelaunayOptions& options, DelaunayResult& result, std::string& failure) {
+                const DelaunayOptions& options, bool strict, DelaunayResult& result, std::string& failure) {
   result = DelaunayResult{};
   result.engine = engine;
   std::vector<std::pair<Index, Index>> merged;
+  std::vector<Point> grid;
   try {
     if (engine == DelaunayEngine::subdiv2d) {
-      detail::triangulate_subdiv2d(points, prep.distinct, options.seed, result.triangulation, merged);
+      detail::triangulate_subdiv2d(points, prep.distinct, options.seed, result.triangulation, merged, grid);
     } else {
       detail::triangulate_cgal(points, prep.distinct, result.triangulation);
     }
@@ -78,10 +80,20 @@ bool run_engine(DelaunayEngine engine, const std::vector<Point>& points, const P
   }
   result.triangulation.index_vertices(points.size());
   const std::size_t distinct = prep.distinct.size() - merged.size();
-  failure = check_triangulation(result.triangulation, points, distinct);
+  // Structural validity is checked exactly in the coordinates the engine used; whether the
+  // triangulation also holds in the original coordinates is checked separately.
+  failure = check_triangulation(result.triangulation, grid.empty() ? points : grid, distinct);
   if (!failure.empty()) {
     failure = std::string(to_string(engine)) + " triangulation rejected: " + failure;
     return false;
+  }
+  if (!grid.empty()) {
+    const std::string inexact = check_triangulation(result.triangulation, points, distinct);
+    if (!inexact.empty()) {
+      result.exact_geometry = false;
+      failure = std::string(to_string(engine)) + " is exact only at its grid precision: " + inexact;
+      if (strict) return false;
+    }
   }
   std::size_t hull = 0;
   for (auto h : result.triangulation.twin) hull += h == Triangulation::none;
@@ -114,20 +126,24 @@ DelaunayResult delaunay(const std::vector<Point>& points, const DelaunayOptions&
   DelaunayResult result;
   std::string failure;
   if (options.engine != DelaunayEngine::automatic) {
-    if (!run_engine(options.engine, points, prep, options, result, failure)) {
+    if (!run_engine(options.engine, points, prep, options, false, result, failure)) {
       throw Error(ErrorCode::triangulation_failed, failure);
     }
+    if (!result.exact_geometry) result.fallback_reason = failure;
     return result;
   }
   const bool cgal = engine_available(DelaunayEngine::cgal);
   if (!cgal || prep.distinct.size() <= options.cgal_above) {
-    if (run_engine(DelaunayEngine::subdiv2d, points, prep, options, result, failure)) return result;
+    if (run_engine(DelaunayEngine::subdiv2d, points, prep, options, cgal, result, failure)) {
+      if (!result.exact_geometry) result.fallback_reason = failure;
+      return result;
+    }
     if (!cgal) throw Error(ErrorCode::triangulation_failed, failure);
   } else {
     failure = "more than " + std::to_string(options.cgal_above) + " points";
   }
   const std::string reason = failure;
-  if (!run_engine(DelaunayEngine::cgal, points, prep, options, result, failure)) {
+  if (!run_engine(DelaunayEngine::cgal, points, prep, options, true, result, failure)) {
     throw Error(ErrorCode::triangulation_failed, reason + "; " + failure);
   }
   result.fallback_reason = reason;

@@ -57,14 +57,87 @@ class Subdivision : public cv::Subdiv2D {
   bool is_free(int edge) const { return qedges[static_cast<std::size_t>(edge >> 2)].isfree(); }
 };
 
+// Exact on grid points (integers below 2^24): every product fits in a double's 53 bits.
+double grid_orient(const Point& a, const Point& b, const Point& c) {
+  return (b.x - a.x) * (c.y - a.y) - (b.y - a.y) * (c.x - a.x);
+}
+
+bool inside_triangle(const Point& a, const Point& b, const Point& c, const Point& p) {
+  return grid_orient(a, b, p) >= 0 && grid_orient(b, c, p) >= 0 && grid_orient(c, a, p) >= 0;
+}
+
+// cv::Subdiv2D loses convex-hull triangles whose circumcircle reaches its bounding triangle: the
+// boundary then has notches. Fill them by clipping reflex boundary vertices (an ear on the outside)
+// until the boundary is convex. Throws when a notch cannot be filled, so that the caller falls back.
+void fill_hull_notches(Triangulation& t, const std::vector<Point>& grid, std::size_t vertex_count) {
+  using HalfEdge = Triangulation::HalfEdge;
+  constexpr HalfEdge none = Triangulation::none;
+  std::vector<HalfEdge> out(vertex_count, none);  // boundary half-edge leaving a vertex
+  std::vector<Index> boundary;
+  const auto half_edges = static_cast<HalfEdge>(t.twin.size());
+  for (HalfEdge h = 0; h < half_edges; ++h) {
+    if (t.twin_of(h) == none) {
+      out[t.origin(h)] = h;
+      boundary.push_back(t.origin(h));
+    }
+  }
+  std::vector<Index> prev(vertex_count, 0);
+  for (Index v : boundary) prev[t.target(out[v])] = v;
+  auto reflex = [&](Index b) {
+    return grid_orient(grid[prev[b]], grid[b], grid[t.target(out[b])]) < 0;
+  };
+  std::vector<Index> work;
+  for (Index v : boundary) {
+    if (reflex(v)) work.push_back(v);
+  }
+  if (work.empty()) return;
+  if (work.size() > 4096) throw Error(ErrorCode::triangulation_failed, "cv::Subdiv2D lost too many hull triangles");
+  std::vector<std::uint8_t> on_boundary(vertex_count, 0);
+  for (Index v : boundary) on_boundary[v] = 1;
+  std::size_t stalled = 0;
+  while (!work.empty()) {
+    const Index b = work.back();
+    work.pop_back();
+    if (!on_boundary[b] || !reflex(b)) continue;
+    const Index a = prev[b];
+    const Index c = t.target(out[b]);
+    // The ear (a, c, b) must not contain another boundary vertex.
+    bool empty = true;
+    for (Index v : boundary) {
+      if (on_boundary[v] && v != a && v != b && v != c && inside_triangle(grid[a], grid[c], grid[b], grid[v])) {
+        empty = false;
+        break;
+      }
+    }
+    if (!empty) {
+      if (++stalled > work.size() + 1) throw Error(ErrorCode::triangulation_failed, "hull notch cannot be filled");
+      work.insert(work.begin(), b);
+      continue;
+    }
+    stalled = 0;
+    const auto tri = static_cast<HalfEdge>(t.triangles.size());
+    t.triangles.push_back({a, c, b});
+    t.twin.insert(t.twin.end(), {none, out[b], out[a]});
+    t.twin[static_cast<std::size_t>(out[b])] = 3 * tri + 1;
+    t.twin[static_cast<std::size_t>(out[a])] = 3 * tri + 2;
+    out[a] = 3 * tri;
+    prev[c] = a;
+    on_boundary[b] = 0;
+    work.push_back(a);
+    work.push_back(c);
+  }
+}
+
 }  // namespace
 
 void triangulate_subdiv2d(const std::vector<Point>& points, const std::vector<Index>& distinct,
                           std::uint64_t seed, Triangulation& out,
-                          std::vector<std::pair<Index, Index>>& merged) {
+                          std::vector<std::pair<Index, Index>>& merged, std::vector<Point>& grid_points) {
   const Grid grid = make_grid(points, distinct);
   std::vector<cv::Point2f> mapped(points.size());
   for (Index i : distinct) mapped[i] = grid.map(points[i]);
+  grid_points.assign(points.size(), Point{});
+  for (Index i : distinct) grid_points[i] = {mapped[i].x, mapped[i].y};
 
   // Merge points that share a grid cell, keeping the lowest index.
   std::vector<Index> by_cell(distinct);
@@ -148,6 +221,7 @@ void triangulate_subdiv2d(const std::vector<Point>& points, const std::vector<In
       if (sym < half_edge_of.size()) out.twin[3 * t + k] = half_edge_of[sym];
     }
   }
+  fill_hull_notches(out, grid_points, points.size());
 }
 
 }  // namespace connect2d::detail

@@ -49,7 +49,8 @@ Result reconstruct(const std::vector<Point>& points, const Options& options) {
   stats.hull_points = dg.hull_vertices;
   stats.times.delaunay_ms = clock.lap_ms();
 
-  const BoundaryComplex bc = boundary_complex(t, points, options.mode);
+  BoundaryComplex bc = boundary_complex(t, points, options.mode);
+  if (options.prune) stats.pruned_edges = prune_boundary_complex(t, points, options.mode, bc);
   stats.boundary_complex_edges = bc.edge_count;
   stats.boundary_complex_components = bc.component_count;
   stats.times.boundary_complex_ms = clock.lap_ms();

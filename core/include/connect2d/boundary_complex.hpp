@@ -24,6 +24,16 @@ struct BoundaryComplex {
 // connectedness condition (local closure). O(n log n).
 BoundaryComplex boundary_complex(const Triangulation& t, const std::vector<Point>& points, Mode mode);
 
+// Moves BC0 toward BC_min (the paper's Definition 1): the greedy order can take an edge early that
+// later becomes redundant, typically a chord across a narrow concavity taken to join two pieces
+// that the curve itself joins later. Such chords make B_e skip the concavity and leave its points
+// for sculpturing to guess. Edges whose endpoints both keep at least two other edges are removed,
+// longest first; in Mode::single any removed edge needed for connectedness is put back, shortest
+// first. Every step shortens the complex or restores a constraint, so the result still satisfies
+// Definition 1. Returns the number of edges removed. O(n log n).
+std::size_t prune_boundary_complex(const Triangulation& t, const std::vector<Point>& points, Mode mode,
+                                   BoundaryComplex& bc);
+
 std::vector<Edge> edges_of(const Triangulation& t, const BoundaryComplex& bc);
 
 }  // namespace connect2d

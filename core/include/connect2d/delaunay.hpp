@@ -26,6 +26,9 @@ struct DelaunayResult {
   std::vector<std::pair<Index, Index>> duplicates;
   DelaunayEngine engine = DelaunayEngine::subdiv2d;  // the engine whose triangulation this is
   std::string fallback_reason;                       // why `automatic` left subdiv2d, if it did
+  // False when the triangulation is valid only at the engine's precision: subdiv2d on its grid,
+  // with some triangles flatter than a grid cell inverted in the original coordinates.
+  bool exact_geometry = true;
   std::size_t hull_vertices = 0;
 };
 
@@ -45,9 +48,11 @@ std::string check_triangulation(const Triangulation& t, const std::vector<Point>
 namespace detail {
 // Engines, each in its own translation unit. They see only distinct points, listed in `order`
 // (indices into `points`), and fill `out.triangles` with input indices; they throw on failure.
+// `grid` receives the coordinates the engine actually used (indexed like `points`), so that the
+// result can be checked exactly as the engine saw it.
 void triangulate_subdiv2d(const std::vector<Point>& points, const std::vector<Index>& order,
                           std::uint64_t seed, Triangulation& out,
-                          std::vector<std::pair<Index, Index>>& merged);
+                          std::vector<std::pair<Index, Index>>& merged, std::vector<Point>& grid);
 void triangulate_cgal(const std::vector<Point>& points, const std::vector<Index>& order, Triangulation& out);
 // Biased randomised insertion order: seeded shuffle, then rounds of doubling size, each round
 // sorted along a Hilbert curve (Amenta, Choi and Rote, "Incremental constructions con BRIO").

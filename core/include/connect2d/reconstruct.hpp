@@ -21,6 +21,9 @@ struct Options {
   DelaunayEngine delaunay = DelaunayEngine::automatic;
   // Keep the intermediate graphs (BC0, enclosing boundary, inflated boundary) in Result::stages.
   bool stages = false;
+  // Remove edges from BC0 that are redundant under its constraints (see prune_boundary_complex).
+  // Off gives the paper's Algorithm 1 unchanged.
+  bool prune = true;
   // With DelaunayEngine::automatic, inputs larger than this use CGAL directly.
   std::size_t cgal_above = 200000;
   // Seeds the insertion order of the subdiv2d engine. Results do not depend on it for inputs in
@@ -44,6 +47,7 @@ struct Stats {
   std::size_t hull_points = 0;
   std::size_t boundary_complex_edges = 0;
   std::size_t boundary_complex_components = 0;
+  std::size_t pruned_edges = 0;  // removed from BC0 by pruning
   std::size_t enclosing_triangles = 0;  // triangles inside B_e before inflating
   std::size_t inflated_triangles = 0;   // triangles added by inflating (and hole filling)
   std::size_t sculptured_triangles = 0;

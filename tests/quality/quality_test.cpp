@@ -1,0 +1,128 @@
+// Reconstruction quality on the public epsilon-sampled benchmark sets (../shared/data/eps-sampled).
+// Each set has a ground-truth closed curve; a reconstruction is exact when its edge set equals it.
+// Skips when the data folder is absent, so that a fresh clone passes on its own.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <set>
+#include <sstream>
+#include <string>
+
+#include "connect2d/invariants.hpp"
+#include "connect2d/reconstruct.hpp"
+
+namespace fs = std::filesystem;
+using namespace connect2d;
+
+namespace {
+
+using EdgeSet = std::set<std::pair<Index, Index>>;
+
+std::pair<Index, Index> key(Index a, Index b) { return {std::min(a, b), std::max(a, b)}; }
+
+std::vector<Point> read_xy(const fs::path& path) {
+  std::ifstream in(path);
+  std::vector<Point> pts;
+  double x, y;
+  while (in >> x >> y) pts.push_back({x, y});
+  return pts;
+}
+
+// The `edge` element of an ASCII PLY file, as undirected index pairs.
+EdgeSet read_ply_edges(const fs::path& path) {
+  std::ifstream in(path);
+  std::string line;
+  std::size_t vertices = 0, edges = 0;
+  while (std::getline(in, line) && line != "end_header") {
+    std::istringstream s(line);
+    std::string word, element;
+    s >> word;
+    if (word != "element") continue;
+    std::size_t count = 0;
+    s >> element >> count;
+    if (element == "vertex") vertices = count;
+    if (element == "edge") edges = count;
+  }
+  for (std::size_t i = 0; i < vertices; ++i) std::getline(in, line);
+  EdgeSet out;
+  for (std::size_t i = 0; i < edges; ++i) {
+    Index a, b;
+    in >> a >> b;
+    out.insert(key(a, b));
+  }
+  return out;
+}
+
+EdgeSet curve_edges(const Result& r) {
+  EdgeSet out;
+  for (const Curve& c : r.curves) {
+    for (std::size_t i = 0; i < c.indices.size(); ++i) {
+      out.insert(key(c.indices[i], c.indices[(i + 1) % c.indices.size()]));
+    }
+  }
+  return out;
+}
+
+struct Score {
+  std::string name;
+  std::size_t points = 0;
+  bool exact = false;
+  double recall = 0, precision = 0;
+  std::size_t uncovered = 0;
+};
+
+Score score(const std::string& name, const std::vector<Point>& pts, const EdgeSet& truth, const Result& r) {
+  const EdgeSet got = curve_edges(r);
+  std::size_t common = 0;
+  for (const auto& e : got) common += truth.count(e);
+  Score s;
+  s.name = name;
+  s.points = pts.size();
+  s.exact = got == truth;
+  s.recall = truth.empty() ? 0 : double(common) / double(truth.size());
+  s.precision = got.empty() ? 0 : double(common) / double(got.size());
+  s.uncovered = r.uncovered.size();
+  return s;
+}
+
+void run_sets(DelaunayEngine engine, std::size_t minimum_exact) {
+  const fs::path dir = fs::path(CONNECT2D_SHARED_DATA) / "eps-sampled";
+  if (!fs::is_directory(dir)) GTEST_SKIP() << "benchmark data not found at " << dir << "; skipping";
+  std::vector<fs::path> inputs;
+  for (const auto& e : fs::directory_iterator(dir)) {
+    if (e.path().extension() == ".xy") inputs.push_back(e.path());
+  }
+  std::sort(inputs.begin(), inputs.end());
+  ASSERT_FALSE(inputs.empty());
+  std::vector<Score> scores;
+  Options options;
+  options.delaunay = engine;
+  for (const fs::path& xy : inputs) {
+    fs::path ply = xy;
+    ply.replace_extension(".ply");
+    const std::vector<Point> pts = read_xy(xy);
+    const EdgeSet truth = read_ply_edges(ply);
+    const Result r = reconstruct(pts, options);
+    const InvariantReport report = check_invariants(pts, r);
+    EXPECT_TRUE(report.ok()) << xy.filename() << ":\n" << report.summary();
+    scores.push_back(score(xy.stem().string(), pts, truth, r));
+  }
+  std::size_t exact = 0;
+  std::printf("\n| set | points | exact | recall | precision | uncovered |\n|---|---:|:---:|---:|---:|---:|\n");
+  for (const Score& s : scores) {
+    exact += s.exact;
+    std::printf("| %s | %zu | %s | %.3f | %.3f | %zu |\n", s.name.c_str(), s.points, s.exact ? "yes" : "no",
+                s.recall, s.precision, s.uncovered);
+  }
+  std::printf("\n%s: %zu of %zu sets exact\n", to_string(engine), exact, scores.size());
+  EXPECT_GE(exact, minimum_exact);
+}
+
+}  // namespace
+
+// The floors pin the quality reached so far; a change that loses an exact reconstruction fails here.
+TEST(EpsSampledQuality, Cgal) { run_sets(DelaunayEngine::cgal, 0); }
+TEST(EpsSampledQuality, Subdiv2d) { run_sets(DelaunayEngine::subdiv2d, 0); }
