@@ -9,6 +9,3 @@ foreach(dir support unit io cli quality bench)
     add_subdirectory(${dir})
   endif()
 endforeach()
-
-add_executable(scratch scratch.cpp)
-target_link_libraries(scratch PRIVATE connect2d::core connect2d::warnings)

@@ -15,12 +15,14 @@ struct Segment {
 };
 
 double signed_area(const std::vector<Point>& pts, const Curve& c) {
+  // Relative to the first vertex, so that large offsets do not cancel the area away.
   double area = 0;
   const std::size_t n = c.indices.size();
-  for (std::size_t i = 0; i < n; ++i) {
+  const Point& o = pts[c.indices[0]];
+  for (std::size_t i = 1; i + 1 < n; ++i) {
     const Point& p = pts[c.indices[i]];
-    const Point& q = pts[c.indices[(i + 1) % n]];
-    area += p.x * q.y - q.x * p.y;
+    const Point& q = pts[c.indices[i + 1]];
+    area += (p.x - o.x) * (q.y - o.y) - (q.x - o.x) * (p.y - o.y);
   }
   return 0.5 * area;
 }

@@ -1,0 +1,11 @@
+add_executable(connect2d_unit_tests
+  predicates_test.cpp
+  delaunay_test.cpp
+  boundary_complex_test.cpp
+  boundary_test.cpp
+  stages_test.cpp
+  reconstruct_test.cpp
+  degenerate_test.cpp
+)
+target_link_libraries(connect2d_unit_tests PRIVATE connect2d::core connect2d::warnings GTest::gtest_main)
+gtest_discover_tests(connect2d_unit_tests DISCOVERY_MODE PRE_TEST)

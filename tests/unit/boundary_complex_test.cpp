@@ -1,0 +1,89 @@
+#include "connect2d/boundary_complex.hpp"
+
+#include <gtest/gtest.h>
+
+#include "connect2d/delaunay.hpp"
+#include "test_util.hpp"
+
+using namespace connect2d;
+using test::EdgeSet;
+using test::key;
+
+namespace {
+std::vector<Point> two_squares() {
+  return {{0, 0}, {1, 0}, {1, 1}, {0, 1}, {5, 0}, {6, 0}, {6, 1}, {5, 1}};
+}
+}  // namespace
+
+TEST(BoundaryComplex, SquareIsItsFourSides) {
+  const std::vector<Point> pts{{0, 0}, {1, 0}, {1, 1}, {0, 1}};
+  const auto dg = delaunay(pts);
+  const BoundaryComplex bc = boundary_complex(dg.triangulation, pts, Mode::single);
+  EXPECT_EQ(test::edge_set(edges_of(dg.triangulation, bc)), test::cycle_edges({0, 1, 2, 3}));
+  EXPECT_EQ(bc.component_count, 1u);
+}
+
+TEST(BoundaryComplex, SingleModeJoinsClustersWithTheShortestBridge) {
+  const auto pts = two_squares();
+  const auto dg = delaunay(pts);
+  const BoundaryComplex bc = boundary_complex(dg.triangulation, pts, Mode::single);
+  EdgeSet expected = test::cycle_edges({0, 1, 2, 3});
+  for (const auto& e : test::cycle_edges({4, 5, 6, 7})) expected.insert(e);
+  const EdgeSet got = test::edge_set(edges_of(dg.triangulation, bc));
+  EXPECT_EQ(got.size(), 9u);
+  for (const auto& e : expected) EXPECT_TRUE(got.count(e));
+  // The bridge is one of the two edges of length 4 between the squares.
+  EXPECT_TRUE(got.count(key(1, 4)) + got.count(key(2, 7)) == 1);
+  EXPECT_EQ(bc.component_count, 1u);
+}
+
+TEST(BoundaryComplex, ComponentsModeKeepsClustersApart) {
+  const auto pts = two_squares();
+  const auto dg = delaunay(pts);
+  const BoundaryComplex bc = boundary_complex(dg.triangulation, pts, Mode::components);
+  EXPECT_EQ(bc.edge_count, 8u);
+  EXPECT_EQ(bc.component_count, 2u);
+  EXPECT_NE(bc.component[0], bc.component[4]);
+  EXPECT_EQ(bc.component[0], bc.component[3]);
+}
+
+TEST(BoundaryComplex, EveryVertexGetsTwoEdges) {
+  auto pts = test::circle(40);
+  pts.push_back({0.05, 0.02});  // an interior point far from the curve
+  const auto dg = delaunay(pts);
+  const BoundaryComplex bc = boundary_complex(dg.triangulation, pts, Mode::single);
+  std::vector<int> degree(pts.size(), 0);
+  for (const Edge& e : edges_of(dg.triangulation, bc)) {
+    ++degree[e.a];
+    ++degree[e.b];
+  }
+  for (std::size_t v = 0; v < pts.size(); ++v) EXPECT_GE(degree[v], 2) << v;
+}
+
+TEST(PruneBoundaryComplex, RemovesARedundantChord) {
+  const auto pts = test::circle(8);
+  const auto dg = delaunay(pts, {DelaunayEngine::subdiv2d});
+  const Triangulation& t = dg.triangulation;
+  BoundaryComplex bc = boundary_complex(t, pts, Mode::single);
+  ASSERT_EQ(test::edge_set(edges_of(t, bc)), test::cycle_edges(test::iota(8)));
+  // Add an interior Delaunay edge (a chord): both its ends now have three edges.
+  std::size_t chord = t.twin.size();
+  for (std::size_t h = 0; h < t.twin.size(); ++h) {
+    if (t.twin[h] != Triangulation::none && !bc.contains[h]) chord = h;
+  }
+  ASSERT_LT(chord, t.twin.size());
+  bc.contains[chord] = bc.contains[static_cast<std::size_t>(t.twin[chord])] = 1;
+  ++bc.edge_count;
+  EXPECT_EQ(prune_boundary_complex(t, pts, Mode::single, bc), 1u);
+  EXPECT_EQ(test::edge_set(edges_of(t, bc)), test::cycle_edges(test::iota(8)));
+}
+
+TEST(PruneBoundaryComplex, KeepsBridgesNeededForConnectedness) {
+  const auto pts = two_squares();
+  const auto dg = delaunay(pts);
+  BoundaryComplex bc = boundary_complex(dg.triangulation, pts, Mode::single);
+  const EdgeSet before = test::edge_set(edges_of(dg.triangulation, bc));
+  EXPECT_EQ(prune_boundary_complex(dg.triangulation, pts, Mode::single, bc), 0u);
+  EXPECT_EQ(test::edge_set(edges_of(dg.triangulation, bc)), before);
+  EXPECT_EQ(bc.component_count, 1u);
+}

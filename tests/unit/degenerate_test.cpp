@@ -1,0 +1,107 @@
+// Degenerate and hostile input: typed errors, never a crash or a hang.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <limits>
+
+#include "connect2d/invariants.hpp"
+#include "connect2d/reconstruct.hpp"
+#include "test_util.hpp"
+
+using namespace connect2d;
+
+namespace {
+ErrorCode error_of(const std::vector<Point>& pts, const Options& o = {}) {
+  try {
+    reconstruct(pts, o);
+  } catch (const Error& e) {
+    return e.code();
+  }
+  ADD_FAILURE() << "no error";
+  return ErrorCode::invalid_option;
+}
+}  // namespace
+
+TEST(Degenerate, TooFewPoints) {
+  EXPECT_EQ(error_of({}), ErrorCode::too_few_points);
+  EXPECT_EQ(error_of({{0, 0}, {1, 1}}), ErrorCode::too_few_points);
+  EXPECT_EQ(error_of({{0, 0}, {1, 1}, {0, 0}, {1, 1}}), ErrorCode::too_few_points);
+}
+
+TEST(Degenerate, AllDuplicates) {
+  std::vector<Point> pts(1000, Point{3, 4});
+  EXPECT_EQ(error_of(pts), ErrorCode::too_few_points);
+}
+
+TEST(Degenerate, Collinear) {
+  EXPECT_EQ(error_of({{0, 0}, {1, 1}, {2, 2}, {5, 5}}), ErrorCode::collinear);
+  EXPECT_EQ(error_of({{0, 0}, {1e-9, 0}, {1, 0}, {0.5, 0}}), ErrorCode::collinear);
+}
+
+TEST(Degenerate, MillionPointsOnALineFailFast) {
+  std::vector<Point> pts;
+  pts.reserve(1000000);
+  for (int i = 0; i < 1000000; ++i) pts.push_back({i * 0.5, i * 0.25});
+  EXPECT_EQ(error_of(pts), ErrorCode::collinear);
+}
+
+TEST(Degenerate, NonFiniteNamesTheIndex) {
+  for (double bad : {std::nan(""), std::numeric_limits<double>::infinity(), -std::numeric_limits<double>::infinity()}) {
+    std::vector<Point> pts{{0, 0}, {1, 0}, {0, 1}, {1, 1}, {bad, 2}};
+    try {
+      reconstruct(pts);
+      ADD_FAILURE() << "accepted a non-finite coordinate";
+    } catch (const Error& e) {
+      EXPECT_EQ(e.code(), ErrorCode::non_finite);
+      ASSERT_TRUE(e.index().has_value());
+      EXPECT_EQ(*e.index(), 4u);
+      EXPECT_NE(std::string(e.what()).find("point 4"), std::string::npos);
+    }
+  }
+}
+
+TEST(Degenerate, ThreePointsMakeATriangle) {
+  const std::vector<Point> pts{{0, 0}, {0, 1}, {1, 0}};
+  const Result r = reconstruct(pts);
+  ASSERT_EQ(r.curves.size(), 1u);
+  EXPECT_EQ(r.curves[0].indices, (std::vector<Index>{0, 2, 1}));  // counter-clockwise
+}
+
+TEST(Degenerate, DuplicatesAndNearDuplicatesAreReported) {
+  auto pts = test::circle(24);
+  pts.push_back(pts[3]);                           // exact
+  pts.push_back({pts[7].x + 1e-13, pts[7].y});     // near
+  const Result r = reconstruct(pts, Options{Mode::single, DelaunayEngine::subdiv2d});
+  EXPECT_TRUE(check_invariants(pts, r).ok());
+  using P = std::pair<Index, Index>;
+  EXPECT_EQ(r.duplicates, (std::vector<P>{{24, 3}, {25, 7}}));
+  ASSERT_EQ(r.curves.size(), 1u);
+  EXPECT_EQ(r.curves[0].indices, test::iota(24));
+}
+
+TEST(Degenerate, IntegerGridsWork) {
+  std::vector<Point> pts;
+  for (int y = 0; y < 20; ++y) {
+    for (int x = 0; x < 30; ++x) pts.push_back({double(x), double(y)});
+  }
+  for (auto engine : {DelaunayEngine::subdiv2d, DelaunayEngine::automatic}) {
+    Options o;
+    o.delaunay = engine;
+    const Result r = reconstruct(pts, o);
+    const auto report = check_invariants(pts, r);
+    EXPECT_TRUE(report.ok()) << report.summary();
+    EXPECT_EQ(r.curves.size(), 1u);
+  }
+}
+
+TEST(Degenerate, ExtremeScalesAndOffsets) {
+  const auto base = test::circle(50, 1.0, 0.1);
+  for (const auto& [scale, offset] : std::vector<std::pair<double, double>>{{1e-9, 0}, {1e9, 0}, {1, 1e6}, {1e-3, 1e6}}) {
+    std::vector<Point> pts;
+    for (const Point& p : base) pts.push_back({offset + p.x * scale, offset + p.y * scale});
+    const Result r = reconstruct(pts);
+    EXPECT_TRUE(check_invariants(pts, r).ok()) << scale << " " << offset << "\n" << check_invariants(pts, r).summary();
+    ASSERT_EQ(r.curves.size(), 1u);
+    EXPECT_EQ(r.curves[0].indices, test::iota(50)) << scale << " " << offset;
+  }
+}

@@ -1,0 +1,157 @@
+#include "connect2d/delaunay.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <limits>
+
+#include "test_util.hpp"
+
+using namespace connect2d;
+
+namespace {
+
+std::vector<DelaunayEngine> engines() {
+  std::vector<DelaunayEngine> e{DelaunayEngine::subdiv2d};
+  if (engine_available(DelaunayEngine::cgal)) e.push_back(DelaunayEngine::cgal);
+  return e;
+}
+
+std::vector<Point> grid(int w, int h, double scale = 1.0, Point offset = {0, 0}) {
+  std::vector<Point> pts;
+  for (int y = 0; y < h; ++y) {
+    for (int x = 0; x < w; ++x) pts.push_back({offset.x + x * scale, offset.y + y * scale});
+  }
+  return pts;
+}
+
+// splitmix64-based uniform points, identical on every platform.
+std::vector<Point> random_points(std::size_t n, std::uint64_t seed) {
+  std::vector<Point> pts;
+  auto next = [&]() {
+    std::uint64_t z = (seed += 0x9e3779b97f4a7c15ULL);
+    z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ULL;
+    z = (z ^ (z >> 27)) * 0x94d049bb133111ebULL;
+    return double((z ^ (z >> 31)) >> 11) * 0x1.0p-53;
+  };
+  for (std::size_t i = 0; i < n; ++i) pts.push_back({next(), next()});
+  return pts;
+}
+
+class EngineTest : public ::testing::TestWithParam<DelaunayEngine> {
+ protected:
+  DelaunayResult run(const std::vector<Point>& pts) { return delaunay(pts, {GetParam()}); }
+};
+
+}  // namespace
+
+TEST_P(EngineTest, RandomPointsGiveCompleteTriangulation) {
+  const auto pts = random_points(2000, 7);
+  const DelaunayResult r = run(pts);
+  EXPECT_EQ(r.engine, GetParam());
+  EXPECT_EQ(check_triangulation(r.triangulation, pts, pts.size()), "");
+  EXPECT_EQ(r.triangulation.triangle_count(), 2 * pts.size() - 2 - r.hull_vertices);
+  EXPECT_TRUE(r.duplicates.empty());
+}
+
+// Pixel coordinates: every unit square is co-circular and the hull has collinear runs.
+TEST_P(EngineTest, IntegerGridKeepsEveryHullPoint) {
+  const auto pts = grid(40, 30);
+  const DelaunayResult r = run(pts);
+  EXPECT_EQ(r.hull_vertices, 2u * (40 + 30) - 4);
+  EXPECT_EQ(r.triangulation.triangle_count(), 2u * 39 * 29);
+  EXPECT_EQ(check_triangulation(r.triangulation, pts, pts.size()), "");
+}
+
+TEST_P(EngineTest, ScalesAndOffsetsDoNotMatter) {
+  const auto base = random_points(500, 11);
+  for (const auto& [scale, offset] : std::vector<std::pair<double, double>>{{1e-9, 0}, {1e9, 0}, {1.0, 1e6}, {1e-3, 1e6}}) {
+    std::vector<Point> pts;
+    for (const Point& p : base) pts.push_back({offset + p.x * scale, offset + p.y * scale});
+    const DelaunayResult r = run(pts);
+    EXPECT_EQ(check_triangulation(r.triangulation, pts, pts.size() - r.duplicates.size()), "")
+        << "scale " << scale << " offset " << offset;
+    EXPECT_TRUE(r.duplicates.empty()) << "scale " << scale << " offset " << offset;
+  }
+}
+
+TEST_P(EngineTest, ExactDuplicatesAreMergedIntoTheLowestIndex) {
+  std::vector<Point> pts{{0, 0}, {1, 0}, {0, 1}, {1, 0}, {1, 1}, {0, 0}, {1, 0}};
+  const DelaunayResult r = run(pts);
+  using P = std::pair<Index, Index>;
+  EXPECT_EQ(r.duplicates, (std::vector<P>{{3, 1}, {5, 0}, {6, 1}}));
+  EXPECT_EQ(r.triangulation.triangle_count(), 2u);
+  EXPECT_EQ(r.triangulation.vertex_edge[3], Triangulation::none);
+}
+
+INSTANTIATE_TEST_SUITE_P(Engines, EngineTest, ::testing::ValuesIn(engines()),
+                         [](const auto& param_info) { return std::string(to_string(param_info.param)); });
+
+TEST(Delaunay, Subdiv2dMergesPointsCloserThanItsGrid) {
+  // 1e-12 apart on a unit-sized set: below the 2^-24 grid of the float engine.
+  std::vector<Point> pts{{0, 0}, {1, 0}, {0, 1}, {1, 1}, {0.5, 0.5}, {0.5 + 1e-12, 0.5}};
+  const DelaunayResult r = delaunay(pts, {DelaunayEngine::subdiv2d});
+  ASSERT_EQ(r.duplicates.size(), 1u);
+  EXPECT_EQ(r.duplicates[0], (std::pair<Index, Index>{5, 4}));
+}
+
+TEST(Delaunay, AutoReportsTheEngineItUsed) {
+  const auto pts = random_points(1000, 3);
+  DelaunayOptions o;
+  o.engine = DelaunayEngine::automatic;
+  EXPECT_EQ(delaunay(pts, o).engine, DelaunayEngine::subdiv2d);
+  if (engine_available(DelaunayEngine::cgal)) {
+    o.cgal_above = 100;
+    const DelaunayResult r = delaunay(pts, o);
+    EXPECT_EQ(r.engine, DelaunayEngine::cgal);
+    EXPECT_NE(r.fallback_reason.find("more than 100 points"), std::string::npos);
+  }
+}
+
+TEST(Delaunay, EnginesAgreeOnPointsInGeneralPosition) {
+  if (!engine_available(DelaunayEngine::cgal)) GTEST_SKIP() << "built without CGAL";
+  // Uniform random points have no co-circular quadruples, so the Delaunay triangulation is unique.
+  const auto pts = random_points(3000, 5);
+  auto edges = [&](DelaunayEngine e) {
+    const DelaunayResult r = delaunay(pts, {e});
+    test::EdgeSet s;
+    for (std::size_t h = 0; h < r.triangulation.twin.size(); ++h) {
+      const auto he = static_cast<Triangulation::HalfEdge>(h);
+      s.insert(test::key(r.triangulation.origin(he), r.triangulation.target(he)));
+    }
+    return s;
+  };
+  EXPECT_EQ(edges(DelaunayEngine::subdiv2d), edges(DelaunayEngine::cgal));
+}
+
+TEST(CheckTriangulation, DetectsAMissingHullTriangle) {
+  const auto pts = random_points(200, 9);
+  DelaunayResult r = delaunay(pts, {DelaunayEngine::subdiv2d});
+  // Drop a triangle that has a hull edge: the boundary is no longer convex, or the count is off.
+  Triangulation& t = r.triangulation;
+  std::size_t victim = 0;
+  for (std::size_t h = 0; h < t.twin.size(); ++h) {
+    if (t.twin[h] == Triangulation::none) {
+      victim = h / 3;
+      break;
+    }
+  }
+  const std::size_t last = t.triangle_count() - 1;
+  // Move the last triangle into the victim's slot and fix up the twins pointing at it.
+  for (std::size_t k = 0; k < 3; ++k) {
+    const auto o = t.twin[3 * victim + k];
+    if (o != Triangulation::none) t.twin[static_cast<std::size_t>(o)] = Triangulation::none;
+  }
+  if (victim != last) {
+    t.triangles[victim] = t.triangles[last];
+    for (std::size_t k = 0; k < 3; ++k) {
+      const auto o = t.twin[3 * last + k];
+      t.twin[3 * victim + k] = o;
+      if (o != Triangulation::none) t.twin[static_cast<std::size_t>(o)] = static_cast<Triangulation::HalfEdge>(3 * victim + k);
+    }
+  }
+  t.triangles.pop_back();
+  t.twin.resize(3 * t.triangles.size());
+  t.index_vertices(pts.size());
+  EXPECT_NE(check_triangulation(t, pts, pts.size()), "");
+}

@@ -1,0 +1,154 @@
+#include "connect2d/reconstruct.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "connect2d/invariants.hpp"
+#include "test_util.hpp"
+
+using namespace connect2d;
+
+namespace {
+
+// Star polygon with `tips` sharp corners, each side sampled with `per_side` points.
+std::vector<Point> sampled_star(int tips, int per_side, double inner) {
+  std::vector<Point> corners;
+  const double pi = std::acos(-1.0);
+  for (int i = 0; i < 2 * tips; ++i) {
+    const double r = i % 2 == 0 ? 1.0 : inner;
+    const double a = pi * i / tips;
+    corners.push_back({r * std::cos(a), r * std::sin(a)});
+  }
+  std::vector<Point> pts;
+  for (std::size_t i = 0; i < corners.size(); ++i) {
+    const Point& p = corners[i];
+    const Point& q = corners[(i + 1) % corners.size()];
+    for (int k = 0; k < per_side; ++k) {
+      const double s = double(k) / per_side;
+      pts.push_back({p.x + s * (q.x - p.x), p.y + s * (q.y - p.y)});
+    }
+  }
+  return pts;
+}
+
+std::vector<Index> permutation(std::size_t n, std::uint64_t seed) {
+  std::vector<Index> p = test::iota(n);
+  for (std::size_t i = n - 1; i > 0; --i) {
+    seed = seed * 6364136223846793005ULL + 1442695040888963407ULL;
+    std::swap(p[i], p[(seed >> 33) % (i + 1)]);
+  }
+  return p;
+}
+
+}  // namespace
+
+TEST(Reconstruct, RegularPolygonInOrder) {
+  const auto pts = test::circle(12, 3.0, 0.2);
+  const Result r = reconstruct(pts);
+  ASSERT_EQ(r.curves.size(), 1u);
+  EXPECT_TRUE(r.curves[0].closed);
+  EXPECT_EQ(r.curves[0].indices, test::iota(12));
+  EXPECT_TRUE(r.uncovered.empty());
+  EXPECT_NEAR(r.stats.boundary_length, 12 * 2 * 3.0 * std::sin(std::acos(-1.0) / 12), 1e-9);
+}
+
+TEST(Reconstruct, ShuffledInputGivesTheSameCurve) {
+  const auto base = test::circle(200, 1.0, 0.3);
+  const auto perm = permutation(base.size(), 42);
+  std::vector<Point> pts(base.size());
+  for (std::size_t i = 0; i < base.size(); ++i) pts[perm[i]] = base[i];
+  const Result r = reconstruct(pts);
+  ASSERT_EQ(r.curves.size(), 1u);
+  std::vector<Index> expected;
+  for (Index i = 0; i < base.size(); ++i) expected.push_back(perm[i]);
+  EXPECT_EQ(r.curves[0].indices, test::canonical(expected));
+}
+
+TEST(Reconstruct, SharpCornersOfAStar) {
+  const auto pts = sampled_star(5, 6, 0.4);
+  for (auto engine : {DelaunayEngine::subdiv2d, DelaunayEngine::automatic}) {
+    Options o;
+    o.delaunay = engine;
+    const Result r = reconstruct(pts, o);
+    ASSERT_EQ(r.curves.size(), 1u);
+    EXPECT_EQ(r.curves[0].indices, test::iota(pts.size()));
+  }
+}
+
+TEST(Reconstruct, DeterministicAcrossRuns) {
+  const auto pts = sampled_star(7, 5, 0.5);
+  const Result a = reconstruct(pts);
+  const Result b = reconstruct(pts);
+  ASSERT_EQ(a.curves.size(), b.curves.size());
+  EXPECT_EQ(a.curves[0].indices, b.curves[0].indices);
+  EXPECT_EQ(a.uncovered, b.uncovered);
+  EXPECT_EQ(a.stats.boundary_length, b.stats.boundary_length);
+}
+
+TEST(Reconstruct, ComponentsModeGivesOneCurvePerCluster) {
+  auto pts = test::circle(30, 1.0);
+  for (const Point& p : test::circle(20, 0.5, 0.1, {5.0, 0.0})) pts.push_back(p);
+  Options o;
+  o.mode = Mode::components;
+  const Result r = reconstruct(pts, o);
+  ASSERT_EQ(r.curves.size(), 2u);
+  EXPECT_EQ(r.curves[0].indices, test::iota(30));
+  EXPECT_EQ(r.curves[1].indices, test::iota(20, 30));
+  EXPECT_TRUE(check_invariants(pts, r).ok());
+
+  const Result single = reconstruct(pts);
+  EXPECT_EQ(single.curves.size(), 1u);
+  EXPECT_TRUE(check_invariants(pts, single).ok());
+}
+
+TEST(Reconstruct, StagesOnlyWhenRequested) {
+  const auto pts = test::circle(16);
+  EXPECT_FALSE(reconstruct(pts).stages.has_value());
+  Options o;
+  o.stages = true;
+  const Result r = reconstruct(pts, o);
+  ASSERT_TRUE(r.stages.has_value());
+  EXPECT_EQ(test::edge_set(r.stages->boundary_complex), test::cycle_edges(test::iota(16)));
+  EXPECT_EQ(test::edge_set(r.stages->enclosing_boundary), test::cycle_edges(test::iota(16)));
+  EXPECT_EQ(test::edge_set(r.stages->inflated_boundary), test::cycle_edges(test::iota(16)));
+}
+
+TEST(Reconstruct, StatsAreFilledIn) {
+  const auto pts = test::circle(64);
+  const Result r = reconstruct(pts);
+  EXPECT_EQ(r.stats.points, 64u);
+  EXPECT_EQ(r.stats.distinct_points, 64u);
+  EXPECT_EQ(r.stats.triangles, 62u);
+  EXPECT_EQ(r.stats.hull_points, 64u);
+  EXPECT_EQ(r.stats.boundary_complex_edges, 64u);
+  EXPECT_GE(r.stats.times.total_ms, 0.0);
+}
+
+TEST(Reconstruct, UnprunedFollowsAlgorithmOne) {
+  const auto pts = test::circle(32);
+  Options o;
+  o.prune = false;
+  const Result r = reconstruct(pts, o);
+  EXPECT_EQ(r.stats.pruned_edges, 0u);
+  ASSERT_EQ(r.curves.size(), 1u);
+  EXPECT_EQ(r.curves[0].indices, test::iota(32));
+}
+
+TEST(Invariants, DetectBrokenResults) {
+  const auto pts = test::circle(8);
+  Result r = reconstruct(pts);
+  ASSERT_TRUE(check_invariants(pts, r).ok());
+  Result crossing = r;
+  std::swap(crossing.curves[0].indices[2], crossing.curves[0].indices[3]);
+  EXPECT_FALSE(check_invariants(pts, crossing).ok());
+  Result missing = r;
+  missing.curves[0].indices.pop_back();
+  EXPECT_FALSE(check_invariants(pts, missing).ok());
+  Result clockwise = r;
+  std::reverse(clockwise.curves[0].indices.begin(), clockwise.curves[0].indices.end());
+  EXPECT_FALSE(check_invariants(pts, clockwise).ok());
+  Result twice = r;
+  twice.uncovered.push_back(r.curves[0].indices[0]);
+  EXPECT_FALSE(check_invariants(pts, twice).ok());
+}
