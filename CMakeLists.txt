@@ -36,7 +36,9 @@ endif()
 
 add_subdirectory(core)
 add_subdirectory(client)
-add_subdirectory(server)
+if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/server/CMakeLists.txt)
+  add_subdirectory(server)
+endif()
 
 if(CONNECT2D_BUILD_TESTS)
   enable_testing()

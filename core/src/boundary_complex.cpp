@@ -1,6 +1,7 @@
 #include "connect2d/boundary_complex.hpp"
 
 #include <algorithm>
+#include <limits>
 #include <numeric>
 
 #include "connect2d/predicates.hpp"
@@ -130,6 +131,79 @@ std::size_t prune_boundary_complex(const Triangulation& t, const std::vector<Poi
     set(e.h, 0);
     removed.push_back(e);
   }
+  // Exchanges: take a Delaunay edge (a, b) that is not in the complex when that lets one edge at a
+  // and one at b go (their far ends keep two edges) and the complex gets shorter. This closes the
+  // gaps BC0 leaves where its greedy order gave two neighbours a short detour instead of their edge.
+  auto len = [&](HalfEdge h) { return distance(points[t.origin(h)], points[t.target(h)]); };
+  // The longest complex edge at origin(h)'s vertex that could go if the vertex gained an edge to
+  // `other`: its far end must keep two edges (three when it is also the far end at the other side).
+  auto removable_at = [&](Index v, Index other, Index shared_far) {
+    HalfEdge best = Triangulation::none;
+    double best_len = -1;
+    auto consider = [&](HalfEdge g, Index far) {
+      const std::uint32_t needed = far == shared_far ? 4 : 3;
+      if (bc.has(g) && far != other && degree[far] >= needed && len(g) > best_len) {
+        best = g;
+        best_len = len(g);
+      }
+    };
+    const HalfEdge first = t.vertex_edge[v];
+    HalfEdge g = first, last = first;
+    do {
+      consider(g, t.target(g));
+      last = g;
+      g = t.next_around(g);
+    } while (g != Triangulation::none && g != first);
+    // Around a hull vertex the last edge counter-clockwise exists only as the half-edge entering it.
+    if (g == Triangulation::none) consider(Triangulation::prev(last), t.origin(Triangulation::prev(last)));
+    return std::make_pair(best, best_len);
+  };
+  struct Exchange {
+    double gain;
+    HalfEdge add, drop_a, drop_b;
+  };
+  auto evaluate = [&](HalfEdge h) -> Exchange {
+    Exchange x{0, h, Triangulation::none, Triangulation::none};
+    if (bc.has(h)) return x;
+    const Index a = t.origin(h), b = t.target(h);
+    if (degree[a] < 2 || degree[b] < 2) return x;
+    const auto ra = removable_at(a, b, std::numeric_limits<Index>::max());
+    if (ra.first == Triangulation::none) return x;
+    const Index far_a = t.origin(ra.first) == a ? t.target(ra.first) : t.origin(ra.first);
+    const auto rb = removable_at(b, a, far_a);
+    if (rb.first == Triangulation::none) return x;
+    x.gain = ra.second + rb.second - len(h);
+    x.drop_a = ra.first;
+    x.drop_b = rb.first;
+    return x;
+  };
+  std::vector<WeightedEdge> candidates;
+  for (HalfEdge h = 0; h < half_edges; ++h) {
+    const Exchange x = evaluate(h);
+    if (x.gain > 1e-12 * len(h)) candidates.push_back({x.gain, h});
+  }
+  std::sort(candidates.begin(), candidates.end(), [](const WeightedEdge& l, const WeightedEdge& r) {
+    return l.length != r.length ? l.length > r.length : l.h < r.h;
+  });
+  std::size_t exchanges = 0;
+  for (const WeightedEdge& c : candidates) {
+    const Exchange x = evaluate(c.h);  // earlier exchanges may have changed it
+    if (!(x.gain > 1e-12 * len(c.h))) continue;
+    set(x.add, 1);
+    ++degree[t.origin(x.add)];
+    ++degree[t.target(x.add)];
+    for (HalfEdge d : {x.drop_a, x.drop_b}) {
+      set(d, 0);
+      --degree[t.origin(d)];
+      --degree[t.target(d)];
+      removed.push_back({len(d), d});
+    }
+    ++exchanges;
+  }
+  std::sort(removed.begin(), removed.end(), [](const WeightedEdge& l, const WeightedEdge& r) {
+    return l.length > r.length;
+  });
+
   std::size_t restored = 0;
   DisjointSets sets(n);
   for (HalfEdge h = 0; h < half_edges; ++h) {
@@ -149,8 +223,8 @@ std::size_t prune_boundary_complex(const Triangulation& t, const std::vector<Poi
     components += t.vertex_edge[v] != Triangulation::none && bc.component[v] == v;
   }
   bc.component_count = components;
-  bc.edge_count -= removed.size() - restored;
-  return removed.size() - restored;
+  bc.edge_count = bc.edge_count + exchanges - (removed.size() - restored);
+  return removed.size() - restored - exchanges;
 }
 
 std::vector<Edge> edges_of(const Triangulation& t, const BoundaryComplex& bc) {

@@ -11,6 +11,7 @@
 #include <sstream>
 #include <string>
 
+#include "connect2d/delaunay.hpp"
 #include "connect2d/invariants.hpp"
 #include "connect2d/reconstruct.hpp"
 
@@ -124,5 +125,8 @@ void run_sets(DelaunayEngine engine, std::size_t minimum_exact) {
 }  // namespace
 
 // The floors pin the quality reached so far; a change that loses an exact reconstruction fails here.
-TEST(EpsSampledQuality, Cgal) { run_sets(DelaunayEngine::cgal, 0); }
-TEST(EpsSampledQuality, Subdiv2d) { run_sets(DelaunayEngine::subdiv2d, 0); }
+TEST(EpsSampledQuality, Cgal) {
+  if (!engine_available(DelaunayEngine::cgal)) GTEST_SKIP() << "built without CGAL";
+  run_sets(DelaunayEngine::cgal, 26);
+}
+TEST(EpsSampledQuality, Subdiv2d) { run_sets(DelaunayEngine::subdiv2d, 26); }
