@@ -1,6 +1,7 @@
 #include "connect2d/boundary_complex.hpp"
 
 #include <algorithm>
+#include <cstring>
 #include <limits>
 #include <numeric>
 
@@ -41,6 +42,45 @@ struct WeightedEdge {
   Triangulation::HalfEdge h;
 };
 
+// Sorts edges by ascending length, ties by their vertex indices: an LSD radix sort on the bits of
+// the (non-negative) lengths, whose order matches the order of the values, then the rare runs of
+// equal lengths (integer grids) by vertices. The edge sort dominates BC0; a comparison sort was
+// several times slower on a million points.
+void sort_by_length(std::vector<WeightedEdge>& edges, const Triangulation& t) {
+  std::vector<WeightedEdge> buffer(edges.size());
+  auto bits = [](double d) {
+    std::uint64_t u;
+    std::memcpy(&u, &d, sizeof u);
+    return u;
+  };
+  std::vector<std::size_t> count(1u << 16);
+  for (int shift = 0; shift < 64; shift += 16) {
+    std::fill(count.begin(), count.end(), 0);
+    for (const WeightedEdge& e : edges) ++count[(bits(e.length) >> shift) & 0xffff];
+    std::size_t sum = 0;
+    for (auto& c : count) {
+      const std::size_t here = c;
+      c = sum;
+      sum += here;
+    }
+    for (const WeightedEdge& e : edges) buffer[count[(bits(e.length) >> shift) & 0xffff]++] = e;
+    edges.swap(buffer);
+  }
+  auto key = [&](Triangulation::HalfEdge h) {
+    const Index a = t.origin(h), b = t.target(h);
+    return std::make_pair(std::min(a, b), std::max(a, b));
+  };
+  for (std::size_t i = 0; i < edges.size();) {
+    std::size_t j = i + 1;
+    while (j < edges.size() && edges[j].length == edges[i].length) ++j;
+    if (j - i > 1) {
+      std::sort(edges.begin() + static_cast<std::ptrdiff_t>(i), edges.begin() + static_cast<std::ptrdiff_t>(j),
+                [&](const WeightedEdge& l, const WeightedEdge& r) { return key(l.h) < key(r.h); });
+    }
+    i = j;
+  }
+}
+
 }  // namespace
 
 BoundaryComplex boundary_complex(const Triangulation& t, const std::vector<Point>& points, Mode mode) {
@@ -54,14 +94,7 @@ BoundaryComplex boundary_complex(const Triangulation& t, const std::vector<Point
   }
   // Ties are broken by the vertex indices, not by the engine's numbering, so that engines that
   // produce the same triangulation also produce the same BC0.
-  auto key = [&](HalfEdge h) {
-    const Index a = t.origin(h), b = t.target(h);
-    return std::make_pair(std::min(a, b), std::max(a, b));
-  };
-  std::sort(edges.begin(), edges.end(), [&](const WeightedEdge& l, const WeightedEdge& r) {
-    if (l.length != r.length) return l.length < r.length;
-    return key(l.h) < key(r.h);
-  });
+  sort_by_length(edges, t);
 
   BoundaryComplex bc;
   bc.contains.assign(t.twin.size(), 0);
@@ -109,14 +142,8 @@ std::size_t prune_boundary_complex(const Triangulation& t, const std::vector<Poi
     ++degree[t.target(h)];
     taken.push_back({distance(points[t.origin(h)], points[t.target(h)]), h});
   }
-  auto key = [&](HalfEdge h) {
-    const Index a = t.origin(h), b = t.target(h);
-    return std::make_pair(std::min(a, b), std::max(a, b));
-  };
-  std::sort(taken.begin(), taken.end(), [&](const WeightedEdge& l, const WeightedEdge& r) {
-    if (l.length != r.length) return l.length > r.length;
-    return key(l.h) > key(r.h);
-  });
+  sort_by_length(taken, t);
+  std::reverse(taken.begin(), taken.end());  // longest first
   auto set = [&](HalfEdge h, std::uint8_t value) {
     bc.contains[static_cast<std::size_t>(h)] = value;
     const HalfEdge o = t.twin_of(h);
@@ -177,8 +204,15 @@ std::size_t prune_boundary_complex(const Triangulation& t, const std::vector<Poi
     x.drop_b = rb.first;
     return x;
   };
+  // Only edges between two vertices that each have a removable edge can be exchanged.
+  std::vector<std::uint8_t> can_drop(n, 0);
+  for (HalfEdge h = 0; h < half_edges; ++h) {
+    if (bc.has(h) && degree[t.target(h)] >= 3) can_drop[t.origin(h)] = 1;
+  }
   std::vector<WeightedEdge> candidates;
   for (HalfEdge h = 0; h < half_edges; ++h) {
+    const HalfEdge o = t.twin_of(h);
+    if ((o != Triangulation::none && o < h) || !can_drop[t.origin(h)] || !can_drop[t.target(h)]) continue;
     const Exchange x = evaluate(h);
     if (x.gain > 1e-12 * len(h)) candidates.push_back({x.gain, h});
   }
