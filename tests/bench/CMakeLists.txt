@@ -1,0 +1,12 @@
+# Scaling benchmark (plain binary: it forks a child per configuration to measure peak memory).
+if(NOT CONNECT2D_BUILD_BENCHMARKS)
+  return()
+endif()
+
+add_executable(connect2d_bench bench.cpp)
+target_link_libraries(connect2d_bench PRIVATE connect2d::test_support connect2d::core connect2d::warnings
+                      nlohmann_json::nlohmann_json)
+
+# Keeps the binary from rotting: a fast run over the small sizes.
+add_test(NAME bench_smoke COMMAND connect2d_bench --quick --max 10000 --repeat 1)
+set_tests_properties(bench_smoke PROPERTIES LABELS bench TIMEOUT 300)

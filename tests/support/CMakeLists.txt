@@ -1,0 +1,9 @@
+# Deterministic shape and sampling generators shared by the tests and the benchmark.
+add_library(connect2d_test_support STATIC src/shapes.cpp)
+add_library(connect2d::test_support ALIAS connect2d_test_support)
+target_include_directories(connect2d_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_link_libraries(connect2d_test_support PUBLIC connect2d::core PRIVATE connect2d::warnings)
+
+add_executable(connect2d_support_tests shapes_test.cpp)
+target_link_libraries(connect2d_support_tests PRIVATE connect2d::test_support connect2d::warnings GTest::gtest_main)
+gtest_discover_tests(connect2d_support_tests DISCOVERY_MODE PRE_TEST PROPERTIES LABELS support)
