@@ -72,8 +72,14 @@ Result reconstruct(const std::vector<Point>& points, const Options& options) {
 
   stats.sculptured_triangles = sculpture(boundary);
   result.curves = boundary.loops();
+  // Every triangulated point not on a curve is reported: normally the interior points sculpturing
+  // could not reach, but whatever the cause, no point is dropped silently.
+  std::vector<std::uint8_t> on_curve(t.vertex_count(), 0);
+  for (const Curve& c : result.curves) {
+    for (Index v : c.indices) on_curve[v] = 1;
+  }
   for (Index v = 0; v < t.vertex_count(); ++v) {
-    if (boundary.classify(v) == VertexClass::interior) result.uncovered.push_back(v);
+    if (!on_curve[v] && t.vertex_edge[v] != Triangulation::none) result.uncovered.push_back(v);
   }
   for (const Curve& c : result.curves) {
     for (std::size_t i = 0; i < c.indices.size(); ++i) {
