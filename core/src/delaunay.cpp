@@ -78,6 +78,11 @@ bool run_engine(DelaunayEngine engine, const std::vector<Point>& points, const P
     failure = std::string(to_string(engine)) + " failed: " + e.what();
     return false;
   }
+  if (strict && !merged.empty()) {
+    failure = std::string(to_string(engine)) + " merged " + std::to_string(merged.size()) +
+              " points closer than its grid precision";
+    return false;
+  }
   result.triangulation.index_vertices(points.size());
   const std::size_t distinct = prep.distinct.size() - merged.size();
   // Structural validity is checked exactly in the coordinates the engine used; whether the

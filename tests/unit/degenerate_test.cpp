@@ -105,3 +105,58 @@ TEST(Degenerate, ExtremeScalesAndOffsets) {
     EXPECT_EQ(r.curves[0].indices, test::iota(50)) << scale << " " << offset;
   }
 }
+
+namespace {
+void expect_valid(const std::vector<Point>& pts, const char* what) {
+  for (auto engine : {DelaunayEngine::subdiv2d, DelaunayEngine::automatic}) {
+    for (Mode mode : {Mode::single, Mode::components}) {
+      Options o;
+      o.delaunay = engine;
+      o.mode = mode;
+      const Result r = reconstruct(pts, o);
+      const auto report = check_invariants(pts, r);
+      EXPECT_TRUE(report.ok()) << what << " " << to_string(engine) << " " << to_string(mode) << "\n"
+                               << report.summary();
+    }
+  }
+}
+}  // namespace
+
+TEST(Hostile, CoCircularPointsWithTheCentre) {
+  auto pts = test::circle(500);
+  pts.push_back({0, 0});
+  expect_valid(pts, "circle and centre");
+}
+
+TEST(Hostile, TwoCrossingLines) {
+  std::vector<Point> pts;
+  for (int i = -50; i <= 50; ++i) {
+    pts.push_back({double(i), double(i)});
+    if (i != 0) pts.push_back({double(i), -double(i)});
+  }
+  expect_valid(pts, "two lines");
+}
+
+TEST(Hostile, TightClustersFarApart) {
+  std::vector<Point> pts;
+  for (int c = 0; c < 4; ++c) {
+    for (const Point& p : test::circle(12, 1e-9, 0.3 * c, {1e3 * c, 1e3 * (c % 2)})) pts.push_back(p);
+  }
+  expect_valid(pts, "clusters");
+}
+
+TEST(Hostile, LargePixelGrid) {
+  std::vector<Point> pts;
+  for (int y = 0; y < 150; ++y) {
+    for (int x = 0; x < 200; ++x) pts.push_back({double(x), double(y)});
+  }
+  expect_valid(pts, "grid");
+}
+
+TEST(Hostile, ManyDuplicates) {
+  auto pts = test::circle(40);
+  for (int k = 0; k < 10; ++k) {
+    for (Index i = 0; i < 40; i += 3) pts.push_back(pts[i]);
+  }
+  expect_valid(pts, "duplicates");
+}

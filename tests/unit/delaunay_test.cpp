@@ -155,3 +155,12 @@ TEST(CheckTriangulation, DetectsAMissingHullTriangle) {
   t.index_vertices(pts.size());
   EXPECT_NE(check_triangulation(t, pts, pts.size()), "");
 }
+
+TEST(Delaunay, AutoKeepsPointsSubdiv2dWouldMerge) {
+  if (!engine_available(DelaunayEngine::cgal)) GTEST_SKIP() << "built without CGAL";
+  std::vector<Point> pts{{0, 0}, {1, 0}, {0, 1}, {1, 1}, {0.5, 0.5}, {0.5 + 1e-12, 0.5}};
+  const DelaunayResult r = delaunay(pts, {DelaunayEngine::automatic});
+  EXPECT_EQ(r.engine, DelaunayEngine::cgal);
+  EXPECT_TRUE(r.duplicates.empty());
+  EXPECT_NE(r.fallback_reason.find("grid precision"), std::string::npos);
+}

@@ -13,7 +13,8 @@ namespace connect2d {
 
 struct DelaunayOptions {
   DelaunayEngine engine = DelaunayEngine::automatic;
-  // With `automatic`, inputs with more points than this go straight to CGAL: cv::Subdiv2D's
+  // With `automatic`, subdiv2d results that merged distinct points or hold only at grid precision
+  // are replaced by CGAL's. Inputs with more points than this go straight to CGAL: cv::Subdiv2D's
   // point location slows down and its float in-circle test breaks down on very dense input.
   std::size_t cgal_above = 200000;
   // Seeds the biased randomised insertion order used for cv::Subdiv2D.
