@@ -1,0 +1,117 @@
+// connect2d: command-line front end of the connect2d library. Dispatches to subcommands and turns
+// their failures into one line on stderr and a documented exit status.
+#include <algorithm>
+#include <cstdio>
+#include <exception>
+#include <new>
+#include <string>
+#include <vector>
+
+#include "args.hpp"
+#include "cli.hpp"
+#include "connect2d/delaunay.hpp"
+
+#ifndef CONNECT2D_VERSION
+#define CONNECT2D_VERSION "unknown"
+#endif
+
+namespace connect2d::cli {
+namespace {
+
+const std::vector<Command>& commands() {
+  static const std::vector<Command> table = {
+      {"reconstruct", "closed boundary through a point set (text or JSON in; JSON, GeoJSON, SVG out)",
+       run_reconstruct},
+  };
+  return table;
+}
+
+ArgParser global_parser() {
+  ArgParser p;
+  p.flag("help", 'h', "show this help").flag("version", 0, "show the version").stop_at_positional();
+  return p;
+}
+
+void print_help() {
+  std::string text = "connect2d " CONNECT2D_VERSION
+                     ": closed boundaries through unorganised 2D points (Connect2D)\n"
+                     "\n"
+                     "usage: connect2d [--help] [--version] COMMAND [ARGS...]\n"
+                     "\n"
+                     "Commands:\n";
+  for (const Command& c : commands()) {
+    std::string name = c.name;
+    name.resize(std::max<std::size_t>(name.size() + 2, 14), ' ');
+    text += "  " + name + c.summary + '\n';
+  }
+  text +=
+      "\n"
+      "Options:\n" +
+      global_parser().help() +
+      "\n"
+      "Run 'connect2d COMMAND --help' for the options of a command.\n"
+      "Exit status: 0 success, 2 usage error, 3 bad input, 4 I/O error.\n";
+  std::fputs(text.c_str(), stdout);
+}
+
+void print_version() {
+  std::string engines;
+  for (DelaunayEngine e : {DelaunayEngine::subdiv2d, DelaunayEngine::cgal}) {
+    if (!engine_available(e)) continue;
+    if (!engines.empty()) engines += ", ";
+    engines += to_string(e);
+  }
+  std::printf("connect2d %s (Delaunay engines: %s)\n", CONNECT2D_VERSION, engines.c_str());
+}
+
+int run(const std::vector<std::string>& argv) {
+  const ParsedArgs global = global_parser().parse(argv);
+  if (global.has("help")) {
+    print_help();
+    return exit_ok;
+  }
+  if (global.has("version")) {
+    print_version();
+    return exit_ok;
+  }
+  if (global.rest.empty()) throw UsageError("missing command");
+  const std::string& name = global.rest.front();
+  for (const Command& c : commands()) {
+    if (name == c.name) return c.run(std::vector<std::string>(global.rest.begin() + 1, global.rest.end()));
+  }
+  throw UsageError("unknown command '" + name + "'");
+}
+
+// Errors are one line: a message with a newline inside would break log parsers.
+void report(const std::string& message) {
+  std::string line = message;
+  for (char& c : line) {
+    if (c == '\n' || c == '\r') c = ' ';
+  }
+  std::fprintf(stderr, "connect2d: %s\n", line.c_str());
+}
+
+}  // namespace
+}  // namespace connect2d::cli
+
+int main(int argc, char** argv) {
+  using namespace connect2d::cli;
+  try {
+    return run(std::vector<std::string>(argv + 1, argv + argc));
+  } catch (const UsageError& e) {
+    report(std::string(e.what()) + " (see connect2d --help)");
+    return exit_usage;
+  } catch (const InputError& e) {
+    report(e.what());
+    return exit_bad_input;
+  } catch (const IoError& e) {
+    report(e.what());
+    return exit_io;
+  } catch (const std::bad_alloc&) {
+    report("out of memory");
+    return exit_internal;
+  } catch (const std::exception& e) {
+    report(std::string("internal error: ") + e.what());
+    return exit_internal;
+  }
+}

@@ -1,0 +1,25 @@
+// Whether each closed curve of a result bounds a filled region from outside or a hole in one.
+#pragma once
+
+#include <cstdint>
+#include <vector>
+
+#include "connect2d/types.hpp"
+
+namespace connect2d::io {
+
+enum class CurveRole : std::uint8_t {
+  outer,  // nested inside an even number of other closed curves
+  hole,   // nested inside an odd number
+  open,   // not a closed curve: bounds nothing
+};
+
+const char* to_string(CurveRole role);
+
+// One role per curve. Relies on the curves of a result being simple and pairwise disjoint, so that
+// one vertex of a curve decides where the whole curve lies; the parity of crossings is exact
+// (orient2d). Expected O(n) on ordinary data: crossings are counted only against the edges in the
+// horizontal strip of the tested vertex.
+std::vector<CurveRole> curve_roles(const std::vector<Point>& points, const std::vector<Curve>& curves);
+
+}  // namespace connect2d::io

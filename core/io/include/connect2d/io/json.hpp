@@ -1,0 +1,30 @@
+// The JSON form of a reconstruction and of its errors, shared by the command line and the server.
+#pragma once
+
+#include <nlohmann/json.hpp>
+
+#include "connect2d/io/points.hpp"
+#include "connect2d/reconstruct.hpp"
+
+namespace connect2d::io {
+
+// {"curves": [{"closed": true, "indices": [...]}, ...], "uncovered": [...],
+//  "duplicates": [[dropped, kept], ...], "stats": {...}}, plus, when `with_stages` and the result
+// kept them, "stages": {"boundary_complex": [[a, b], ...], "enclosing_boundary": [...],
+// "inflated_boundary": [...]}. Indices refer to the input order. "stats" holds the counts of
+// connect2d::Stats under the same names (points, distinct_points, triangles, hull_points,
+// boundary_complex_edges, boundary_complex_components, pruned_edges, enclosing_triangles,
+// inflated_triangles, sculptured_triangles, boundary_length), "engine", "fallback_reason" (only
+// when there is one) and "times_ms": {"delaunay", "boundary_complex", "enclosing_boundary",
+// "inflate", "sculpture", "total"}. Keys come out in alphabetical order (nlohmann::json objects).
+nlohmann::json to_json(const Result& result, bool with_stages);
+
+// {"error": {"code": "<ErrorCode name>", "message": "...", "details": {"index": i}}}; "details"
+// only when the error names an input index.
+nlohmann::json error_to_json(const Error& error);
+
+// {"error": {"code": "parse_error", "message": "<what()>", "details": {"source", "line", "column",
+// "field"}}}; details that are not known (line 0, empty field) are left out.
+nlohmann::json error_to_json(const ParseError& error);
+
+}  // namespace connect2d::io

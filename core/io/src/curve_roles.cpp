@@ -1,0 +1,95 @@
+#include "connect2d/io/curve_roles.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+#include "connect2d/predicates.hpp"
+
+namespace connect2d::io {
+
+const char* to_string(CurveRole role) {
+  switch (role) {
+    case CurveRole::outer:
+      return "outer";
+    case CurveRole::hole:
+      return "hole";
+    case CurveRole::open:
+      return "open";
+  }
+  return "unknown";
+}
+
+std::vector<CurveRole> curve_roles(const std::vector<Point>& points, const std::vector<Curve>& curves) {
+  std::vector<CurveRole> roles(curves.size(), CurveRole::outer);
+  struct CurveEdge {
+    std::uint32_t curve;
+    Index a;
+    Index b;
+  };
+  std::vector<CurveEdge> edges;
+  double ymin = std::numeric_limits<double>::infinity();
+  double ymax = -std::numeric_limits<double>::infinity();
+  std::size_t closed_count = 0;
+  for (std::size_t c = 0; c < curves.size(); ++c) {
+    const std::vector<Index>& ix = curves[c].indices;
+    if (!curves[c].closed || ix.size() < 3) {
+      if (!curves[c].closed) roles[c] = CurveRole::open;
+      continue;
+    }
+    ++closed_count;
+    for (std::size_t i = 0; i < ix.size(); ++i) {
+      edges.push_back({static_cast<std::uint32_t>(c), ix[i], ix[(i + 1) % ix.size()]});
+      ymin = std::min(ymin, points[ix[i]].y);
+      ymax = std::max(ymax, points[ix[i]].y);
+    }
+  }
+  if (closed_count < 2) return roles;
+
+  // Horizontal strips holding the edges whose y-range meets them. The strip of a y value is
+  // monotone in y even in floating point, so every edge that spans a vertex's y is in its strip.
+  const std::size_t strips = std::clamp<std::size_t>(edges.size() / 4, 1, std::size_t{1} << 20);
+  const double range = ymax - ymin;
+  auto strip_of = [&](double y) {
+    if (!(range > 0)) return std::size_t{0};
+    const double s = std::floor((y - ymin) / range * static_cast<double>(strips));
+    return static_cast<std::size_t>(std::clamp(s, 0.0, static_cast<double>(strips - 1)));
+  };
+  std::vector<std::size_t> start(strips + 1, 0);
+  for (const CurveEdge& e : edges) {
+    const auto [lo, hi] = std::minmax(points[e.a].y, points[e.b].y);
+    for (std::size_t s = strip_of(lo), last = strip_of(hi); s <= last; ++s) ++start[s + 1];
+  }
+  for (std::size_t s = 0; s < strips; ++s) start[s + 1] += start[s];
+  std::vector<std::uint32_t> in_strip(start[strips]);
+  std::vector<std::size_t> fill(start.begin(), start.end() - 1);
+  for (std::size_t i = 0; i < edges.size(); ++i) {
+    const auto [lo, hi] = std::minmax(points[edges[i].a].y, points[edges[i].b].y);
+    for (std::size_t s = strip_of(lo), last = strip_of(hi); s <= last; ++s) {
+      in_strip[fill[s]++] = static_cast<std::uint32_t>(i);
+    }
+  }
+
+  // A vertex of a curve lies on no other curve, so the parity of the crossings of a ray from it
+  // with the other curves' edges is the parity of the number of curves around it.
+  for (std::size_t c = 0; c < curves.size(); ++c) {
+    if (roles[c] == CurveRole::open || curves[c].indices.size() < 3) continue;
+    const Point& r = points[curves[c].indices.front()];
+    const std::size_t s = strip_of(r.y);
+    bool odd = false;
+    for (std::size_t k = start[s]; k < start[s + 1]; ++k) {
+      const CurveEdge& e = edges[in_strip[k]];
+      if (e.curve == c) continue;
+      const Point& p = points[e.a];
+      const Point& q = points[e.b];
+      if ((p.y > r.y) == (q.y > r.y)) continue;  // half-open: counts a vertex at r.y once
+      const Point& lo = p.y < q.y ? p : q;
+      const Point& hi = p.y < q.y ? q : p;
+      if (orient2d(lo, hi, r) > 0) odd = !odd;  // r left of the upward edge: the edge is to its right
+    }
+    if (odd) roles[c] = CurveRole::hole;
+  }
+  return roles;
+}
+
+}  // namespace connect2d::io

@@ -1,0 +1,288 @@
+#include <fcntl.h>
+#include <spawn.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+extern char** environ;
+
+namespace {
+
+namespace fs = std::filesystem;
+
+struct Outcome {
+  int status = -1;  // exit status, or -1 when the process did not exit normally
+  std::string out;
+  std::string err;
+};
+
+std::string slurp(const fs::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+void spill(const fs::path& path, const std::string& text) {
+  std::ofstream out(path, std::ios::binary);
+  out << text;
+}
+
+std::size_t line_count(const std::string& text) {
+  return static_cast<std::size_t>(std::count(text.begin(), text.end(), '\n'));
+}
+
+class Cli : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
+    dir_ = fs::temp_directory_path() / ("connect2d-cli-" + std::to_string(::getpid()) + "-" + info->name());
+    fs::remove_all(dir_);
+    fs::create_directories(dir_);
+  }
+  void TearDown() override {
+    std::error_code ignored;
+    fs::remove_all(dir_, ignored);
+  }
+
+  fs::path file(const std::string& name, const std::string& content) const {
+    const fs::path p = dir_ / name;
+    spill(p, content);
+    return p;
+  }
+  fs::path path(const std::string& name) const { return dir_ / name; }
+
+  // Runs connect2d with `args`, standard input from `input`, and collects its output.
+  Outcome run(const std::vector<std::string>& args, const std::string& input = "") const {
+    const fs::path in = file("stdin", input);
+    const fs::path out = dir_ / "stdout";
+    const fs::path err = dir_ / "stderr";
+    posix_spawn_file_actions_t actions;
+    posix_spawn_file_actions_init(&actions);
+    posix_spawn_file_actions_addopen(&actions, 0, in.c_str(), O_RDONLY, 0);
+    posix_spawn_file_actions_addopen(&actions, 1, out.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+    posix_spawn_file_actions_addopen(&actions, 2, err.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+    std::vector<std::string> storage = {CONNECT2D_CLI};
+    storage.insert(storage.end(), args.begin(), args.end());
+    std::vector<char*> argv;
+    for (std::string& s : storage) argv.push_back(s.data());
+    argv.push_back(nullptr);
+    pid_t pid = 0;
+    Outcome r;
+    const int spawned = posix_spawn(&pid, CONNECT2D_CLI, &actions, nullptr, argv.data(), environ);
+    posix_spawn_file_actions_destroy(&actions);
+    if (spawned != 0) {
+      ADD_FAILURE() << "cannot start " << CONNECT2D_CLI;
+      return r;
+    }
+    int wstatus = 0;
+    waitpid(pid, &wstatus, 0);
+    if (WIFEXITED(wstatus)) r.status = WEXITSTATUS(wstatus);
+    r.out = slurp(out);
+    r.err = slurp(err);
+    return r;
+  }
+
+  fs::path dir_;
+};
+
+const char* const kSquare = "0 0\n1 0\n1 1\n0 1\n";
+
+TEST_F(Cli, ReconstructFilePrintsCompactJson) {
+  const Outcome r = run({"reconstruct", file("square.txt", kSquare).string()});
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_TRUE(r.err.empty());
+  EXPECT_EQ(line_count(r.out), 1u);
+  const nlohmann::json j = nlohmann::json::parse(r.out);
+  ASSERT_EQ(j["curves"].size(), 1u);
+  EXPECT_EQ(j["curves"][0]["indices"], nlohmann::json::parse("[0, 1, 2, 3]"));
+  EXPECT_FALSE(j.contains("stages"));
+}
+
+TEST_F(Cli, ExampleStar) {
+  const Outcome r = run({"reconstruct", std::string(CONNECT2D_TEST_DATA) + "/example-star.txt"});
+  ASSERT_EQ(r.status, 0) << r.err;
+  const nlohmann::json j = nlohmann::json::parse(r.out);
+  ASSERT_EQ(j["curves"].size(), 1u);
+  EXPECT_EQ(j["curves"][0]["indices"].size(), 20u);
+}
+
+TEST_F(Cli, ExampleAnnulusHasAHole) {
+  const Outcome r = run({"reconstruct", "--mode", "components", "--format", "geojson",
+                         std::string(CONNECT2D_TEST_DATA) + "/example-annulus.json"});
+  ASSERT_EQ(r.status, 0) << r.err;
+  const nlohmann::json g = nlohmann::json::parse(r.out);
+  ASSERT_EQ(g["features"].size(), 2u);
+  std::vector<std::string> roles;
+  for (const nlohmann::json& f : g["features"]) roles.push_back(f["properties"]["role"]);
+  std::sort(roles.begin(), roles.end());
+  EXPECT_EQ(roles, (std::vector<std::string>{"hole", "outer"}));
+}
+
+TEST_F(Cli, StdinInput) {
+  for (const std::vector<std::string>& args :
+       {std::vector<std::string>{"reconstruct"}, {"reconstruct", "-"}}) {
+    const Outcome r = run(args, "[[0,0],[1,0],[1,1],[0,1]]");
+    ASSERT_EQ(r.status, 0) << r.err;
+    EXPECT_EQ(nlohmann::json::parse(r.out)["curves"][0]["indices"].size(), 4u);
+  }
+}
+
+TEST_F(Cli, PrettyIndents) {
+  const Outcome r = run({"reconstruct", "--pretty"}, kSquare);
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_GT(line_count(r.out), 10u);
+  EXPECT_TRUE(nlohmann::json::accept(r.out));
+}
+
+TEST_F(Cli, StagesAddsStages) {
+  const Outcome plain = run({"reconstruct"}, kSquare);
+  const Outcome with = run({"reconstruct", "--stages"}, kSquare);
+  ASSERT_EQ(with.status, 0) << with.err;
+  EXPECT_FALSE(nlohmann::json::parse(plain.out).contains("stages"));
+  const nlohmann::json j = nlohmann::json::parse(with.out);
+  ASSERT_TRUE(j.contains("stages"));
+  EXPECT_TRUE(j["stages"].contains("boundary_complex"));
+}
+
+TEST_F(Cli, OptionsAreApplied) {
+  const Outcome r = run({"reconstruct", "--mode=components", "--delaunay", "subdiv2d"}, kSquare);
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_EQ(nlohmann::json::parse(r.out)["stats"]["engine"], "subdiv2d");
+}
+
+TEST_F(Cli, GeoJsonFormat) {
+  const Outcome r = run({"reconstruct", "--format", "geojson", file("square.txt", kSquare).string()});
+  ASSERT_EQ(r.status, 0) << r.err;
+  const nlohmann::json g = nlohmann::json::parse(r.out);
+  EXPECT_EQ(g["type"], "FeatureCollection");
+  ASSERT_EQ(g["features"].size(), 1u);
+  EXPECT_EQ(g["features"][0]["geometry"]["type"], "Polygon");
+  EXPECT_EQ(g["features"][0]["geometry"]["coordinates"][0].size(), 5u);
+}
+
+TEST_F(Cli, SvgWritesAFile) {
+  const fs::path svg = path("out.svg");
+  const Outcome r = run({"reconstruct", "--stages", "--svg", svg.string()}, kSquare);
+  ASSERT_EQ(r.status, 0) << r.err;
+  const std::string text = slurp(svg);
+  EXPECT_EQ(text.rfind("<svg", 0), 0u);
+  EXPECT_NE(text.find("id=\"boundary_complex\""), std::string::npos);
+  EXPECT_TRUE(nlohmann::json::accept(r.out)) << "JSON still goes to stdout";
+}
+
+TEST_F(Cli, OutputFile) {
+  const fs::path out = path("result.json");
+  const Outcome r = run({"reconstruct", "-o", out.string()}, kSquare);
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_TRUE(r.out.empty());
+  EXPECT_EQ(nlohmann::json::parse(slurp(out))["curves"].size(), 1u);
+}
+
+TEST_F(Cli, HelpAndVersion) {
+  for (const std::vector<std::string>& args : {std::vector<std::string>{"--help"},
+                                               {"-h"},
+                                               {"reconstruct", "--help"},
+                                               {"reconstruct", "-h"},
+                                               {"--version"}}) {
+    const Outcome r = run(args);
+    EXPECT_EQ(r.status, 0) << args.back();
+    EXPECT_FALSE(r.out.empty());
+    EXPECT_TRUE(r.err.empty());
+  }
+  EXPECT_NE(run({"--help"}).out.find("reconstruct"), std::string::npos);
+  EXPECT_NE(run({"reconstruct", "--help"}).out.find("--format"), std::string::npos);
+  EXPECT_EQ(run({"--version"}).out.rfind("connect2d ", 0), 0u);
+}
+
+TEST_F(Cli, UsageErrorsExitTwo) {
+  const std::vector<std::vector<std::string>> cases = {
+      {},
+      {"frobnicate"},
+      {"--bogus"},
+      {"reconstruct", "--bogus"},
+      {"reconstruct", "--mode", "sideways"},
+      {"reconstruct", "--delaunay", "qhull"},
+      {"reconstruct", "--format", "xml"},
+      {"reconstruct", "--svg"},
+      {"reconstruct", "--output"},
+      {"reconstruct", "--stages=yes"},
+      {"reconstruct", "a.txt", "b.txt"},
+      {"reconstruct", "--svg", "-"},
+  };
+  for (const auto& args : cases) {
+    const Outcome r = run(args, kSquare);
+    const std::string shown = args.empty() ? "(none)" : args.back();
+    EXPECT_EQ(r.status, 2) << shown;
+    EXPECT_EQ(line_count(r.err), 1u) << shown << ": " << r.err;
+    EXPECT_NE(r.err.find("see connect2d --help"), std::string::npos) << r.err;
+    EXPECT_TRUE(r.out.empty()) << shown;
+  }
+}
+
+TEST_F(Cli, ParseErrorExitsThreeNamingFileAndLine) {
+  const fs::path input = file("points.txt", "# two good points\n0 0\n1 0\n1.0 abc\n");
+  const Outcome r = run({"reconstruct", input.string()});
+  EXPECT_EQ(r.status, 3);
+  EXPECT_EQ(line_count(r.err), 1u) << r.err;
+  EXPECT_NE(r.err.find(input.string() + ":4:"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("expected two numbers"), std::string::npos) << r.err;
+  EXPECT_TRUE(r.out.empty());
+}
+
+TEST_F(Cli, NonFiniteInputExitsThree) {
+  const Outcome r = run({"reconstruct", "-"}, "0 0\n1 0\nnan 1\n");
+  EXPECT_EQ(r.status, 3);
+  EXPECT_EQ(line_count(r.err), 1u);
+  EXPECT_NE(r.err.find("<stdin>:3:"), std::string::npos) << r.err;
+}
+
+TEST_F(Cli, JsonErrorExitsThree) {
+  const Outcome r = run({"reconstruct"}, R"({"points": [[0,0],[1,0],[0,"a"]]})");
+  EXPECT_EQ(r.status, 3);
+  EXPECT_EQ(line_count(r.err), 1u);
+  EXPECT_NE(r.err.find("points[2][1]"), std::string::npos) << r.err;
+}
+
+TEST_F(Cli, CoreErrorsExitThree) {
+  const fs::path collinear = file("line.txt", "0 0\n1 1\n2 2\n");
+  const Outcome r = run({"reconstruct", collinear.string()});
+  EXPECT_EQ(r.status, 3);
+  EXPECT_EQ(line_count(r.err), 1u);
+  EXPECT_EQ(r.err, "connect2d: " + collinear.string() + ": all points lie on one line\n");
+
+  const Outcome few = run({"reconstruct"}, "0 0\n1 1\n");
+  EXPECT_EQ(few.status, 3);
+  EXPECT_NE(few.err.find("<stdin>: "), std::string::npos) << few.err;
+  EXPECT_EQ(run({"reconstruct"}, "").status, 3);
+}
+
+TEST_F(Cli, IoErrorsExitFour) {
+  const Outcome missing = run({"reconstruct", path("missing.txt").string()});
+  EXPECT_EQ(missing.status, 4);
+  EXPECT_EQ(line_count(missing.err), 1u);
+  EXPECT_NE(missing.err.find("missing.txt"), std::string::npos);
+
+  const Outcome directory = run({"reconstruct", dir_.string()});
+  EXPECT_EQ(directory.status, 4) << directory.err;
+
+  const std::string unwritable = (dir_ / "no-such-dir" / "out.json").string();
+  const Outcome output = run({"reconstruct", "--output", unwritable}, kSquare);
+  EXPECT_EQ(output.status, 4);
+  EXPECT_EQ(line_count(output.err), 1u);
+  EXPECT_NE(output.err.find(unwritable), std::string::npos);
+
+  const Outcome svg = run({"reconstruct", "--svg", (dir_ / "no-such-dir" / "x.svg").string()}, kSquare);
+  EXPECT_EQ(svg.status, 4);
+}
+
+}  // namespace

@@ -1,0 +1,109 @@
+#include "connect2d/io/json.hpp"
+
+#include <set>
+#include <string>
+
+#include <gtest/gtest.h>
+
+#include "test_shapes.hpp"
+
+namespace connect2d::io {
+namespace {
+
+using testing::signed_area2;
+using testing::unit_square;
+
+std::set<std::string> keys_of(const nlohmann::json& object) {
+  std::set<std::string> out;
+  for (const auto& item : object.items()) out.insert(item.key());
+  return out;
+}
+
+TEST(ResultJson, TopLevelKeys) {
+  const nlohmann::json j = to_json(reconstruct(unit_square()), false);
+  EXPECT_EQ(keys_of(j), (std::set<std::string>{"curves", "uncovered", "duplicates", "stats"}));
+}
+
+TEST(ResultJson, SquareRoundTrip) {
+  const std::vector<Point> points = unit_square();
+  const nlohmann::json j = nlohmann::json::parse(to_json(reconstruct(points), false).dump());
+  ASSERT_EQ(j["curves"].size(), 1u);
+  const nlohmann::json& curve = j["curves"][0];
+  EXPECT_EQ(curve["closed"], true);
+  const std::vector<Index> indices = curve["indices"].get<std::vector<Index>>();
+  ASSERT_EQ(indices.size(), 4u);
+  EXPECT_EQ(std::set<Index>(indices.begin(), indices.end()), (std::set<Index>{0, 1, 2, 3}));
+  std::vector<Point> ring;
+  for (Index i : indices) ring.push_back(points[i]);
+  EXPECT_GT(signed_area2(ring), 0) << "outer boundary must run counter-clockwise";
+  EXPECT_TRUE(j["uncovered"].empty());
+  EXPECT_TRUE(j["duplicates"].empty());
+}
+
+TEST(ResultJson, Stats) {
+  const Result r = reconstruct(unit_square());
+  const nlohmann::json s = to_json(r, false)["stats"];
+  EXPECT_EQ(keys_of(s),
+            (std::set<std::string>{"points", "distinct_points", "triangles", "hull_points",
+                                   "boundary_complex_edges", "boundary_complex_components", "pruned_edges",
+                                   "enclosing_triangles", "inflated_triangles", "sculptured_triangles",
+                                   "boundary_length", "engine", "times_ms"}));
+  EXPECT_EQ(s["points"], 4);
+  EXPECT_EQ(s["triangles"], 2);
+  EXPECT_DOUBLE_EQ(s["boundary_length"].get<double>(), 4.0);
+  EXPECT_EQ(s["engine"], to_string(r.stats.engine));
+  EXPECT_EQ(keys_of(s["times_ms"]),
+            (std::set<std::string>{"delaunay", "boundary_complex", "enclosing_boundary", "inflate",
+                                   "sculpture", "total"}));
+}
+
+TEST(ResultJson, FallbackReasonOnlyWhenPresent) {
+  Result r;
+  EXPECT_FALSE(to_json(r, false)["stats"].contains("fallback_reason"));
+  r.stats.fallback_reason = "subdiv2d failed its checks";
+  EXPECT_EQ(to_json(r, false)["stats"]["fallback_reason"], "subdiv2d failed its checks");
+}
+
+TEST(ResultJson, Duplicates) {
+  const nlohmann::json j = to_json(reconstruct({{0, 0}, {1, 0}, {0, 0}, {1, 1}, {0, 1}, {1, 0}}), false);
+  EXPECT_EQ(j["duplicates"], nlohmann::json::parse("[[2, 0], [5, 1]]"));
+}
+
+TEST(ResultJson, StagesOnlyWhenKeptAndRequested) {
+  Options with;
+  with.stages = true;
+  const Result r = reconstruct(unit_square(), with);
+  EXPECT_FALSE(to_json(r, false).contains("stages"));
+  EXPECT_FALSE(to_json(reconstruct(unit_square()), true).contains("stages"));
+  const nlohmann::json stages = to_json(r, true)["stages"];
+  EXPECT_EQ(keys_of(stages),
+            (std::set<std::string>{"boundary_complex", "enclosing_boundary", "inflated_boundary"}));
+  ASSERT_EQ(stages["boundary_complex"].size(), r.stages->boundary_complex.size());
+  for (const nlohmann::json& e : stages["boundary_complex"]) {
+    ASSERT_TRUE(e.is_array());
+    EXPECT_EQ(e.size(), 2u);
+  }
+  EXPECT_EQ(stages["boundary_complex"][0][0], r.stages->boundary_complex[0].a);
+}
+
+TEST(ErrorJson, CoreErrorWithIndex) {
+  const Error e(ErrorCode::non_finite, "point 5 has a non-finite coordinate", 5);
+  EXPECT_EQ(error_to_json(e), nlohmann::json::parse(R"({"error": {"code": "non_finite",
+      "message": "point 5 has a non-finite coordinate", "details": {"index": 5}}})"));
+}
+
+TEST(ErrorJson, CoreErrorWithoutIndex) {
+  const nlohmann::json j = error_to_json(Error(ErrorCode::collinear, "all points lie on one line"));
+  EXPECT_EQ(j["error"]["code"], "collinear");
+  EXPECT_FALSE(j["error"].contains("details"));
+}
+
+TEST(ErrorJson, ParseError) {
+  const nlohmann::json j = error_to_json(ParseError("p.txt", 12, 5, "", "expected two numbers, got \"1 a\""));
+  EXPECT_EQ(j["error"]["code"], "parse_error");
+  EXPECT_EQ(j["error"]["message"], "p.txt:12: expected two numbers, got \"1 a\"");
+  EXPECT_EQ(j["error"]["details"], nlohmann::json::parse(R"({"source": "p.txt", "line": 12, "column": 5})"));
+}
+
+}  // namespace
+}  // namespace connect2d::io

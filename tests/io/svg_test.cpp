@@ -1,0 +1,143 @@
+#include "connect2d/io/svg.hpp"
+
+#include <string>
+#include <vector>
+
+#include <gtest/gtest.h>
+
+#include "test_shapes.hpp"
+
+namespace connect2d::io {
+namespace {
+
+using testing::ring;
+using testing::unit_square;
+
+std::size_t count(const std::string& text, const std::string& what) {
+  std::size_t n = 0;
+  for (std::size_t at = text.find(what); at != std::string::npos; at = text.find(what, at + what.size())) ++n;
+  return n;
+}
+
+// Elements open and close in order (a structural check, not a full XML parser).
+bool tags_balanced(const std::string& svg) {
+  std::vector<std::string> open;
+  for (std::size_t at = svg.find('<'); at != std::string::npos; at = svg.find('<', at + 1)) {
+    const std::size_t end = svg.find('>', at);
+    if (end == std::string::npos) return false;
+    const std::string tag = svg.substr(at + 1, end - at - 1);
+    if (tag.empty()) return false;
+    if (tag[0] == '/') {
+      if (open.empty() || open.back() != tag.substr(1)) return false;
+      open.pop_back();
+    } else if (tag.back() != '/') {
+      open.push_back(tag.substr(0, tag.find_first_of(" \n")));
+    }
+  }
+  return open.empty();
+}
+
+TEST(Svg, BasicStructure) {
+  const std::vector<Point> points = unit_square();
+  const std::string svg = to_svg(points, reconstruct(points));
+  EXPECT_EQ(svg.rfind("<svg", 0), 0u);
+  EXPECT_NE(svg.find("viewBox=\""), std::string::npos);
+  EXPECT_NE(svg.find("xmlns=\"http://www.w3.org/2000/svg\""), std::string::npos);
+  EXPECT_EQ(count(svg, "class=\"curve\""), 1u);
+  EXPECT_NE(svg.find("id=\"points\""), std::string::npos);
+  EXPECT_NE(svg.find("id=\"caption\""), std::string::npos);
+  EXPECT_NE(svg.find("4 points"), std::string::npos);
+  EXPECT_TRUE(tags_balanced(svg));
+  EXPECT_EQ(svg.find("nan"), std::string::npos);
+  EXPECT_EQ(svg.substr(svg.size() - 7), "</svg>\n");
+}
+
+TEST(Svg, OnePathPerCurve) {
+  std::vector<Point> points = ring(10, 40);
+  for (const Point& p : ring(5, 24, 0.1)) points.push_back(p);
+  Options options;
+  options.mode = Mode::components;
+  const Result r = reconstruct(points, options);
+  ASSERT_EQ(r.curves.size(), 2u);
+  const std::string svg = to_svg(points, r);
+  EXPECT_EQ(count(svg, "class=\"curve\""), 2u);
+  EXPECT_TRUE(tags_balanced(svg));
+}
+
+TEST(Svg, StageLayersWhenPresent) {
+  const std::vector<Point> points = ring(3, 30);
+  Options options;
+  options.stages = true;
+  const Result r = reconstruct(points, options);
+  const std::string svg = to_svg(points, r);
+  for (const char* id : {"boundary_complex", "enclosing_boundary", "inflated_boundary"}) {
+    EXPECT_EQ(count(svg, std::string("<g id=\"") + id + "\""), 1u) << id;
+  }
+  EXPECT_LT(svg.find("id=\"boundary_complex\""), svg.find("id=\"curves\""))
+      << "stages are drawn beneath the curve";
+  EXPECT_NE(svg.find("id=\"legend\""), std::string::npos);
+  EXPECT_TRUE(tags_balanced(svg));
+
+  SvgOptions no_stages;
+  no_stages.draw_stages = false;
+  EXPECT_EQ(to_svg(points, r, no_stages).find("boundary_complex"), std::string::npos);
+  EXPECT_EQ(to_svg(points, reconstruct(points)).find("boundary_complex"), std::string::npos);
+}
+
+TEST(Svg, UncoveredAndDuplicatesMarked) {
+  const std::vector<Point> points = {{0, 0}, {4, 0}, {0, 4}, {1, 1}, {4, 0}};
+  Result r;
+  r.curves.push_back({{0, 1, 2}, true});
+  r.uncovered = {3};
+  r.duplicates = {{4, 1}};
+  r.stats.points = 5;
+  const std::string svg = to_svg(points, r);
+  const std::size_t layer = svg.find("<g id=\"uncovered\"");
+  ASSERT_NE(layer, std::string::npos);
+  EXPECT_EQ(count(svg.substr(layer, svg.find("</g>", layer) - layer), "<circle"), 1u);
+  EXPECT_NE(svg.find("id=\"duplicates\""), std::string::npos);
+  EXPECT_TRUE(tags_balanced(svg));
+}
+
+TEST(Svg, YAxisPointsUp) {
+  // The point with the larger y must be drawn higher, that is with a smaller SVG y.
+  const std::vector<Point> points = {{0, 0}, {1, 0}, {0, 100}};
+  Result r;
+  r.curves.push_back({{0, 1, 2}, true});
+  const std::string svg = to_svg(points, r);
+  const std::size_t at = svg.find("class=\"curve\"");
+  const std::size_t d = svg.find("d=\"M", at) + 4;
+  const std::string path = svg.substr(d, svg.find('"', d) - d);
+  double x0, y0, x1, y1, x2, y2;
+  ASSERT_EQ(std::sscanf(path.c_str(), "%lf %lf %lf %lf %lf %lf", &x0, &y0, &x1, &y1, &x2, &y2), 6) << path;
+  EXPECT_EQ(y0, y1);
+  EXPECT_LT(y2, y0);
+  EXPECT_LT(x0, x1);
+}
+
+TEST(Svg, TitleIsEscaped) {
+  const std::vector<Point> points = unit_square();
+  SvgOptions options;
+  options.title = "a<b>&\"c\".txt";
+  const std::string svg = to_svg(points, reconstruct(points), options);
+  EXPECT_NE(svg.find("a&lt;b&gt;&amp;&quot;c&quot;.txt"), std::string::npos);
+  EXPECT_TRUE(tags_balanced(svg));
+}
+
+TEST(Svg, HugeAndTinyCoordinates) {
+  // Canvas coordinates keep the output small and finite whatever the magnitude of the data.
+  for (double scale : {1e-300, 1e300}) {
+    std::vector<Point> points = unit_square();
+    for (Point& p : points) p = {p.x * scale + 3 * scale, p.y * scale};
+    Result r;
+    r.curves.push_back({{0, 1, 2, 3}, true});
+    r.stats.boundary_length = 4 * scale;
+    const std::string svg = to_svg(points, r);
+    EXPECT_LT(svg.size(), 8000u) << scale;
+    EXPECT_EQ(svg.find("nan"), std::string::npos);
+    EXPECT_EQ(svg.find("inf"), std::string::npos);
+  }
+}
+
+}  // namespace
+}  // namespace connect2d::io
