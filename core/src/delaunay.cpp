@@ -121,6 +121,7 @@ bool engine_available(DelaunayEngine engine) {
 }
 
 DelaunayResult delaunay(const std::vector<Point>& points, const DelaunayOptions& options) {
+  if (const int exponent = rescale_exponent(points); exponent != 0) return delaunay(scaled(points, exponent), options);
   if (points.size() > static_cast<std::size_t>(INT32_MAX / 6)) {
     throw Error(ErrorCode::invalid_option, "too many points for one triangulation");
   }

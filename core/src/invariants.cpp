@@ -62,7 +62,10 @@ std::string InvariantReport::summary() const {
   return s;
 }
 
-InvariantReport check_invariants(const std::vector<Point>& points, const Result& result) {
+InvariantReport check_invariants(const std::vector<Point>& input, const Result& result) {
+  const int exponent = rescale_exponent(input);
+  if (exponent != 0) return check_invariants(scaled(input, exponent), result);
+  const std::vector<Point>& points = input;
   InvariantReport report;
   auto fail = [&](std::string message) { report.violations.push_back(std::move(message)); };
   const std::size_t n = points.size();

@@ -99,4 +99,25 @@ double distance(const Point& a, const Point& b) {
   return std::sqrt(dx * dx + dy * dy);
 }
 
+int rescale_exponent(const std::vector<Point>& points) {
+  double largest = 0;
+  for (const Point& p : points) {
+    for (double c : {p.x, p.y}) {
+      if (std::isfinite(c)) largest = std::max(largest, std::fabs(c));
+    }
+  }
+  if (largest == 0 || (largest >= 0x1p-400 && largest <= 0x1p400)) return 0;
+  int exponent = 0;
+  std::frexp(largest, &exponent);
+  return exponent;
+}
+
+std::vector<Point> scaled(const std::vector<Point>& points, int exponent) {
+  std::vector<Point> out(points.size());
+  for (std::size_t i = 0; i < points.size(); ++i) {
+    out[i] = {std::ldexp(points[i].x, -exponent), std::ldexp(points[i].y, -exponent)};
+  }
+  return out;
+}
+
 }  // namespace connect2d

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 
 #include "connect2d/boundary.hpp"
 #include "connect2d/boundary_complex.hpp"
@@ -29,7 +30,14 @@ class Stopwatch {
 
 }  // namespace
 
-Result reconstruct(const std::vector<Point>& points, const Options& options) {
+Result reconstruct(const std::vector<Point>& input, const Options& options) {
+  const int exponent = rescale_exponent(input);
+  if (exponent != 0) {
+    Result r = reconstruct(scaled(input, exponent), options);
+    r.stats.boundary_length = std::ldexp(r.stats.boundary_length, exponent);
+    return r;
+  }
+  const std::vector<Point>& points = input;
   Stopwatch clock;
   Result result;
   Stats& stats = result.stats;

@@ -160,3 +160,17 @@ TEST(Hostile, ManyDuplicates) {
   }
   expect_valid(pts, "duplicates");
 }
+
+// Products of coordinates overflow or underflow a double beyond about 1e154 and 1e-154.
+TEST(Degenerate, HugeAndTinyMagnitudes) {
+  for (double scale : {1e-300, 1e-200, 1e160, 1e300}) {
+    std::vector<Point> pts;
+    for (const Point& p : test::circle(20)) pts.push_back({p.x * scale, p.y * scale});
+    const Result r = reconstruct(pts);
+    const auto report = check_invariants(pts, r);
+    EXPECT_TRUE(report.ok()) << scale << "\n" << report.summary();
+    ASSERT_EQ(r.curves.size(), 1u) << scale;
+    EXPECT_EQ(r.curves[0].indices, test::iota(20)) << scale;
+    EXPECT_NEAR(r.stats.boundary_length / scale, 20 * 2 * std::sin(std::acos(-1.0) / 20), 1e-9) << scale;
+  }
+}

@@ -6,6 +6,8 @@
 // Collinearity checks, the triangulation validity checks and the invariant checker depend on it.
 #pragma once
 
+#include <vector>
+
 #include "connect2d/types.hpp"
 
 namespace connect2d {
@@ -17,5 +19,12 @@ int orient2d(const Point& a, const Point& b, const Point& c);
 bool segments_intersect(const Point& p, const Point& q, const Point& r, const Point& s);
 
 double distance(const Point& a, const Point& b);
+
+// The power of two that brings the largest finite coordinate magnitude near 1 when it lies outside
+// [2^-400, 2^400], else 0. Products of coordinates beyond that range overflow or underflow, which
+// would break exact orientation and lengths; scaling by a power of two is exact and preserves every
+// predicate, so the stages run on ldexp(points, -exponent) instead.
+int rescale_exponent(const std::vector<Point>& points);
+std::vector<Point> scaled(const std::vector<Point>& points, int exponent);
 
 }  // namespace connect2d
