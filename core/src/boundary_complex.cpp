@@ -47,6 +47,16 @@ struct WeightedEdge {
 // equal lengths (integer grids) by vertices. The edge sort dominates BC0; a comparison sort was
 // several times slower on a million points.
 void sort_by_length(std::vector<WeightedEdge>& edges, const Triangulation& t) {
+  auto key = [&](Triangulation::HalfEdge h) {
+    const Index a = t.origin(h), b = t.target(h);
+    return std::make_pair(std::min(a, b), std::max(a, b));
+  };
+  if (edges.size() < 8192) {  // below this the radix passes cost more than they save
+    std::sort(edges.begin(), edges.end(), [&](const WeightedEdge& l, const WeightedEdge& r) {
+      return l.length != r.length ? l.length < r.length : key(l.h) < key(r.h);
+    });
+    return;
+  }
   std::vector<WeightedEdge> buffer(edges.size());
   auto bits = [](double d) {
     std::uint64_t u;
@@ -66,10 +76,6 @@ void sort_by_length(std::vector<WeightedEdge>& edges, const Triangulation& t) {
     for (const WeightedEdge& e : edges) buffer[count[(bits(e.length) >> shift) & 0xffff]++] = e;
     edges.swap(buffer);
   }
-  auto key = [&](Triangulation::HalfEdge h) {
-    const Index a = t.origin(h), b = t.target(h);
-    return std::make_pair(std::min(a, b), std::max(a, b));
-  };
   for (std::size_t i = 0; i < edges.size();) {
     std::size_t j = i + 1;
     while (j < edges.size() && edges[j].length == edges[i].length) ++j;
