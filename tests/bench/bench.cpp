@@ -268,6 +268,14 @@ Row run_config(const Workload& w, DelaunayEngine engine, int repeats) {
     return row;
   }
 
+  // One untimed run on the smaller sizes: the first run after the fork pays for page faults on
+  // pages the child shared copy-on-write, which at a few milliseconds per run skews the median.
+  if (w.points.size() <= 100000) {
+    try {
+      (void)connect2d::reconstruct(w.points, opt);
+    } catch (const connect2d::Error&) {
+    }
+  }
   std::vector<double> wall, tri, bc, enc, infl, sculpt, total;
   for (int r = 0; r < repeats; ++r) {
     const auto start = std::chrono::steady_clock::now();
