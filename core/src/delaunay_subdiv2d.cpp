@@ -40,13 +40,16 @@ Grid make_grid(const std::vector<Point>& points, const std::vector<Index>& ids) 
     miny = std::min(miny, points[i].y);
     maxy = std::max(maxy, points[i].y);
   }
+  // Scale: the largest power of two that fits half the extent, plus a cell of slack, in 2^23.
+  // Centre: the middle of the box rounded to a whole cell, so that points on a lattice of the cell
+  // size (pixel coordinates, dyadic values) map to exact integers.
   Grid g;
-  g.cx = std::floor(0.5 * minx + 0.5 * maxx);
-  g.cy = std::floor(0.5 * miny + 0.5 * maxy);
-  const double reach = std::max({maxx - g.cx, g.cx - minx, maxy - g.cy, g.cy - miny});
+  const double half = 0.5 * std::max(maxx - minx, maxy - miny);
   int exponent = 0;
-  std::frexp(grid_half / reach, &exponent);  // grid_half / reach = m * 2^exponent, m in [0.5, 1)
-  g.scale = std::ldexp(1.0, exponent - 1);   // largest power of two with reach * scale <= 2^23
+  std::frexp((grid_half - 2.0) / half, &exponent);  // = m * 2^exponent, m in [0.5, 1)
+  g.scale = std::ldexp(1.0, exponent - 1);
+  g.cx = std::nearbyint((0.5 * minx + 0.5 * maxx) * g.scale) / g.scale;
+  g.cy = std::nearbyint((0.5 * miny + 0.5 * maxy) * g.scale) / g.scale;
   return g;
 }
 

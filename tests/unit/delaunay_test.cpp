@@ -164,3 +164,14 @@ TEST(Delaunay, AutoKeepsPointsSubdiv2dWouldMerge) {
   EXPECT_TRUE(r.duplicates.empty());
   EXPECT_NE(r.fallback_reason.find("grid precision"), std::string::npos);
 }
+
+// A tiny set centred just below zero: the grid must still be sized to the set, not to the unit.
+TEST(Delaunay, Subdiv2dGridFollowsTinySetsAnywhere) {
+  for (double centre : {-3e-7, 0.0, 2.5e-7, -1.0 + 1e-7}) {
+    std::vector<Point> pts;
+    for (const Point& p : test::circle(40, 1e-6, 0.1, {centre, centre})) pts.push_back(p);
+    const DelaunayResult r = delaunay(pts, {DelaunayEngine::subdiv2d});
+    EXPECT_TRUE(r.duplicates.empty()) << centre;
+    EXPECT_EQ(check_triangulation(r.triangulation, pts, pts.size()), "") << centre;
+  }
+}

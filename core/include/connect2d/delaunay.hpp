@@ -14,9 +14,12 @@ namespace connect2d {
 struct DelaunayOptions {
   DelaunayEngine engine = DelaunayEngine::automatic;
   // With `automatic`, subdiv2d results that merged distinct points or hold only at grid precision
-  // are replaced by CGAL's. Inputs with more points than this go straight to CGAL: cv::Subdiv2D's
-  // point location slows down and its float in-circle test breaks down on very dense input.
-  std::size_t cgal_above = 200000;
+  // are replaced by CGAL's, and inputs with more points than this go straight to CGAL. Measured on
+  // dense samples of closed curves (the main workload), subdiv2d's float grid no longer resolves the
+  // flattest triangles from about 10,000 points on, so running it first would only add its time
+  // (and it is 2-3x slower than CGAL at every size); beyond a few hundred thousand points its point
+  // location fails outright.
+  std::size_t cgal_above = 5000;
   // Seeds the biased randomised insertion order used for cv::Subdiv2D.
   std::uint64_t seed = 0x436f6e6e65637432ULL;
 };
@@ -26,7 +29,7 @@ struct DelaunayResult {
   // (dropped, kept) for points that coincide at the engine's precision; kept is the lowest index.
   std::vector<std::pair<Index, Index>> duplicates;
   DelaunayEngine engine = DelaunayEngine::subdiv2d;  // the engine whose triangulation this is
-  std::string fallback_reason;                       // why `automatic` left subdiv2d, if it did
+  std::string fallback_reason;  // why `automatic` left subdiv2d, or where a subdiv2d result is inexact
   // False when the triangulation is valid only at the engine's precision: subdiv2d on its grid,
   // with some triangles flatter than a grid cell inverted in the original coordinates.
   bool exact_geometry = true;

@@ -24,8 +24,8 @@ struct Options {
   // Remove edges from BC0 that are redundant under its constraints (see prune_boundary_complex).
   // Off gives the paper's Algorithm 1 unchanged.
   bool prune = true;
-  // With DelaunayEngine::automatic, inputs larger than this use CGAL directly.
-  std::size_t cgal_above = 200000;
+  // With DelaunayEngine::automatic, inputs larger than this use CGAL directly (see DelaunayOptions).
+  std::size_t cgal_above = 5000;
   // Seeds the insertion order of the subdiv2d engine. Results do not depend on it for inputs in
   // general position; it exists so that every run is reproducible.
   std::uint64_t seed = 0x436f6e6e65637432ULL;
@@ -53,7 +53,9 @@ struct Stats {
   std::size_t sculptured_triangles = 0;
   double boundary_length = 0;
   DelaunayEngine engine = DelaunayEngine::subdiv2d;  // the engine that produced the triangulation
-  std::string fallback_reason;                       // why `auto` did not use subdiv2d, if so
+  // Why `auto` did not use subdiv2d; or, when subdiv2d ran, why its result holds only at its grid
+  // precision. Empty otherwise.
+  std::string fallback_reason;
   StageTimes times;
 };
 
