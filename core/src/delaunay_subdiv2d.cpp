@@ -164,66 +164,63 @@ void triangulate_subdiv2d(const std::vector<Point>& points, const std::vector<In
   std::vector<Index>().swap(by_cell);
   if (kept.size() < 3) throw Error(ErrorCode::triangulation_failed, "fewer than 3 points at grid precision");
 
-  const std::vector<Index> order = brio_order(points, std::move(kept), seed);
-  Subdivision subdiv(cv::Rect(-rect_half, -rect_half, 2 * rect_half, 2 * rect_half));
-  std::vector<Index> input_of;  // cv::Subdiv2D vertex id -> input index
-  input_of.reserve(order.size() + first_real_vertex);
-  input_of.resize(first_real_vertex, 0);
-  for (Index i : order) {
-    const int id = subdiv.insert(mapped[i]);
-    if (id != static_cast<int>(input_of.size())) {
-      throw Error(ErrorCode::triangulation_failed, "cv::Subdiv2D merged or lost a point");
-    }
-    input_of.push_back(i);
-  }
-
-  std::vector<int> leading;
-  subdiv.getLeadingEdgeList(leading);
-  int max_edge = 0;
-  for (int e : leading) max_edge = std::max(max_edge, e);
-  // Directed cv::Subdiv2D edge -> our half-edge along the same edge, for linking neighbours.
-  std::vector<Triangulation::HalfEdge> half_edge_of(static_cast<std::size_t>(max_edge) + 8, Triangulation::none);
   out.triangles.clear();
-  out.triangles.reserve(2 * order.size());
-  std::vector<std::array<int, 3>> cycles;
-  cycles.reserve(2 * order.size());
-  int orientation = 0;
-  for (int e0 : leading) {
-    if (subdiv.is_free(e0)) continue;
-    const int e1 = subdiv.getEdge(e0, cv::Subdiv2D::NEXT_AROUND_LEFT);
-    const int e2 = subdiv.getEdge(e1, cv::Subdiv2D::NEXT_AROUND_LEFT);
-    if (subdiv.getEdge(e2, cv::Subdiv2D::NEXT_AROUND_LEFT) != e0) continue;  // not a triangle
-    const std::array<int, 3> v{subdiv.edgeOrg(e0), subdiv.edgeOrg(e1), subdiv.edgeOrg(e2)};
-    if (*std::min_element(v.begin(), v.end()) < first_real_vertex) continue;  // touches the bounding triangle
-    const cv::Point2f &a = mapped[input_of[v[0]]], &b = mapped[input_of[v[1]]], &c = mapped[input_of[v[2]]];
-    const double area = (double(b.x) - a.x) * (double(c.y) - a.y) - (double(b.y) - a.y) * (double(c.x) - a.x);
-    const int sign = (area > 0) - (area < 0);
-    if (sign == 0) throw Error(ErrorCode::triangulation_failed, "cv::Subdiv2D produced a degenerate triangle");
-    if (orientation == 0) orientation = sign;
-    if (sign != orientation) throw Error(ErrorCode::triangulation_failed, "cv::Subdiv2D produced a folded triangle");
-    const auto t = static_cast<Triangulation::HalfEdge>(out.triangles.size());
-    std::array<int, 3> cycle{e0, e1, e2};
-    if (orientation > 0) {
-      out.triangles.push_back({input_of[v[0]], input_of[v[1]], input_of[v[2]]});
-    } else {
-      // Clockwise: reverse the vertex order. Our half-edge k then runs against cycle edge 2 - k.
-      out.triangles.push_back({input_of[v[0]], input_of[v[2]], input_of[v[1]]});
-      cycle = {e2, e1, e0};
+  // While cv::Subdiv2D is alive, twin[] holds for each of our half-edges the cv::Subdiv2D edge it
+  // runs along; the subdivision is freed before neighbours are linked, to keep peak memory low.
+  std::vector<Triangulation::HalfEdge>& along = out.twin;
+  along.clear();
+  {
+    const std::vector<Index> order = brio_order(points, std::move(kept), seed);
+    Subdivision subdiv(cv::Rect(-rect_half, -rect_half, 2 * rect_half, 2 * rect_half));
+    std::vector<Index> input_of;  // cv::Subdiv2D vertex id -> input index
+    input_of.reserve(order.size() + first_real_vertex);
+    input_of.resize(first_real_vertex, 0);
+    for (Index i : order) {
+      const int id = subdiv.insert(mapped[i]);
+      if (id != static_cast<int>(input_of.size())) {
+        throw Error(ErrorCode::triangulation_failed, "cv::Subdiv2D merged or lost a point");
+      }
+      input_of.push_back(i);
     }
-    for (int k = 0; k < 3; ++k) {
-      const auto edge = static_cast<std::size_t>(cycle[static_cast<std::size_t>(k)]);
-      if (edge >= half_edge_of.size()) half_edge_of.resize(edge + 8, Triangulation::none);
-      half_edge_of[edge] = 3 * t + k;
+    std::vector<cv::Point2f>().swap(mapped);
+
+    std::vector<int> leading;
+    subdiv.getLeadingEdgeList(leading);
+    out.triangles.reserve(2 * order.size());
+    along.reserve(6 * order.size());
+    int orientation = 0;
+    for (int e0 : leading) {
+      if (subdiv.is_free(e0)) continue;
+      const int e1 = subdiv.getEdge(e0, cv::Subdiv2D::NEXT_AROUND_LEFT);
+      const int e2 = subdiv.getEdge(e1, cv::Subdiv2D::NEXT_AROUND_LEFT);
+      if (subdiv.getEdge(e2, cv::Subdiv2D::NEXT_AROUND_LEFT) != e0) continue;  // not a triangle
+      const std::array<int, 3> v{subdiv.edgeOrg(e0), subdiv.edgeOrg(e1), subdiv.edgeOrg(e2)};
+      if (*std::min_element(v.begin(), v.end()) < first_real_vertex) continue;  // touches the bounding triangle
+      const std::array<Index, 3> c{input_of[static_cast<std::size_t>(v[0])], input_of[static_cast<std::size_t>(v[1])],
+                                   input_of[static_cast<std::size_t>(v[2])]};
+      const double area = grid_orient(grid_points[c[0]], grid_points[c[1]], grid_points[c[2]]);
+      const int sign = (area > 0) - (area < 0);
+      if (sign == 0) throw Error(ErrorCode::triangulation_failed, "cv::Subdiv2D produced a degenerate triangle");
+      if (orientation == 0) orientation = sign;
+      if (sign != orientation) throw Error(ErrorCode::triangulation_failed, "cv::Subdiv2D produced a folded triangle");
+      if (orientation > 0) {
+        out.triangles.push_back(c);
+        along.insert(along.end(), {e0, e1, e2});
+      } else {
+        // Clockwise: reverse the vertex order. Our half-edge k then runs against cycle edge 2 - k.
+        out.triangles.push_back({c[0], c[2], c[1]});
+        along.insert(along.end(), {e2, e1, e0});
+      }
     }
-    cycles.push_back(cycle);
   }
-  out.twin.assign(3 * out.triangles.size(), Triangulation::none);
-  for (std::size_t t = 0; t < cycles.size(); ++t) {
-    for (std::size_t k = 0; k < 3; ++k) {
-      const auto sym = static_cast<std::size_t>(subdiv.symEdge(cycles[t][k]));
-      if (sym < half_edge_of.size()) out.twin[3 * t + k] = half_edge_of[sym];
-    }
+  // Primal cv::Subdiv2D edges are 4q and 4q + 2 (its symEdge is e ^ 2): index them by e >> 1.
+  Triangulation::HalfEdge max_edge = 0;
+  for (auto e : along) max_edge = std::max(max_edge, e);
+  std::vector<Triangulation::HalfEdge> half_edge_of(static_cast<std::size_t>(max_edge >> 1) + 2, Triangulation::none);
+  for (std::size_t h = 0; h < along.size(); ++h) {
+    half_edge_of[static_cast<std::size_t>(along[h] >> 1)] = static_cast<Triangulation::HalfEdge>(h);
   }
+  for (auto& e : along) e = half_edge_of[static_cast<std::size_t>((e ^ 2) >> 1)];
   fill_hull_notches(out, grid_points, points.size());
 }
 
