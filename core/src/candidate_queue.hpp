@@ -10,9 +10,16 @@ namespace connect2d::detail {
 
 class CandidateQueue {
  public:
-  explicit CandidateQueue(std::size_t triangles) : stamp_(triangles, 0) {}
+  explicit CandidateQueue(std::size_t triangles) : stamp_(triangles, 0), queued_(triangles, 0) {}
 
-  void push(std::uint32_t tri, double delta) { heap_.push({delta, tri, stamp_[tri]}); }
+  // Queues `tri` unless it already has a current entry (whose key is then still right, because
+  // every change of a key goes through invalidate()).
+  template <typename Key>
+  void offer(std::uint32_t tri, Key&& key) {
+    if (queued_[tri] == stamp_[tri] + 1) return;
+    queued_[tri] = stamp_[tri] + 1;
+    heap_.push({key(), tri, stamp_[tri]});
+  }
   // Entries pushed for `tri` before this call will be skipped.
   void invalidate(std::uint32_t tri) { ++stamp_[tri]; }
   // Pops the smallest current entry; ties go to the lower triangle index. False when empty.
@@ -40,6 +47,7 @@ class CandidateQueue {
   };
   std::priority_queue<Entry> heap_;
   std::vector<std::uint32_t> stamp_;
+  std::vector<std::uint32_t> queued_;  // stamp + 1 of the entry in the heap, if any
 };
 
 }  // namespace connect2d::detail

@@ -22,8 +22,9 @@ bool touches_non_conforming(const Boundary& b, std::uint32_t tri) {
 std::size_t inflate(Boundary& boundary) {
   const Triangulation& t = boundary.triangulation();
   detail::CandidateQueue queue(t.triangle_count());
+  auto delta = [&](std::uint32_t tri) { return [&boundary, tri] { return boundary.delta_length(tri); }; };
   auto offer = [&](std::uint32_t tri) {
-    if (!boundary.inside(tri) && touches_non_conforming(boundary, tri)) queue.push(tri, boundary.delta_length(tri));
+    if (!boundary.inside(tri) && touches_non_conforming(boundary, tri)) queue.offer(tri, delta(tri));
   };
   // All outside triangles around a vertex become candidates when it turns non-conforming.
   auto offer_fan = [&](Index v) {
@@ -31,7 +32,7 @@ std::size_t inflate(Boundary& boundary) {
     const HalfEdge first = h;
     do {
       const std::uint32_t tri = Triangulation::triangle_of(h);
-      if (!boundary.inside(tri)) queue.push(tri, boundary.delta_length(tri));
+      if (!boundary.inside(tri)) queue.offer(tri, delta(tri));
       h = t.next_around(h);
     } while (h != Triangulation::none && h != first);
   };

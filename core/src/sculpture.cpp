@@ -31,7 +31,7 @@ std::size_t sculpture(Boundary& boundary) {
   const Triangulation& t = boundary.triangulation();
   detail::CandidateQueue queue(t.triangle_count());
   auto offer = [&](std::uint32_t tri) {
-    if (is_candidate(boundary, tri)) queue.push(tri, boundary.delta_length(tri));
+    if (is_candidate(boundary, tri)) queue.offer(tri, [&] { return boundary.delta_length(tri); });
   };
   for (std::uint32_t tri = 0; tri < t.triangle_count(); ++tri) offer(tri);
   std::size_t removed = 0;
