@@ -13,6 +13,7 @@
 #include <opencv2/imgproc.hpp>
 #include <string>
 
+#include "bounding_box.hpp"
 #include "connect2d/delaunay.hpp"
 
 namespace connect2d::detail {
@@ -33,23 +34,17 @@ struct Grid {
 };
 
 Grid make_grid(const std::vector<Point>& points, const std::vector<Index>& ids) {
-  double minx = points[ids[0]].x, maxx = minx, miny = points[ids[0]].y, maxy = miny;
-  for (Index i : ids) {
-    minx = std::min(minx, points[i].x);
-    maxx = std::max(maxx, points[i].x);
-    miny = std::min(miny, points[i].y);
-    maxy = std::max(maxy, points[i].y);
-  }
+  const Box box = bounding_box(points, ids);
   // Scale: the largest power of two that fits half the extent, plus a cell of slack, in 2^23.
   // Centre: the middle of the box rounded to a whole cell, so that points on a lattice of the cell
   // size (pixel coordinates, dyadic values) map to exact integers.
   Grid g;
-  const double half = 0.5 * std::max(maxx - minx, maxy - miny);
+  const double half = 0.5 * std::max(box.width(), box.height());
   int exponent = 0;
   std::frexp((grid_half - 2.0) / half, &exponent);  // = m * 2^exponent, m in [0.5, 1)
   g.scale = std::ldexp(1.0, exponent - 1);
-  g.cx = std::nearbyint((0.5 * minx + 0.5 * maxx) * g.scale) / g.scale;
-  g.cy = std::nearbyint((0.5 * miny + 0.5 * maxy) * g.scale) / g.scale;
+  g.cx = std::nearbyint((0.5 * box.minx + 0.5 * box.maxx) * g.scale) / g.scale;
+  g.cy = std::nearbyint((0.5 * box.miny + 0.5 * box.maxy) * g.scale) / g.scale;
   return g;
 }
 

@@ -1,6 +1,6 @@
 #include "connect2d/inflate.hpp"
 
-#include <queue>
+#include <array>
 #include <vector>
 
 #include "candidate_queue.hpp"

@@ -3,6 +3,7 @@
 #include <cmath>
 #include <cstdint>
 
+#include "bounding_box.hpp"
 #include "connect2d/delaunay.hpp"
 
 namespace connect2d::detail {
@@ -47,19 +48,13 @@ std::vector<Index> brio_order(const std::vector<Point>& points, std::vector<Inde
   SplitMix64 rng{seed};
   for (std::size_t i = ids.size() - 1; i > 0; --i) std::swap(ids[i], ids[rng.below(i + 1)]);
 
-  double minx = points[ids[0]].x, maxx = minx, miny = points[ids[0]].y, maxy = miny;
-  for (Index i : ids) {
-    minx = std::min(minx, points[i].x);
-    maxx = std::max(maxx, points[i].x);
-    miny = std::min(miny, points[i].y);
-    maxy = std::max(maxy, points[i].y);
-  }
-  const double extent = std::max({maxx - minx, maxy - miny, 1e-300});
+  const Box box = bounding_box(points, ids);
+  const double extent = std::max({box.width(), box.height(), 1e-300});
   const double cells = 65535.0 / extent;
   std::vector<std::uint32_t> key(points.size());
   for (Index i : ids) {
-    const auto cx = static_cast<std::uint32_t>(std::clamp((points[i].x - minx) * cells, 0.0, 65535.0));
-    const auto cy = static_cast<std::uint32_t>(std::clamp((points[i].y - miny) * cells, 0.0, 65535.0));
+    const auto cx = static_cast<std::uint32_t>(std::clamp((points[i].x - box.minx) * cells, 0.0, 65535.0));
+    const auto cy = static_cast<std::uint32_t>(std::clamp((points[i].y - box.miny) * cells, 0.0, 65535.0));
     key[i] = hilbert_index(cx, cy);
   }
   // Rounds: the last half, then the quarter before it, ..., each sorted along the curve.
