@@ -92,6 +92,8 @@ void fill_hull_notches(Triangulation& t, const std::vector<Point>& grid, std::si
   if (work.size() > 4096) throw Error(ErrorCode::triangulation_failed, "cv::Subdiv2D lost too many hull triangles");
   std::vector<std::uint8_t> on_boundary(vertex_count, 0);
   for (Index v : boundary) on_boundary[v] = 1;
+  std::vector<Index> by_x(boundary);
+  std::sort(by_x.begin(), by_x.end(), [&](Index l, Index r) { return grid[l].x < grid[r].x; });
   std::size_t stalled = 0;
   while (!work.empty()) {
     const Index b = work.back();
@@ -99,9 +101,14 @@ void fill_hull_notches(Triangulation& t, const std::vector<Point>& grid, std::si
     if (!on_boundary[b] || !reflex(b)) continue;
     const Index a = prev[b];
     const Index c = t.target(out[b]);
-    // The ear (a, c, b) must not contain another boundary vertex.
+    // The ear (a, c, b) must not contain another boundary vertex; only those within its x range
+    // can, found by binary search in the boundary sorted by x.
     bool empty = true;
-    for (Index v : boundary) {
+    const double lo = std::min({grid[a].x, grid[b].x, grid[c].x});
+    const double hi = std::max({grid[a].x, grid[b].x, grid[c].x});
+    auto first = std::lower_bound(by_x.begin(), by_x.end(), lo, [&](Index v, double x) { return grid[v].x < x; });
+    for (auto it = first; it != by_x.end() && grid[*it].x <= hi; ++it) {
+      const Index v = *it;
       if (on_boundary[v] && v != a && v != b && v != c && inside_triangle(grid[a], grid[c], grid[b], grid[v])) {
         empty = false;
         break;
