@@ -1,0 +1,394 @@
+#include "connection.hpp"
+
+#include <arpa/inet.h>
+#include <netinet/in.h>
+#include <poll.h>
+#include <sys/epoll.h>
+#include <sys/eventfd.h>
+#include <sys/socket.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <cerrno>
+#include <cstring>
+
+namespace connect2d::server {
+namespace {
+
+constexpr std::size_t read_buffer_size = 16 * 1024;
+
+int millis_until(Clock::time_point deadline) {
+  const auto left = std::chrono::duration_cast<std::chrono::milliseconds>(deadline - Clock::now()).count();
+  if (left <= 0) return 0;
+  return left > 1000000 ? 1000000 : static_cast<int>(left);
+}
+
+void address_of(const sockaddr_storage& addr, std::string& ip, int& port) {
+  char text[INET6_ADDRSTRLEN] = {};
+  if (addr.ss_family == AF_INET) {
+    const auto& a = reinterpret_cast<const sockaddr_in&>(addr);
+    inet_ntop(AF_INET, &a.sin_addr, text, sizeof text);
+    port = ntohs(a.sin_port);
+  } else if (addr.ss_family == AF_INET6) {
+    const auto& a = reinterpret_cast<const sockaddr_in6&>(addr);
+    inet_ntop(AF_INET6, &a.sin6_addr, text, sizeof text);
+    port = ntohs(a.sin6_port);
+  }
+  ip = text;
+}
+
+}  // namespace
+
+// ---- SocketStream
+
+SocketStream::SocketStream(int fd, std::chrono::milliseconds read_timeout, std::chrono::milliseconds write_timeout)
+    : fd_(fd), read_timeout_(read_timeout), write_timeout_(write_timeout), buffer_(read_buffer_size) {}
+
+SocketStream::~SocketStream() { close(); }
+
+void SocketStream::close() {
+  if (fd_ >= 0) {
+    ::close(fd_);
+    fd_ = -1;
+  }
+}
+
+void SocketStream::shutdown_write() {
+  if (fd_ >= 0) ::shutdown(fd_, SHUT_WR);
+}
+
+bool SocketStream::wait(short events, Clock::time_point deadline) const {
+  if (fd_ < 0) return false;
+  pollfd p{fd_, events, 0};
+  for (;;) {
+    const int r = ::poll(&p, 1, millis_until(deadline));
+    if (r > 0) return true;
+    if (r == 0) return false;
+    if (errno != EINTR) return false;
+  }
+}
+
+bool SocketStream::is_readable() const {
+  if (has_buffered()) return true;
+  return wait(POLLIN, in_body_ ? Clock::now() + read_timeout_ : head_deadline_);
+}
+
+bool SocketStream::readable_now() const {
+  if (has_buffered()) return true;
+  if (fd_ < 0) return false;
+  pollfd p{fd_, POLLIN, 0};
+  return ::poll(&p, 1, 0) > 0;
+}
+
+bool SocketStream::is_writable() const { return wait(POLLOUT, Clock::now() + write_timeout_); }
+
+void SocketStream::begin_request(std::size_t head_limit) {
+  delivered_ = 0;
+  head_bytes_ = 0;
+  limit_ = head_limit;
+  in_body_ = false;
+  head_deadline_ = Clock::now() + read_timeout_;
+}
+
+void SocketStream::allow_body(std::uint64_t body_bytes) {
+  if (!in_body_) {
+    head_bytes_ = delivered_;
+    in_body_ = true;
+  }
+  limit_ = head_bytes_ + body_bytes;
+}
+
+ssize_t SocketStream::read(char* ptr, size_t size) {
+  if (size == 0) return 0;
+  if (delivered_ >= limit_) return -1;  // over this request's budget: as if the connection broke
+  size = static_cast<size_t>(std::min<std::uint64_t>(size, limit_ - delivered_));
+  if (pos_ == len_) {
+    if (!is_readable()) return -1;
+    if (size >= buffer_.size()) {
+      ssize_t n;
+      do {
+        n = ::recv(fd_, ptr, size, 0);
+      } while (n < 0 && errno == EINTR);
+      if (n > 0) delivered_ += static_cast<std::uint64_t>(n);
+      return n < 0 ? -1 : n;
+    }
+    ssize_t n;
+    do {
+      n = ::recv(fd_, buffer_.data(), buffer_.size(), 0);
+    } while (n < 0 && errno == EINTR);
+    if (n <= 0) return n < 0 ? -1 : 0;
+    pos_ = 0;
+    len_ = static_cast<std::size_t>(n);
+  }
+  const std::size_t m = std::min(size, len_ - pos_);
+  std::memcpy(ptr, buffer_.data() + pos_, m);
+  pos_ += m;
+  delivered_ += m;
+  return static_cast<ssize_t>(m);
+}
+
+ssize_t SocketStream::write(const char* ptr, size_t size) {
+  std::size_t done = 0;
+  while (done < size) {
+    const ssize_t n = ::send(fd_, ptr + done, size - done, MSG_NOSIGNAL | MSG_DONTWAIT);
+    if (n > 0) {
+      done += static_cast<std::size_t>(n);
+      continue;
+    }
+    if (n < 0 && errno == EINTR) continue;
+    if (n < 0 && (errno == EAGAIN || errno == EWOULDBLOCK)) {
+      if (!is_writable()) return -1;
+      continue;
+    }
+    return -1;
+  }
+  return static_cast<ssize_t>(done);
+}
+
+void SocketStream::get_remote_ip_and_port(std::string& ip, int& port) const {
+  sockaddr_storage addr{};
+  socklen_t len = sizeof addr;
+  if (::getpeername(fd_, reinterpret_cast<sockaddr*>(&addr), &len) == 0) address_of(addr, ip, port);
+}
+
+void SocketStream::get_local_ip_and_port(std::string& ip, int& port) const {
+  sockaddr_storage addr{};
+  socklen_t len = sizeof addr;
+  if (::getsockname(fd_, reinterpret_cast<sockaddr*>(&addr), &len) == 0) address_of(addr, ip, port);
+}
+
+// ---- Poller
+
+Poller::Poller(Callback on_ready, Callback on_reject)
+    : on_ready_(std::move(on_ready)), on_reject_(std::move(on_reject)) {}
+
+Poller::~Poller() { stop(); }
+
+void Poller::start() {
+  epoll_fd_ = ::epoll_create1(EPOLL_CLOEXEC);
+  wake_fd_ = ::eventfd(0, EFD_CLOEXEC | EFD_NONBLOCK);
+  if (epoll_fd_ < 0 || wake_fd_ < 0) throw std::runtime_error(std::string("epoll: ") + std::strerror(errno));
+  epoll_event ev{};
+  ev.events = EPOLLIN;
+  ev.data.fd = wake_fd_;
+  ::epoll_ctl(epoll_fd_, EPOLL_CTL_ADD, wake_fd_, &ev);
+  thread_ = std::thread([this] { run(); });
+}
+
+void Poller::wake() {
+  const std::uint64_t one = 1;
+  if (wake_fd_ < 0) return;
+  [[maybe_unused]] const ssize_t n = ::write(wake_fd_, &one, sizeof one);
+}
+
+void Poller::stop() {
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    if (stopping_ && !thread_.joinable()) return;
+    stopping_ = true;
+  }
+  wake();
+  if (thread_.joinable()) thread_.join();
+  std::unordered_map<int, Entry> left;
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    left.swap(entries_);
+  }
+  for (auto& [fd, entry] : left) {
+    if (entry.purpose == Purpose::reject) {
+      on_reject_(entry.connection);
+    } else {
+      entry.connection->stream.close();
+    }
+  }
+  if (epoll_fd_ >= 0) ::close(epoll_fd_);
+  if (wake_fd_ >= 0) ::close(wake_fd_);
+  epoll_fd_ = wake_fd_ = -1;
+}
+
+void Poller::hold(std::shared_ptr<Connection> connection, Purpose purpose, Clock::time_point deadline) {
+  const int fd = connection->stream.socket();
+  std::unique_lock<std::mutex> lock(mutex_);
+  if (stopping_ || (purpose == Purpose::idle && closing_idle_)) {
+    lock.unlock();
+    if (purpose == Purpose::reject) {
+      on_reject_(connection);
+    } else {
+      connection->stream.close();
+    }
+    return;
+  }
+  entries_[fd] = Entry{std::move(connection), purpose, deadline};
+  epoll_event ev{};
+  ev.events = EPOLLIN | EPOLLRDHUP | EPOLLONESHOT;
+  ev.data.fd = fd;
+  if (::epoll_ctl(epoll_fd_, EPOLL_CTL_ADD, fd, &ev) != 0) {
+    Entry entry = std::move(entries_[fd]);
+    entries_.erase(fd);
+    lock.unlock();
+    dispatch(std::move(entry), true);
+  }
+}
+
+void Poller::close_idle() {
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    closing_idle_ = true;
+  }
+  wake();
+}
+
+std::size_t Poller::held() const {
+  std::lock_guard<std::mutex> lock(mutex_);
+  return entries_.size();
+}
+
+bool Poller::discard_input(Entry& entry) {
+  constexpr std::size_t linger_max_bytes = 4u << 20;
+  char sink[16384];
+  for (;;) {
+    const ssize_t n = ::recv(entry.connection->stream.socket(), sink, sizeof sink, MSG_DONTWAIT);
+    if (n > 0) {
+      entry.discarded += static_cast<std::size_t>(n);
+      if (entry.discarded > linger_max_bytes) return false;
+      continue;
+    }
+    if (n < 0 && errno == EINTR) continue;
+    if (n < 0 && (errno == EAGAIN || errno == EWOULDBLOCK)) return true;
+    return false;  // EOF or error
+  }
+}
+
+void Poller::dispatch(Entry entry, bool expired) {
+  switch (entry.purpose) {
+    case Purpose::idle:
+      if (expired) {
+        entry.connection->stream.close();
+      } else {
+        on_ready_(std::move(entry.connection));
+      }
+      return;
+    case Purpose::reject:
+      on_reject_(std::move(entry.connection));
+      return;
+    case Purpose::linger:
+      entry.connection->stream.close();
+      return;
+  }
+}
+
+void Poller::run() {
+  std::vector<epoll_event> events(256);
+  for (;;) {
+    const int n = ::epoll_wait(epoll_fd_, events.data(), static_cast<int>(events.size()), 50);
+    std::vector<std::pair<Entry, bool>> due;
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      if (stopping_) return;
+      for (int i = 0; i < n; ++i) {
+        const int fd = events[static_cast<std::size_t>(i)].data.fd;
+        if (fd == wake_fd_) {
+          std::uint64_t v;
+          [[maybe_unused]] auto r = ::read(wake_fd_, &v, sizeof v);
+          continue;
+        }
+        auto it = entries_.find(fd);
+        if (it == entries_.end()) continue;
+        Entry& entry = it->second;
+        if (entry.purpose == Purpose::linger) {
+          if (discard_input(entry) && Clock::now() < entry.deadline) {
+            epoll_event ev{};
+            ev.events = EPOLLIN | EPOLLRDHUP | EPOLLONESHOT;
+            ev.data.fd = fd;
+            if (::epoll_ctl(epoll_fd_, EPOLL_CTL_MOD, fd, &ev) == 0) continue;
+          }
+        }
+        ::epoll_ctl(epoll_fd_, EPOLL_CTL_DEL, fd, nullptr);
+        const bool expired = entry.purpose == Purpose::linger;  // lingering ends at EOF
+        due.emplace_back(std::move(entry), expired);
+        entries_.erase(it);
+      }
+      const auto now = Clock::now();
+      for (auto it = entries_.begin(); it != entries_.end();) {
+        const bool idle_closing = closing_idle_ && it->second.purpose == Purpose::idle;
+        if (it->second.deadline <= now || idle_closing) {
+          ::epoll_ctl(epoll_fd_, EPOLL_CTL_DEL, it->first, nullptr);
+          due.emplace_back(std::move(it->second), true);
+          it = entries_.erase(it);
+        } else {
+          ++it;
+        }
+      }
+    }
+    for (auto& [entry, expired] : due) dispatch(std::move(entry), expired);
+  }
+}
+
+// ---- WorkerPool
+
+WorkerPool::WorkerPool(std::size_t threads, std::size_t capacity,
+                       std::function<void(std::function<void()>)> overflow)
+    : capacity_(capacity), overflow_(std::move(overflow)) {
+  workers_.reserve(threads);
+  for (std::size_t i = 0; i < threads; ++i) workers_.emplace_back([this] { work(); });
+}
+
+WorkerPool::~WorkerPool() { shutdown(); }
+
+void WorkerPool::enqueue(std::function<void()> fn) {
+  if (!try_submit(fn)) overflow_(std::move(fn));
+}
+
+bool WorkerPool::try_submit(std::function<void()> fn) {
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    if (shutdown_ || jobs_.size() >= capacity_) return false;
+    jobs_.push_back(std::move(fn));
+  }
+  cv_.notify_one();
+  return true;
+}
+
+void WorkerPool::shutdown() {
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    shutdown_ = true;
+  }
+  cv_.notify_all();
+  for (auto& t : workers_) {
+    if (t.joinable()) t.join();
+  }
+}
+
+std::size_t WorkerPool::queued() const {
+  std::lock_guard<std::mutex> lock(mutex_);
+  return jobs_.size();
+}
+
+std::size_t WorkerPool::busy() const {
+  std::lock_guard<std::mutex> lock(mutex_);
+  return busy_;
+}
+
+void WorkerPool::work() {
+  for (;;) {
+    std::function<void()> job;
+    {
+      std::unique_lock<std::mutex> lock(mutex_);
+      cv_.wait(lock, [&] { return shutdown_ || !jobs_.empty(); });
+      if (jobs_.empty()) return;  // shut down and nothing left
+      job = std::move(jobs_.front());
+      jobs_.pop_front();
+      ++busy_;
+    }
+    try {
+      job();
+    } catch (...) {
+      // A job never throws (the server catches at its boundary); a worker must survive regardless.
+    }
+    std::lock_guard<std::mutex> lock(mutex_);
+    --busy_;
+  }
+}
+
+}  // namespace connect2d::server

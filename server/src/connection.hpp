@@ -1,0 +1,182 @@
+// Connections, the bounded worker pool and the poller that holds idle connections.
+//
+// cpp-httplib serves a connection on one pool thread for its whole life, keep-alive waits included,
+// so a few idle clients can hold every worker. Here a worker serves one request at a time: between
+// requests the connection is parked in the Poller (epoll), which hands it back to the pool when the
+// next request arrives. The pool's queue is bounded; when it is full the Poller answers 503 itself,
+// without a worker and without blocking the accept loop.
+#pragma once
+
+#include <chrono>
+#include <condition_variable>
+#include <cstddef>
+#include <cstdint>
+#include <deque>
+#include <functional>
+#include <memory>
+#include <mutex>
+#include <string>
+#include <thread>
+#include <unordered_map>
+#include <vector>
+
+#include <httplib.h>
+
+namespace connect2d::server {
+
+using Clock = std::chrono::steady_clock;
+
+// A client socket as cpp-httplib's Stream: buffered reads, complete writes, timeouts, and a budget
+// of bytes per request so that no request can make cpp-httplib read more than its head plus the
+// body that the front gate accepted.
+class SocketStream final : public httplib::Stream {
+ public:
+  SocketStream(int fd, std::chrono::milliseconds read_timeout, std::chrono::milliseconds write_timeout);
+  ~SocketStream() override;
+  SocketStream(const SocketStream&) = delete;
+  SocketStream& operator=(const SocketStream&) = delete;
+
+  bool is_readable() const override;
+  bool is_writable() const override;
+  ssize_t read(char* ptr, size_t size) override;
+  ssize_t write(const char* ptr, size_t size) override;
+  void get_remote_ip_and_port(std::string& ip, int& port) const override;
+  void get_local_ip_and_port(std::string& ip, int& port) const override;
+  socket_t socket() const override { return fd_; }
+
+  // A new request: its line and headers get at most `head_limit` bytes and the read timeout overall.
+  void begin_request(std::size_t head_limit);
+  // The head is read and accepted: the request may read `body_bytes` more, each read within the
+  // read timeout.
+  void allow_body(std::uint64_t body_bytes);
+  std::uint64_t body_bytes_read() const { return in_body_ ? delivered_ - head_bytes_ : 0; }
+  // Bytes received but not yet handed to cpp-httplib (a pipelined request).
+  bool has_buffered() const { return pos_ < len_; }
+  // Something to read now (buffered, on the socket, or the peer closed).
+  bool readable_now() const;
+  void shutdown_write();
+  void close();
+  bool is_open() const { return fd_ >= 0; }
+
+ private:
+  bool wait(short events, Clock::time_point deadline) const;
+
+  int fd_;
+  std::chrono::milliseconds read_timeout_;
+  std::chrono::milliseconds write_timeout_;
+  std::vector<char> buffer_;
+  std::size_t pos_ = 0;
+  std::size_t len_ = 0;
+  std::uint64_t delivered_ = 0;  // bytes handed out in this request
+  std::uint64_t limit_ = 0;      // most bytes this request may be handed
+  std::uint64_t head_bytes_ = 0;
+  bool in_body_ = false;
+  Clock::time_point head_deadline_{};
+};
+
+// One client connection and what the server knows about its current request.
+struct Connection {
+  Connection(int fd, std::chrono::milliseconds read_timeout, std::chrono::milliseconds write_timeout)
+      : stream(fd, read_timeout, write_timeout) {}
+
+  SocketStream stream;
+  std::size_t requests_served = 0;
+  // Per request:
+  Clock::time_point started{};
+  bool counted = false;      // counted in flight and not yet logged
+  bool close_after = false;  // a body was left unread, or the request asked to close
+  bool linger = false;       // drain what the client still sends before closing
+  std::size_t route = 0;     // metrics route index
+  std::string error_code;    // of the error answered, for the rejection metric
+};
+
+// Holds connections that wait for something to read, without a thread each.
+class Poller {
+ public:
+  enum class Purpose {
+    idle,    // between requests; ready -> on_ready, deadline -> closed
+    reject,  // owed a 503; ready or deadline -> on_reject
+    linger,  // half-closed after an early answer; what arrives is discarded until EOF or deadline
+  };
+  using Callback = std::function<void(std::shared_ptr<Connection>)>;
+
+  Poller(Callback on_ready, Callback on_reject);
+  ~Poller();
+  Poller(const Poller&) = delete;
+  Poller& operator=(const Poller&) = delete;
+
+  void start();
+  // Closes every connection still held and joins the thread.
+  void stop();
+  void hold(std::shared_ptr<Connection> connection, Purpose purpose, Clock::time_point deadline);
+  // Closes the idle connections now and from now on (draining: no new requests are wanted).
+  void close_idle();
+  std::size_t held() const;
+
+ private:
+  struct Entry {
+    std::shared_ptr<Connection> connection;
+    Purpose purpose;
+    Clock::time_point deadline;
+    std::size_t discarded = 0;
+  };
+  void run();
+  void wake();
+  void dispatch(Entry entry, bool expired);
+  // Reads and discards what is there; false when the connection should close now.
+  static bool discard_input(Entry& entry);
+
+  Callback on_ready_;
+  Callback on_reject_;
+  int epoll_fd_ = -1;
+  int wake_fd_ = -1;
+  std::thread thread_;
+  mutable std::mutex mutex_;
+  std::unordered_map<int, Entry> entries_;
+  bool stopping_ = false;
+  bool closing_idle_ = false;
+};
+
+// The bounded queue in front of the workers, given to cpp-httplib as its TaskQueue.
+class WorkerPool final : public httplib::TaskQueue {
+ public:
+  // `overflow` gets what enqueue() cannot queue; it must not block.
+  WorkerPool(std::size_t threads, std::size_t capacity, std::function<void(std::function<void()>)> overflow);
+  ~WorkerPool() override;
+
+  // cpp-httplib's accept loop hands over each new connection here.
+  void enqueue(std::function<void()> fn) override;
+  // No new work; finishes what is queued and running, then joins the workers.
+  void shutdown() override;
+
+  // Queues `fn` unless the queue is full or shut down.
+  bool try_submit(std::function<void()> fn);
+  std::size_t queued() const;
+  std::size_t busy() const;
+  std::size_t threads() const { return workers_.size(); }
+
+ private:
+  void work();
+
+  std::size_t capacity_;
+  std::function<void(std::function<void()>)> overflow_;
+  std::vector<std::thread> workers_;
+  mutable std::mutex mutex_;
+  std::condition_variable cv_;
+  std::deque<std::function<void()>> jobs_;
+  std::size_t busy_ = 0;
+  bool shutdown_ = false;
+};
+
+// What cpp-httplib owns: a forwarding handle, so that the pool outlives the accept loop.
+class TaskQueueHandle final : public httplib::TaskQueue {
+ public:
+  explicit TaskQueueHandle(WorkerPool& pool) : pool_(pool) {}
+  void enqueue(std::function<void()> fn) override { pool_.enqueue(std::move(fn)); }
+  void shutdown() override { pool_.shutdown(); }
+
+ private:
+  WorkerPool& pool_;
+};
+
+}  // namespace connect2d::server

@@ -1,0 +1,887 @@
+#include "connect2d/server/server.hpp"
+
+#include <netinet/in.h>
+#include <netinet/tcp.h>
+#include <sys/socket.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <atomic>
+#include <cctype>
+#include <cerrno>
+#include <cmath>
+#include <condition_variable>
+#include <cstdio>
+#include <cstdlib>
+#include <ctime>
+#include <mutex>
+#include <optional>
+#include <thread>
+
+#include <httplib.h>
+#include <nlohmann/json.hpp>
+
+#include "connect2d/io/geojson.hpp"
+#include "connect2d/io/json.hpp"
+#include "connect2d/io/points.hpp"
+#include "connect2d/reconstruct.hpp"
+#include "connection.hpp"
+#include "errors.hpp"
+#include "metrics.hpp"
+#include "openapi.hpp"
+#include "silhouette.hpp"
+
+#ifndef CONNECT2D_VERSION
+#define CONNECT2D_VERSION "0"
+#endif
+
+namespace connect2d::server {
+namespace {
+
+using json = nlohmann::json;
+using httplib::Request;
+using httplib::Response;
+using HandlerResponse = httplib::Server::HandlerResponse;
+
+// Bytes allowed for a request line and its headers.
+constexpr std::size_t head_limit = 64 * 1024;
+// How long a connection owed a 503 may take to send its request, and how long the server keeps
+// reading (and discarding) after an early answer before it closes.
+constexpr std::chrono::milliseconds reject_wait{1000};
+constexpr std::chrono::milliseconds linger_time{1000};
+
+// The connection the current worker thread is serving.
+thread_local Connection* t_connection = nullptr;
+// Set while the accept loop's overflow hands over a connection that gets a 503.
+thread_local bool t_overflow = false;
+
+std::string lower(std::string s) {
+  for (char& c : s) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  return s;
+}
+
+std::string trim(const std::string& s) {
+  const auto first = s.find_first_not_of(" \t");
+  if (first == std::string::npos) return "";
+  const auto last = s.find_last_not_of(" \t");
+  return s.substr(first, last - first + 1);
+}
+
+// The media type without parameters, lower case.
+std::string media_type_of(const std::string& content_type) { return lower(trim(content_type.substr(0, content_type.find(';')))); }
+
+bool constant_time_equal(const std::string& a, const std::string& b) {
+  // Runs over the longer input whatever the contents; only the lengths show in the timing.
+  const std::size_t n = std::max(a.size(), b.size());
+  volatile unsigned char diff = a.size() == b.size() ? 0 : 1;
+  for (std::size_t i = 0; i < n; ++i) {
+    const unsigned char x = i < a.size() ? static_cast<unsigned char>(a[i]) : 0;
+    const unsigned char y = i < b.size() ? static_cast<unsigned char>(b[i]) : 0;
+    diff = static_cast<unsigned char>(diff | (x ^ y));
+  }
+  return diff == 0;
+}
+
+std::string utc_now() {
+  const auto now = std::chrono::system_clock::now();
+  const std::time_t t = std::chrono::system_clock::to_time_t(now);
+  const auto ms = std::chrono::duration_cast<std::chrono::milliseconds>(now.time_since_epoch()).count() % 1000;
+  std::tm tm{};
+  gmtime_r(&t, &tm);
+  char buf[96];
+  std::snprintf(buf, sizeof buf, "%04d-%02d-%02dT%02d:%02d:%02d.%03dZ", tm.tm_year + 1900, tm.tm_mon + 1, tm.tm_mday,
+                tm.tm_hour, tm.tm_min, tm.tm_sec, static_cast<int>(ms));
+  return buf;
+}
+
+// Request text for a log line: printable ASCII, the rest escaped, bounded.
+std::string printable(const std::string& s) {
+  std::string out;
+  for (char ch : s.substr(0, 512)) {
+    const auto c = static_cast<unsigned char>(ch);
+    if (c >= 0x21 && c < 0x7F && c != '"' && c != '\\') {
+      out.push_back(ch);
+    } else {
+      char buf[8];
+      std::snprintf(buf, sizeof buf, "\\x%02x", c);
+      out += buf;
+    }
+  }
+  return out;
+}
+
+const char* status_text(int status) {
+  switch (status) {
+    case 503: return "Service Unavailable";
+    default: return "Error";
+  }
+}
+
+std::optional<double> number_param(const Request& req, const char* name, double min, double max) {
+  if (!req.has_param(name)) return std::nullopt;
+  const std::string v = req.get_param_value(name);
+  char* end = nullptr;
+  errno = 0;
+  const double d = std::strtod(v.c_str(), &end);
+  if (v.empty() || end != v.c_str() + v.size() || errno == ERANGE || !std::isfinite(d) || d < min || d > max) {
+    throw ApiError(400, "invalid_parameter",
+                   std::string("query parameter '") + name + "' must be a number from " + std::to_string(min) +
+                       " to " + std::to_string(max),
+                   {{"parameter", name}, {"value", v}});
+  }
+  return d;
+}
+
+bool bool_param(const Request& req, const char* name) {
+  if (!req.has_param(name)) return false;
+  const std::string v = lower(req.get_param_value(name));
+  if (v == "" || v == "1" || v == "true" || v == "yes") return true;
+  if (v == "0" || v == "false" || v == "no") return false;
+  throw ApiError(400, "invalid_parameter", std::string("query parameter '") + name + "' must be true or false",
+                 {{"parameter", name}, {"value", v}});
+}
+
+Mode mode_param(const Request& req, Mode fallback) {
+  if (!req.has_param("mode")) return fallback;
+  const std::string v = req.get_param_value("mode");
+  if (auto m = parse_mode(v)) return *m;
+  throw ApiError(400, "invalid_parameter", "query parameter 'mode' must be single or components",
+                 {{"parameter", "mode"}, {"value", v}, {"allowed", {"single", "components"}}});
+}
+
+[[noreturn]] void bad_option(const std::string& field, const std::string& message, json details = json::object()) {
+  details["field"] = field;
+  throw ApiError(400, "invalid_option", message, std::move(details));
+}
+
+// The "options" member of a reconstruct request. Parses the body once more keeping only that member
+// (the points were read by the streaming parser), so large point lists are not built as a DOM.
+Options parse_options(const std::string& body) {
+  Options options;
+  const auto first = body.find_first_not_of(" \t\r\n");
+  if (first == std::string::npos || body[first] != '{') return options;
+  const json doc = json::parse(
+      body, [](int depth, json::parse_event_t event, json& parsed) {
+        if (depth == 1 && event == json::parse_event_t::key) return parsed == "options";
+        return true;
+      });
+  const auto it = doc.find("options");
+  if (it == doc.end() || it->is_null()) return options;
+  if (!it->is_object()) bad_option("options", "options must be an object");
+  for (const auto& [key, value] : it->items()) {
+    const std::string field = "options." + key;
+    if (key == "mode") {
+      const auto mode = value.is_string() ? parse_mode(value.get<std::string>()) : std::nullopt;
+      if (!mode) bad_option(field, field + " must be \"single\" or \"components\"", {{"allowed", {"single", "components"}}});
+      options.mode = *mode;
+    } else if (key == "delaunay") {
+      const auto engine = value.is_string() ? parse_engine(value.get<std::string>()) : std::nullopt;
+      if (!engine)
+        bad_option(field, field + " must be \"auto\", \"subdiv2d\" or \"cgal\"", {{"allowed", {"auto", "subdiv2d", "cgal"}}});
+      options.delaunay = *engine;
+    } else if (key == "stages") {
+      if (!value.is_boolean()) bad_option(field, field + " must be true or false");
+      options.stages = value.get<bool>();
+    } else {
+      bad_option(field, field + " is not an option; known: mode, delaunay, stages");
+    }
+  }
+  return options;
+}
+
+std::string dump(const json& doc) { return doc.dump(-1, ' ', false, json::error_handler_t::replace); }
+
+void set_body(Response& res, std::string body, const char* content_type) {
+  res.body = std::move(body);
+  res.set_header("Content-Type", content_type);
+}
+
+enum class BodyKind { none, json_points, image };
+
+struct Route {
+  const char* method;
+  const char* path;
+  bool authenticated;
+  BodyKind body;
+  void (*handle)(struct ServerState&, const Request&, Response&);
+};
+
+}  // namespace
+
+// ---------------------------------------------------------------------------------------------
+
+// cpp-httplib's server with the connection handling replaced: accepted sockets go to the state's
+// adopt(), which serves one request at a time through process_request().
+class HttpLayer final : public httplib::Server {
+ public:
+  std::function<void(socket_t)> adopt;
+
+  bool serve_request(httplib::Stream& stream, bool close_connection, bool& connection_closed) {
+    return process_request(stream, close_connection, connection_closed, setup_);
+  }
+  // cpp-httplib listens with a backlog of 5 (a compile-time constant of the library); a burst of
+  // clients would see dropped SYNs and one-second retries.
+  void widen_backlog() {
+    const socket_t s = svr_sock_;
+    if (s != INVALID_SOCKET) ::listen(s, 1024);
+  }
+
+ private:
+  bool process_and_close_socket(socket_t sock) override {
+    adopt(sock);
+    return true;
+  }
+  // Range requests make no sense for computed answers; ignore the header rather than send 206.
+  const std::function<void(Request&)> setup_ = [](Request& req) { req.ranges.clear(); };
+};
+
+namespace {
+
+struct ServerState {
+  explicit ServerState(Config c);
+
+  Config config;
+  std::vector<Route> routes;
+  Metrics metrics;
+  HttpLayer http;
+  std::unique_ptr<WorkerPool> pool;
+  std::unique_ptr<Poller> poller;
+  std::string openapi_text;
+  std::atomic<bool> draining{false};
+  std::atomic<long> open_connections{0};
+  std::mutex log_mutex;
+
+  const Route* find_route(const std::string& path) const {
+    for (const Route& r : routes)
+      if (path == r.path) return &r;
+    return nullptr;
+  }
+
+  // ---- logging
+  void emit(const std::string& line) {
+    if (config.log_sink) {
+      config.log_sink(line);
+      return;
+    }
+    const std::string out = line + "\n";
+    std::lock_guard<std::mutex> lock(log_mutex);
+    [[maybe_unused]] const ssize_t n = ::write(STDERR_FILENO, out.data(), out.size());
+  }
+
+  void log_event(const std::string& message, json fields = json::object()) {
+    if (config.log_format == LogFormat::json) {
+      fields["time"] = utc_now();
+      fields["event"] = message;
+      emit(dump(fields));
+    } else {
+      std::string line = utc_now() + " " + message;
+      for (const auto& [k, v] : fields.items()) line += " " + k + "=" + (v.is_string() ? v.get<std::string>() : v.dump());
+      emit(line);
+    }
+  }
+
+  void log_request(const std::string& remote, const std::string& method, const std::string& path, int status,
+                   double ms, std::uint64_t in, std::uint64_t out) {
+    if (config.log_format == LogFormat::json) {
+      emit(dump({{"time", utc_now()}, {"remote", remote}, {"method", method}, {"path", path}, {"status", status},
+                 {"duration_ms", std::round(ms * 1000.0) / 1000.0}, {"bytes_in", in}, {"bytes_out", out}}));
+    } else {
+      char buf[96];
+      std::snprintf(buf, sizeof buf, " %d %.3fms in=%llu out=%llu", status, ms, static_cast<unsigned long long>(in),
+                    static_cast<unsigned long long>(out));
+      emit(utc_now() + " " + remote + " " + printable(method.empty() ? "-" : method) + " " +
+           printable(path.empty() ? "-" : path) + buf);
+    }
+  }
+
+  // ---- answers
+  void write_error(Response& res, const ErrorResponse& e) {
+    res.status = e.status;
+    if (e.body.is_null()) {
+      set_body(res, R"({"error":{"code":"out_of_memory","message":"out of memory","details":{}}})", "application/json");
+    } else {
+      set_body(res, dump(e.body), "application/json");
+    }
+    for (const auto& [k, v] : e.headers) res.set_header(k, v);
+    if (t_connection) t_connection->error_code = e.code;
+  }
+
+  bool origin_allowed(const std::string& origin) const {
+    for (const std::string& o : config.cors_origins)
+      if (o == "*" || o == origin) return true;
+    return false;
+  }
+
+  void add_cors(const Request& req, Response& res) const {
+    if (config.cors_origins.empty() || res.has_header("Access-Control-Allow-Origin")) return;
+    const std::string origin = req.get_header_value("Origin");
+    if (origin.empty() || !origin_allowed(origin)) return;
+    const bool any = std::find(config.cors_origins.begin(), config.cors_origins.end(), "*") != config.cors_origins.end();
+    res.set_header("Access-Control-Allow-Origin", any ? "*" : origin);
+    if (!any) res.set_header("Vary", "Origin");
+    res.set_header("Access-Control-Expose-Headers", "Retry-After, WWW-Authenticate");
+  }
+
+  static std::string allow_header(const Route& route) {
+    return std::string(route.method) == "GET" ? "GET, HEAD, OPTIONS" : std::string(route.method) + ", OPTIONS";
+  }
+
+  // ---- the front gate: runs once a request's line and headers are read, before any body is read
+  HandlerResponse gate(const Request& req, Response& res);
+  void check_body_headers(const Request& req, const Route& route);
+  void check_token(const Request& req) const;
+  void account(const Request& req, const Response& res);
+
+  // ---- connections
+  void adopt(socket_t fd);
+  void serve(const std::shared_ptr<Connection>& connection);
+  void finish(const std::shared_ptr<Connection>& connection);
+  void reject(const std::shared_ptr<Connection>& connection);
+};
+
+// ---- handlers
+
+void handle_reconstruct(ServerState& s, const Request& req, Response& res) {
+  bool geojson = false;
+  if (req.has_param("format")) {
+    const std::string f = req.get_param_value("format");
+    if (f == "geojson") {
+      geojson = true;
+    } else if (f != "json") {
+      throw ApiError(400, "invalid_parameter", "query parameter 'format' must be json or geojson",
+                     {{"parameter", "format"}, {"value", f}, {"allowed", {"json", "geojson"}}});
+    }
+  } else {
+    geojson = lower(req.get_header_value("Accept")).find("application/geo+json") != std::string::npos;
+  }
+  const std::vector<Point> points = io::parse_points_json(req.body, "request body");
+  if (points.size() > s.config.max_points) {
+    throw ApiError(413, "too_many_points",
+                   std::to_string(points.size()) + " points; at most " + std::to_string(s.config.max_points) +
+                       " are accepted",
+                   {{"points", points.size()}, {"max_points", s.config.max_points}});
+  }
+  const Options options = parse_options(req.body);
+  const Result result = reconstruct(points, options);
+  s.metrics.add_points(points.size());
+  if (geojson) {
+    set_body(res, dump(io::to_geojson(points, result)), "application/geo+json");
+  } else {
+    set_body(res, dump(io::to_json(result, options.stages)), "application/json");
+  }
+}
+
+void handle_image(ServerState& s, const Request& req, Response& res) {
+  SilhouetteOptions so;
+  so.spacing = number_param(req, "spacing", 0.5, 1e6);
+  if (auto t = number_param(req, "threshold", 0, 255)) {
+    if (*t != std::floor(*t))
+      throw ApiError(400, "invalid_parameter", "query parameter 'threshold' must be an integer from 0 to 255",
+                     {{"parameter", "threshold"}});
+    so.threshold = static_cast<int>(*t);
+  }
+  so.invert = bool_param(req, "invert");
+  so.max_pixels = s.config.max_image_pixels;
+  so.max_points = s.config.max_points;
+  Options options;
+  options.mode = mode_param(req, Mode::components);
+
+  std::string_view data = req.body;
+  std::optional<ImageFormat> format;
+  if (req.is_multipart_form_data()) {
+    const auto file = req.files.find("image");
+    if (file == req.files.end())
+      throw ApiError(400, "missing_field", "the multipart body has no file field 'image'", {{"field", "image"}});
+    data = file->second.content;
+    format = format_from_media_type(file->second.content_type);
+    if (!format) format = sniff_format(data);
+    if (!format)
+      throw ApiError(415, "unsupported_media_type",
+                     "the 'image' part is not PNG, JPEG, BMP, TIFF or WebP",
+                     {{"field", "image"}, {"content_type", file->second.content_type}});
+  } else {
+    format = format_from_media_type(req.get_header_value("Content-Type"));
+  }
+  if (!format) throw ApiError(415, "unsupported_media_type", "unsupported image type");
+
+  Silhouette sil = extract_silhouette(data, *format, so);
+  const Result result = reconstruct(sil.points, options);
+  s.metrics.add_points(sil.points.size());
+  json doc = io::to_json(result, false);
+  doc["image"] = {{"width", sil.width}, {"height", sil.height}, {"spacing", sil.spacing}, {"contours", sil.contours}};
+  json pts = json::array();
+  pts.get_ref<json::array_t&>().reserve(sil.points.size());
+  for (const Point& p : sil.points) pts.push_back({p.x, p.y});
+  doc["points"] = std::move(pts);
+  set_body(res, dump(doc), "application/json");
+}
+
+void handle_healthz(ServerState&, const Request&, Response& res) {
+  set_body(res, R"({"status":"ok"})", "application/json");
+}
+
+void handle_readyz(ServerState& s, const Request&, Response& res) {
+  if (s.draining) throw ApiError(503, "draining", "the server is shutting down");
+  set_body(res, R"({"status":"ready"})", "application/json");
+}
+
+void handle_metrics(ServerState& s, const Request&, Response& res) {
+  set_body(res,
+           s.metrics.render(s.pool ? s.pool->queued() : 0, s.pool ? s.pool->busy() : 0, s.pool ? s.pool->threads() : 0,
+                            static_cast<std::size_t>(std::max(0L, s.open_connections.load())), !s.draining),
+           "text/plain; version=0.0.4; charset=utf-8");
+}
+
+void handle_openapi(ServerState& s, const Request&, Response& res) { set_body(res, s.openapi_text, "application/json"); }
+
+const std::vector<Route> route_table = {
+    {"POST", "/v1/reconstruct", true, BodyKind::json_points, handle_reconstruct},
+    {"POST", "/v1/reconstruct/image", true, BodyKind::image, handle_image},
+    {"GET", "/healthz", false, BodyKind::none, handle_healthz},
+    {"GET", "/readyz", false, BodyKind::none, handle_readyz},
+    {"GET", "/metrics", false, BodyKind::none, handle_metrics},
+    {"GET", "/openapi.json", true, BodyKind::none, handle_openapi},
+};
+
+std::vector<std::string> route_names() {
+  std::vector<std::string> names;
+  for (const Route& r : route_table) names.emplace_back(r.path);
+  return names;
+}
+
+ServerState::ServerState(Config c)
+    : config(std::move(c)), routes(route_table), metrics(route_names()) {
+  openapi_text = dump(openapi_document(config, CONNECT2D_VERSION));
+}
+
+// ---- the gate
+
+void ServerState::check_token(const Request& req) const {
+  const std::string header = req.get_header_value("Authorization");
+  const std::string prefix = "bearer ";
+  const bool bearer = header.size() > prefix.size() && lower(header.substr(0, prefix.size())) == prefix;
+  const std::string given = bearer ? trim(header.substr(prefix.size())) : std::string();
+  if (!bearer || !constant_time_equal(given, config.token)) {
+    throw ApiError(401, "unauthorized",
+                   bearer ? "the bearer token is wrong" : "this endpoint needs 'Authorization: Bearer <token>'",
+                   json::object(), {{"WWW-Authenticate", "Bearer realm=\"connect2d\""}});
+  }
+}
+
+void ServerState::check_body_headers(const Request& req, const Route& route) {
+  if (req.has_header("Transfer-Encoding")) {
+    throw ApiError(411, "length_required",
+                   "Transfer-Encoding is not accepted; send the body with a Content-Length",
+                   {{"transfer_encoding", req.get_header_value("Transfer-Encoding")}});
+  }
+  for (std::size_t i = 0; i < req.get_header_value_count("Content-Encoding"); ++i) {
+    const std::string enc = lower(trim(req.get_header_value("Content-Encoding", i)));
+    if (!enc.empty() && enc != "identity") {
+      throw ApiError(415, "unsupported_encoding",
+                     "Content-Encoding '" + enc + "' is not accepted; send the body uncompressed",
+                     {{"content_encoding", enc}, {"supported", {"identity"}}});
+    }
+  }
+  const std::size_t lengths = req.get_header_value_count("Content-Length");
+  if (lengths == 0) throw ApiError(411, "length_required", "a POST needs a Content-Length header");
+  const std::string first = trim(req.get_header_value("Content-Length", 0));
+  for (std::size_t i = 1; i < lengths; ++i) {
+    if (trim(req.get_header_value("Content-Length", i)) != first)
+      throw ApiError(400, "bad_request", "conflicting Content-Length headers");
+  }
+  if (first.empty() || first.size() > 19 ||
+      !std::all_of(first.begin(), first.end(), [](char c) { return c >= '0' && c <= '9'; }))
+    throw ApiError(400, "bad_request", "Content-Length is not a number", {{"content_length", first}});
+  const std::uint64_t length = std::stoull(first);
+  if (length > config.max_body_bytes) {
+    throw ApiError(413, "body_too_large",
+                   "the body has " + first + " bytes; at most " + std::to_string(config.max_body_bytes) +
+                       " are accepted",
+                   {{"content_length", length}, {"max_body_bytes", config.max_body_bytes}});
+  }
+  const std::string type = media_type_of(req.get_header_value("Content-Type"));
+  if (route.body == BodyKind::json_points) {
+    if (!type.empty() && type != "application/json")
+      throw ApiError(415, "unsupported_media_type", "send the points as application/json",
+                     {{"content_type", type}, {"supported", {"application/json"}}});
+  } else if (route.body == BodyKind::image) {
+    const bool multipart =
+        type == "multipart/form-data" && req.get_header_value("Content-Type").find("boundary=") != std::string::npos;
+    if (!multipart && !format_from_media_type(type)) {
+      throw ApiError(415, "unsupported_media_type",
+                     "send the image as image/png, image/jpeg, image/bmp, image/tiff or image/webp, or as "
+                     "multipart/form-data with a file field 'image'",
+                     {{"content_type", type},
+                      {"supported",
+                       {"image/png", "image/jpeg", "image/bmp", "image/tiff", "image/webp", "multipart/form-data"}}});
+    }
+  }
+  if (t_connection) t_connection->stream.allow_body(length);
+}
+
+HandlerResponse ServerState::gate(const Request& req, Response& res) {
+  Connection* c = t_connection;
+  const Route* route = find_route(req.path);
+  if (c) {
+    if (!c->counted) {
+      c->counted = true;
+      metrics.request_started();
+    }
+    c->route = route ? metrics.route_index(route->path) : metrics.route_index("");
+  }
+  add_cors(req, res);
+  const std::string length = trim(req.get_header_value("Content-Length"));
+  const bool declares_body = req.has_header("Transfer-Encoding") || (!length.empty() && length != "0");
+  auto close_unread = [&] {
+    if (c && declares_body) c->close_after = c->linger = true;
+  };
+  try {
+    if (req.method == "OPTIONS") {
+      close_unread();
+      if (!route) throw ApiError(404, "not_found", "no such endpoint", {{"path", req.path}});
+      res.status = 204;
+      res.set_header("Allow", allow_header(*route));
+      if (res.has_header("Access-Control-Allow-Origin") && req.has_header("Access-Control-Request-Method")) {
+        res.set_header("Access-Control-Allow-Methods", allow_header(*route));
+        res.set_header("Access-Control-Allow-Headers", "Authorization, Content-Type, Accept");
+        res.set_header("Access-Control-Max-Age", "600");
+      }
+      return HandlerResponse::Handled;
+    }
+    if (!route) throw ApiError(404, "not_found", "no such endpoint", {{"path", req.path}});
+    const bool allowed = req.method == route->method || (req.method == "HEAD" && std::string(route->method) == "GET");
+    if (!allowed) {
+      throw ApiError(405, "method_not_allowed", req.method + " is not allowed on " + route->path,
+                     {{"allow", allow_header(*route)}}, {{"Allow", allow_header(*route)}});
+    }
+    if (route->authenticated && !config.token.empty()) check_token(req);
+    if (draining && route->body != BodyKind::none) throw ApiError(503, "draining", "the server is shutting down");
+    if (route->body != BodyKind::none) {
+      check_body_headers(req, *route);
+    } else {
+      close_unread();  // cpp-httplib does not read a GET body; the connection cannot be reused
+    }
+    return HandlerResponse::Unhandled;
+  } catch (...) {
+    close_unread();
+    write_error(res, map_exception(std::current_exception()));
+    return HandlerResponse::Handled;
+  }
+}
+
+void ServerState::account(const Request& req, const Response& res) {
+  Connection* c = t_connection;
+  double ms = 0;
+  std::size_t route = metrics.route_index("");
+  if (c) {
+    ms = std::chrono::duration<double, std::milli>(Clock::now() - c->started).count();
+    route = c->route;
+  }
+  metrics.record_request(route, res.status, ms / 1000.0, req.body.size(), res.body.size());
+  if (res.status >= 400) metrics.record_rejection(c && !c->error_code.empty() ? c->error_code : "http_" + std::to_string(res.status));
+  if (c && c->counted) {
+    c->counted = false;
+    metrics.request_finished();
+  }
+  log_request(req.remote_addr, req.method, req.path, res.status, ms, req.body.size(), res.body.size());
+}
+
+// ---- connections
+
+void ServerState::adopt(socket_t fd) {
+  const int one = 1;
+  ::setsockopt(fd, IPPROTO_TCP, TCP_NODELAY, &one, sizeof one);
+  ++open_connections;
+  std::shared_ptr<Connection> connection(new Connection(fd, config.read_timeout, config.write_timeout),
+                                         [this](Connection* c) {
+                                           delete c;
+                                           --open_connections;
+                                         });
+  if (t_overflow) {
+    // The queue is full: answer 503 once the request has arrived, from the poller.
+    poller->hold(std::move(connection), Poller::Purpose::reject, Clock::now() + reject_wait);
+    return;
+  }
+  serve(connection);
+}
+
+void ServerState::serve(const std::shared_ptr<Connection>& connection) {
+  Connection& c = *connection;
+  for (;;) {
+    if (!c.stream.readable_now()) {
+      if (draining) break;
+      const auto wait = c.requests_served == 0 ? config.read_timeout : config.keep_alive_timeout;
+      poller->hold(connection, Poller::Purpose::idle, Clock::now() + wait);
+      return;
+    }
+    c.started = Clock::now();
+    c.counted = false;
+    c.close_after = false;
+    c.linger = false;
+    c.error_code.clear();
+    c.route = metrics.route_index("");
+    c.stream.begin_request(head_limit);
+    const bool last = c.requests_served + 1 >= config.keep_alive_max_count || draining;
+    bool closed = false;
+    bool ok = false;
+    t_connection = &c;
+    try {
+      ok = http.serve_request(c.stream, last, closed);
+    } catch (...) {
+      ok = false;
+    }
+    t_connection = nullptr;
+    ++c.requests_served;
+    if (c.counted) {  // no answer was written (the client went away)
+      c.counted = false;
+      metrics.request_finished();
+    }
+    if (!ok || closed || last || c.close_after || draining) break;
+  }
+  finish(connection);
+}
+
+void ServerState::finish(const std::shared_ptr<Connection>& connection) {
+  if (connection->linger) {
+    // An answer was sent before the body was read: stop sending, and take in (and drop) what the
+    // client still sends for a moment, so that closing does not reset the connection under the
+    // answer.
+    connection->stream.shutdown_write();
+    poller->hold(connection, Poller::Purpose::linger, Clock::now() + linger_time);
+  } else {
+    connection->stream.close();
+  }
+}
+
+void ServerState::reject(const std::shared_ptr<Connection>& connection) {
+  Connection& c = *connection;
+  const auto start = Clock::now();
+  // Read what has arrived, without waiting, to log the request line.
+  std::string head;
+  char buf[4096];
+  while (head.size() < 16384 && c.stream.is_open()) {
+    const ssize_t n = ::recv(c.stream.socket(), buf, sizeof buf, MSG_DONTWAIT);
+    if (n <= 0) break;
+    head.append(buf, static_cast<std::size_t>(n));
+  }
+  std::string method, path;
+  const auto line_end = head.find("\r\n");
+  if (line_end != std::string::npos) {
+    const std::string line = head.substr(0, line_end);
+    const auto sp1 = line.find(' ');
+    const auto sp2 = sp1 == std::string::npos ? std::string::npos : line.find(' ', sp1 + 1);
+    if (sp2 != std::string::npos) {
+      method = line.substr(0, sp1);
+      path = line.substr(sp1 + 1, sp2 - sp1 - 1);
+      path = path.substr(0, path.find('?'));
+    }
+  }
+  const bool is_draining = draining.load();
+  const ErrorResponse e = map_exception(std::make_exception_ptr(
+      is_draining ? ApiError(503, "draining", "the server is shutting down")
+                  : ApiError(503, "queue_full", "the server is busy; retry later")));
+  const std::string body = e.body.is_null() ? std::string("{}") : dump(e.body);
+  std::string response = "HTTP/1.1 503 " + std::string(status_text(503)) +
+                         "\r\nContent-Type: application/json\r\nContent-Length: " + std::to_string(body.size()) +
+                         "\r\nConnection: close\r\n";
+  for (const auto& [k, v] : e.headers) response += k + ": " + v + "\r\n";
+  response += "\r\n" + body;
+  if (c.stream.is_open()) {
+    [[maybe_unused]] const ssize_t n =
+        ::send(c.stream.socket(), response.data(), response.size(), MSG_DONTWAIT | MSG_NOSIGNAL);
+  }
+
+  const Route* route = find_route(path);
+  metrics.record_request(metrics.route_index(route ? route->path : ""), 503,
+                         std::chrono::duration<double>(Clock::now() - start).count(), 0, body.size());
+  metrics.record_rejection(e.code);
+  std::string remote;
+  int port = 0;
+  if (c.stream.is_open()) c.stream.get_remote_ip_and_port(remote, port);
+  log_request(remote, method, path, 503, std::chrono::duration<double, std::milli>(Clock::now() - start).count(), 0,
+              body.size());
+  c.linger = true;
+  finish(connection);
+}
+
+}  // namespace
+
+// ---------------------------------------------------------------------------------------------
+
+struct Server::Impl {
+  explicit Impl(Config config) : state(std::move(config)) {}
+
+  ServerState state;
+  std::thread listener;
+  std::mutex mutex;
+  std::condition_variable cv;
+  bool started = false;
+  bool listen_done = false;
+  bool stopped = false;
+  int port = -1;
+};
+
+Server::Server(Config config) : impl_(std::make_unique<Impl>(std::move(config))) {}
+
+Server::~Server() {
+  try {
+    stop();
+  } catch (...) {
+  }
+}
+
+int Server::start() {
+  Impl& im = *impl_;
+  ServerState& s = im.state;
+  const Config& cfg = s.config;
+  if (im.started) return im.port;
+
+  auto to_sec_usec = [](std::chrono::milliseconds d) {
+    return std::make_pair(static_cast<time_t>(d.count() / 1000), static_cast<time_t>((d.count() % 1000) * 1000));
+  };
+  // The library's own limits, as a second line behind the gate.
+  s.http.set_payload_max_length(cfg.max_body_bytes);
+  const auto [rs, ru] = to_sec_usec(cfg.read_timeout);
+  s.http.set_read_timeout(rs, ru);
+  const auto [ws, wu] = to_sec_usec(cfg.write_timeout);
+  s.http.set_write_timeout(ws, wu);
+  s.http.set_keep_alive_max_count(cfg.keep_alive_max_count);
+  s.http.set_keep_alive_timeout(std::max<time_t>(1, static_cast<time_t>(cfg.keep_alive_timeout.count() / 1000)));
+  s.http.set_tcp_nodelay(true);
+  // SO_REUSEADDR only: the library's default adds SO_REUSEPORT, which lets a second daemon bind the
+  // same port silently.
+  s.http.set_socket_options([](socket_t sock) {
+    const int yes = 1;
+    ::setsockopt(sock, SOL_SOCKET, SO_REUSEADDR, &yes, sizeof yes);
+  });
+
+  for (const Route& r : s.routes) {
+    std::string pattern;
+    for (const char* p = r.path; *p; ++p) {
+      if (*p == '.') pattern += '\\';
+      pattern += *p;
+    }
+    ServerState* state = &s;
+    auto handler = [state, &r](const Request& req, Response& res) {
+      try {
+        r.handle(*state, req, res);
+        if (res.status < 0) res.status = 200;
+      } catch (...) {
+        state->write_error(res, map_exception(std::current_exception()));
+      }
+      if (state->draining) {
+        res.set_header("Connection", "close");
+        if (t_connection) t_connection->close_after = true;
+      }
+    };
+    if (std::string(r.method) == "GET") {
+      s.http.Get(pattern, handler);
+    } else {
+      s.http.Post(pattern, handler);
+    }
+  }
+  s.http.set_pre_routing_handler([&s](const Request& req, Response& res) { return s.gate(req, res); });
+  s.http.set_expect_100_continue_handler([&s](const Request& req, Response& res) {
+    // Refuse before the client sends the body, with the same checks as the gate.
+    return s.gate(req, res) == HandlerResponse::Handled ? res.status : 100;
+  });
+  s.http.set_error_handler(httplib::Server::HandlerWithResponse([&s](const Request&, Response& res) {
+    if (!res.body.empty()) return HandlerResponse::Unhandled;  // already one of ours
+    s.write_error(res, map_status(res.status));
+    return HandlerResponse::Handled;
+  }));
+  s.http.set_exception_handler([&s](const Request&, Response& res, std::exception_ptr ep) {
+    s.write_error(res, map_exception(ep));
+  });
+  s.http.set_logger([&s](const Request& req, const Response& res) { s.account(req, res); });
+  s.http.adopt = [&s](socket_t fd) { s.adopt(fd); };
+
+  s.poller = std::make_unique<Poller>([&s](std::shared_ptr<Connection> c) {
+    if (!s.pool->try_submit([&s, c] { s.serve(c); })) s.reject(c);
+  },
+                                      [&s](std::shared_ptr<Connection> c) { s.reject(c); });
+  s.pool = std::make_unique<WorkerPool>(cfg.worker_threads(), cfg.queue, [](std::function<void()> job) {
+    t_overflow = true;
+    job();  // adopt() sees the flag and hands the connection to the poller for a 503
+    t_overflow = false;
+  });
+  s.http.new_task_queue = [&s] { return new TaskQueueHandle(*s.pool); };
+  s.poller->start();
+
+  if (cfg.port == 0) {
+    im.port = s.http.bind_to_any_port(cfg.host);
+  } else {
+    im.port = s.http.bind_to_port(cfg.host, cfg.port) ? cfg.port : -1;
+  }
+  if (im.port <= 0) {
+    s.poller->stop();
+    s.pool->shutdown();
+    throw std::runtime_error("cannot listen on " + cfg.host + ":" + std::to_string(cfg.port) + ": " +
+                             std::strerror(errno));
+  }
+  s.http.widen_backlog();
+  im.listener = std::thread([&im] {
+    im.state.http.listen_after_bind();
+    std::lock_guard<std::mutex> lock(im.mutex);
+    im.listen_done = true;
+    im.cv.notify_all();
+  });
+  // stop() is a no-op until the accept loop runs; wait for it so that a quick stop is not lost.
+  while (!s.http.is_running()) {
+    {
+      std::lock_guard<std::mutex> lock(im.mutex);
+      if (im.listen_done) break;
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(1));
+  }
+  im.started = true;
+  s.log_event("listening", {{"address", "http://" + cfg.host + ":" + std::to_string(im.port)},
+                            {"threads", cfg.worker_threads()},
+                            {"queue", cfg.queue},
+                            {"version", CONNECT2D_VERSION}});
+  return im.port;
+}
+
+int Server::port() const { return impl_->port; }
+
+bool Server::drain(std::chrono::milliseconds timeout) {
+  Impl& im = *impl_;
+  ServerState& s = im.state;
+  if (!im.started) return true;
+  const auto deadline = Clock::now() + timeout;
+  if (!s.draining.exchange(true)) {
+    s.log_event("draining", {{"in_flight", s.metrics.in_flight()}});
+    s.poller->close_idle();
+    s.http.stop();  // closes the listening socket; the accept loop then shuts the pool down
+  }
+  std::unique_lock<std::mutex> lock(im.mutex);
+  if (!im.cv.wait_until(lock, deadline, [&] { return im.listen_done; })) {
+    s.log_event("drain timed out", {{"in_flight", s.metrics.in_flight()}});
+    return false;
+  }
+  lock.unlock();
+  if (!im.stopped) {
+    im.stopped = true;
+    if (im.listener.joinable()) im.listener.join();
+    s.poller->stop();
+    s.log_event("stopped");
+  }
+  return true;
+}
+
+void Server::stop() {
+  if (!impl_->started) return;
+  drain(std::chrono::hours(24 * 365));
+}
+
+bool Server::ready() const { return impl_->started && !impl_->state.draining; }
+
+long Server::in_flight() const { return impl_->state.metrics.in_flight(); }
+
+std::vector<RouteInfo> Server::routes() const {
+  std::vector<RouteInfo> out;
+  for (const Route& r : impl_->state.routes) out.push_back({r.method, r.path, r.authenticated});
+  return out;
+}
+
+}  // namespace connect2d::server
