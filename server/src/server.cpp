@@ -289,7 +289,7 @@ struct ServerState {
       char buf[96];
       std::snprintf(buf, sizeof buf, " %d %.3fms in=%llu out=%llu", status, ms, static_cast<unsigned long long>(in),
                     static_cast<unsigned long long>(out));
-      emit(utc_now() + " " + remote + " " + printable(method.empty() ? "-" : method) + " " +
+      emit(utc_now() + " " + (remote.empty() ? "-" : remote) + " " + printable(method.empty() ? "-" : method) + " " +
            printable(path.empty() ? "-" : path) + buf);
     }
   }
@@ -532,12 +532,17 @@ HandlerResponse ServerState::gate(const Request& req, Response& res) {
   add_cors(req, res);
   const std::string length = trim(req.get_header_value("Content-Length"));
   const bool declares_body = req.has_header("Transfer-Encoding") || (!length.empty() && length != "0");
-  auto close_unread = [&] {
-    if (c && declares_body) c->close_after = c->linger = true;
+  // A body left unread (or a POST whose body has no framing) would be parsed as the next request:
+  // answer, then close.
+  auto close_unread = [&](bool always) {
+    if (c && (declares_body || always)) {
+      c->close_after = c->linger = true;
+      res.set_header("Connection", "close");
+    }
   };
   try {
     if (req.method == "OPTIONS") {
-      close_unread();
+      close_unread(false);
       if (!route) throw ApiError(404, "not_found", "no such endpoint", {{"path", req.path}});
       res.status = 204;
       res.set_header("Allow", allow_header(*route));
@@ -559,11 +564,11 @@ HandlerResponse ServerState::gate(const Request& req, Response& res) {
     if (route->body != BodyKind::none) {
       check_body_headers(req, *route);
     } else {
-      close_unread();  // cpp-httplib does not read a GET body; the connection cannot be reused
+      close_unread(false);  // cpp-httplib does not read a GET body; the connection cannot be reused
     }
     return HandlerResponse::Unhandled;
   } catch (...) {
-    close_unread();
+    close_unread(req.method != "GET" && req.method != "HEAD");
     write_error(res, map_exception(std::current_exception()));
     return HandlerResponse::Handled;
   }
@@ -787,6 +792,10 @@ int Server::start() {
   });
   s.http.set_error_handler(httplib::Server::HandlerWithResponse([&s](const Request&, Response& res) {
     if (!res.body.empty()) return HandlerResponse::Unhandled;  // already one of ours
+    // cpp-httplib's own refusals (malformed request line or headers, URI too long) leave the
+    // connection in an unknown state: close it.
+    if (t_connection) t_connection->close_after = true;
+    res.set_header("Connection", "close");
     s.write_error(res, map_status(res.status));
     return HandlerResponse::Handled;
   }));
@@ -838,6 +847,7 @@ int Server::start() {
   s.log_event("listening", {{"address", "http://" + cfg.host + ":" + std::to_string(im.port)},
                             {"threads", cfg.worker_threads()},
                             {"queue", cfg.queue},
+                            {"pid", static_cast<long>(::getpid())},
                             {"version", CONNECT2D_VERSION}});
   return im.port;
 }

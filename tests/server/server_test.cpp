@@ -1,0 +1,480 @@
+// Endpoints, answers, authentication, CORS, concurrency, draining, metrics and logs of the server.
+#include <atomic>
+#include <future>
+#include <set>
+
+#include "connect2d/io/json.hpp"
+#include "connect2d/io/points.hpp"
+#include "connect2d/reconstruct.hpp"
+#include "test_support.hpp"
+
+namespace connect2d::server::test {
+namespace {
+
+const httplib::Headers no_headers;
+
+httplib::Result post_json(httplib::Client& c, const std::string& path, const std::string& body,
+                          const httplib::Headers& headers = no_headers) {
+  return c.Post(path.c_str(), headers, body, "application/json");
+}
+
+TEST(Endpoints, HealthAndReadiness) {
+  Running s;
+  auto c = s.client();
+  auto h = c.Get("/healthz");
+  ASSERT_TRUE(h);
+  EXPECT_EQ(h->status, 200);
+  EXPECT_EQ(json::parse(h->body)["status"], "ok");
+  auto r = c.Get("/readyz");
+  ASSERT_TRUE(r);
+  EXPECT_EQ(r->status, 200);
+  EXPECT_EQ(json::parse(r->body)["status"], "ready");
+  auto head = c.Head("/healthz");
+  ASSERT_TRUE(head);
+  EXPECT_EQ(head->status, 200);
+  EXPECT_TRUE(head->body.empty());
+}
+
+TEST(Endpoints, ReconstructAnswersWhatTheCommandLinePrints) {
+  Running s;
+  auto c = s.client();
+  const auto pts = flower(200);
+  const std::string body = points_body(pts);
+  auto r = post_json(c, "/v1/reconstruct", body);
+  ASSERT_TRUE(r);
+  ASSERT_EQ(r->status, 200) << r->body;
+  EXPECT_EQ(r->get_header_value("Content-Type"), "application/json");
+  json got = json::parse(r->body);
+
+  // The same document io::to_json gives for the same points, times aside.
+  const Result direct = reconstruct(io::parse_points_json(body, "x"));
+  json want = io::to_json(direct, false);
+  got["stats"].erase("times_ms");
+  want["stats"].erase("times_ms");
+  EXPECT_EQ(got, want);
+  ASSERT_EQ(got["curves"].size(), 1u);
+  EXPECT_EQ(got["curves"][0]["indices"].size(), 200u);
+}
+
+TEST(Endpoints, ReconstructTakesXYArraysAndOptions) {
+  Running s;
+  auto c = s.client();
+  json xy = {{"x", json::array()}, {"y", json::array()}};
+  for (const auto& p : circle(40)) {
+    xy["x"].push_back(p[0]);
+    xy["y"].push_back(p[1]);
+  }
+  auto r = post_json(c, "/v1/reconstruct", xy.dump());
+  ASSERT_TRUE(r);
+  ASSERT_EQ(r->status, 200) << r->body;
+  EXPECT_EQ(json::parse(r->body)["curves"][0]["indices"].size(), 40u);
+
+  // Two clusters: one curve in single mode, two in components mode; stages on request.
+  auto two = circle(30, 10, 0, 0);
+  for (const auto& p : circle(30, 10, 1000, 0)) two.push_back(p);
+  auto single = post_json(c, "/v1/reconstruct", points_body(two, {{"mode", "single"}}));
+  auto comps = post_json(c, "/v1/reconstruct", points_body(two, {{"mode", "components"}, {"stages", true},
+                                                                  {"delaunay", "subdiv2d"}}));
+  ASSERT_TRUE(single && comps);
+  ASSERT_EQ(single->status, 200) << single->body;
+  ASSERT_EQ(comps->status, 200) << comps->body;
+  EXPECT_EQ(json::parse(single->body)["curves"].size(), 1u);
+  const json cj = json::parse(comps->body);
+  EXPECT_EQ(cj["curves"].size(), 2u);
+  EXPECT_TRUE(cj.contains("stages"));
+  EXPECT_FALSE(json::parse(single->body).contains("stages"));
+}
+
+TEST(Endpoints, GeoJsonByQueryOrAccept) {
+  Running s;
+  auto c = s.client();
+  const std::string body = points_body(circle(20));
+  auto q = post_json(c, "/v1/reconstruct?format=geojson", body);
+  auto a = post_json(c, "/v1/reconstruct", body, {{"Accept", "application/geo+json"}});
+  auto j = post_json(c, "/v1/reconstruct?format=json", body, {{"Accept", "application/geo+json"}});
+  for (const auto* r : {&q, &a}) {
+    ASSERT_TRUE(*r);
+    ASSERT_EQ((*r)->status, 200) << (*r)->body;
+    EXPECT_EQ((*r)->get_header_value("Content-Type"), "application/geo+json");
+    const json doc = json::parse((*r)->body);
+    EXPECT_EQ(doc["type"], "FeatureCollection");
+    EXPECT_EQ(doc["features"][0]["geometry"]["type"], "Polygon");
+  }
+  ASSERT_TRUE(j);
+  EXPECT_EQ(j->get_header_value("Content-Type"), "application/json");
+  expect_error(post_json(c, "/v1/reconstruct?format=xml", body), 400, "invalid_parameter");
+}
+
+TEST(Endpoints, OpenApiDescribesExactlyTheRegisteredRoutes) {
+  Running s;
+  auto c = s.client();
+  auto r = c.Get("/openapi.json");
+  ASSERT_TRUE(r);
+  ASSERT_EQ(r->status, 200);
+  const json doc = json::parse(r->body);
+  EXPECT_EQ(doc["openapi"].get<std::string>().substr(0, 2), "3.");
+  std::set<std::pair<std::string, std::string>> documented, registered;
+  for (const auto& [path, item] : doc["paths"].items()) {
+    for (const auto& [method, op] : item.items()) {
+      std::string m = method;
+      for (char& ch : m) ch = static_cast<char>(std::toupper(static_cast<unsigned char>(ch)));
+      documented.insert({m, path});
+      EXPECT_TRUE(op.contains("responses")) << path;
+      if (method == "post") {
+        for (const char* code : {"400", "411", "413", "415", "422", "503"})
+          EXPECT_TRUE(op["responses"].contains(code)) << path << " lacks " << code;
+      }
+    }
+  }
+  for (const RouteInfo& route : s.server().routes()) registered.insert({route.method, route.path});
+  EXPECT_EQ(documented, registered);
+  EXPECT_TRUE(doc["components"]["schemas"].contains("Error"));
+}
+
+TEST(Errors, MalformedJsonAndWrongTypesName400TheField) {
+  Running s;
+  auto c = s.client();
+  auto syntax = post_json(c, "/v1/reconstruct", "{\"points\": [[0, 0], [1, 1]\n, oops]}");
+  expect_error(syntax, 400, "parse_error");
+  EXPECT_EQ(json::parse(syntax->body)["error"]["details"]["line"], 2);
+
+  auto type = post_json(c, "/v1/reconstruct", R"({"points": [[0, 0], [1, "a"], [2, 2]]})");
+  expect_error(type, 400, "parse_error");
+  EXPECT_EQ(json::parse(type->body)["error"]["details"]["field"], "points[1][1]");
+
+  auto pair = post_json(c, "/v1/reconstruct", R"({"points": [[0, 0], [1, 2, 3]]})");
+  expect_error(pair, 400, "parse_error");
+  EXPECT_EQ(json::parse(pair->body)["error"]["details"]["field"], "points[1]");
+
+  expect_error(post_json(c, "/v1/reconstruct", ""), 400, "parse_error");
+  expect_error(post_json(c, "/v1/reconstruct", R"({"pts": []})"), 400, "parse_error");
+  auto mode = post_json(c, "/v1/reconstruct", points_body(circle(5), {{"mode", "triangle"}}));
+  expect_error(mode, 400, "invalid_option");
+  EXPECT_EQ(json::parse(mode->body)["error"]["details"]["field"], "options.mode");
+  auto unknown = post_json(c, "/v1/reconstruct", points_body(circle(5), {{"colour", "red"}}));
+  expect_error(unknown, 400, "invalid_option");
+  auto stages = post_json(c, "/v1/reconstruct", points_body(circle(5), {{"stages", "yes"}}));
+  expect_error(stages, 400, "invalid_option");
+  expect_error(post_json(c, "/v1/reconstruct", R"({"points": [[0,0],[1,0],[0,1]], "options": 3})"), 400,
+               "invalid_option");
+}
+
+TEST(Errors, DegenerateGeometryIs422) {
+  Running s;
+  auto c = s.client();
+  auto few = post_json(c, "/v1/reconstruct", R"({"points": [[0, 0], [1, 1]]})");
+  expect_error(few, 422, "too_few_points");
+  auto line = post_json(c, "/v1/reconstruct", R"({"points": [[0, 0], [1, 1], [2, 2], [3, 3]]})");
+  expect_error(line, 422, "collinear");
+  auto dup = post_json(c, "/v1/reconstruct", R"({"points": [[0, 0], [0, 0], [0, 0]]})");
+  expect_error(dup, 422, "too_few_points");
+}
+
+TEST(Errors, NotFoundAndMethodNotAllowed) {
+  Running s;
+  auto c = s.client();
+  expect_error(c.Get("/nowhere"), 404, "not_found");
+  expect_error(c.Get("/v1/reconstruct/"), 404, "not_found");
+  expect_error(post_json(c, "/v2/reconstruct", "{}"), 404, "not_found");
+  auto get = c.Get("/v1/reconstruct");
+  expect_error(get, 405, "method_not_allowed");
+  EXPECT_EQ(get->get_header_value("Allow"), "POST, OPTIONS");
+  auto post = post_json(c, "/healthz", "{}");
+  expect_error(post, 405, "method_not_allowed");
+  EXPECT_EQ(post->get_header_value("Allow"), "GET, HEAD, OPTIONS");
+  auto del = c.Delete("/metrics");
+  expect_error(del, 405, "method_not_allowed");
+  // The server still answers on the same client.
+  auto ok = c.Get("/healthz");
+  ASSERT_TRUE(ok);
+  EXPECT_EQ(ok->status, 200);
+}
+
+TEST(Errors, LimitsAndMediaTypes) {
+  Config cfg;
+  cfg.max_body_bytes = 4096;
+  cfg.max_points = 50;
+  Running s(cfg);
+  auto c = s.client();
+  auto big = post_json(c, "/v1/reconstruct", points_body(circle(300)));
+  expect_error(big, 413, "body_too_large");
+  EXPECT_EQ(json::parse(big->body)["error"]["details"]["max_body_bytes"], 4096);
+  auto many = post_json(c, "/v1/reconstruct", json({{"x", std::vector<int>(60, 1)}, {"y", std::vector<int>(60, 2)}}).dump());
+  expect_error(many, 413, "too_many_points");
+  expect_error(c.Post("/v1/reconstruct", "0 0\n1 0\n0 1\n", "text/plain"), 415, "unsupported_media_type");
+  expect_error(c.Post("/v1/reconstruct", "points=1", "application/x-www-form-urlencoded"), 415,
+               "unsupported_media_type");
+  expect_error(c.Post("/v1/reconstruct/image", "GIF89a", "image/gif"), 415, "unsupported_media_type");
+  expect_error(c.Post("/v1/reconstruct", {{"Content-Encoding", "br"}}, "{}", "application/json"), 415,
+               "unsupported_encoding");
+  // Content-Encoding identity is the same as none.
+  auto identity = c.Post("/v1/reconstruct", {{"Content-Encoding", "identity"}}, points_body(circle(8)), "application/json");
+  ASSERT_TRUE(identity);
+  EXPECT_EQ(identity->status, 200) << identity->body;
+}
+
+TEST(Errors, PostWithoutLengthIs411) {
+  Running s;
+  const std::string raw = raw_exchange(s.port(),
+                                       "POST /v1/reconstruct HTTP/1.1\r\nHost: x\r\nContent-Type: application/json\r\n\r\n");
+  EXPECT_EQ(status_of(raw), 411) << raw;
+  EXPECT_EQ(body_of(raw)["error"]["code"], "length_required");
+  EXPECT_NE(raw.find("Connection: close"), std::string::npos) << raw;
+}
+
+TEST(Auth, TokenGuardsTheApiButNotProbes) {
+  Config cfg;
+  cfg.token = "s3cret-token";
+  Running s(cfg);
+  auto c = s.client();
+  const std::string body = points_body(circle(10));
+  auto none = post_json(c, "/v1/reconstruct", body);
+  expect_error(none, 401, "unauthorized");
+  EXPECT_EQ(none->get_header_value("WWW-Authenticate").rfind("Bearer", 0), 0u);
+  expect_error(post_json(c, "/v1/reconstruct", body, {{"Authorization", "Bearer wrong"}}), 401, "unauthorized");
+  expect_error(post_json(c, "/v1/reconstruct", body, {{"Authorization", "Bearer s3cret-token-and-more"}}), 401,
+               "unauthorized");
+  expect_error(post_json(c, "/v1/reconstruct", body, {{"Authorization", "Basic czNjcmV0LXRva2Vu"}}), 401,
+               "unauthorized");
+  expect_error(c.Get("/openapi.json"), 401, "unauthorized");
+  auto ok = post_json(c, "/v1/reconstruct", body, {{"Authorization", "Bearer s3cret-token"}});
+  ASSERT_TRUE(ok);
+  EXPECT_EQ(ok->status, 200) << ok->body;
+  c.set_bearer_token_auth("s3cret-token");
+  auto doc = c.Get("/openapi.json");
+  ASSERT_TRUE(doc);
+  EXPECT_EQ(doc->status, 200);
+  httplib::Client open = s.client();
+  for (const char* path : {"/healthz", "/readyz", "/metrics"}) {
+    auto r = open.Get(path);
+    ASSERT_TRUE(r);
+    EXPECT_EQ(r->status, 200) << path;
+  }
+  // The token is checked before the body is looked at.
+  expect_error(post_json(open, "/v1/reconstruct", "not json"), 401, "unauthorized");
+}
+
+TEST(Auth, OffByDefault) {
+  Running s;
+  auto c = s.client();
+  auto r = post_json(c, "/v1/reconstruct", points_body(circle(10)), {{"Authorization", "Bearer anything"}});
+  ASSERT_TRUE(r);
+  EXPECT_EQ(r->status, 200);
+}
+
+TEST(Cors, PreflightAndHeadersForAllowedOrigins) {
+  Config cfg;
+  cfg.cors_origins = {"https://app.example"};
+  Running s(cfg);
+  auto c = s.client();
+  auto pre = c.Options("/v1/reconstruct", {{"Origin", "https://app.example"},
+                                            {"Access-Control-Request-Method", "POST"},
+                                            {"Access-Control-Request-Headers", "content-type, authorization"}});
+  ASSERT_TRUE(pre);
+  EXPECT_EQ(pre->status, 204);
+  EXPECT_EQ(pre->get_header_value("Access-Control-Allow-Origin"), "https://app.example");
+  EXPECT_NE(pre->get_header_value("Access-Control-Allow-Methods").find("POST"), std::string::npos);
+  EXPECT_NE(pre->get_header_value("Access-Control-Allow-Headers").find("Authorization"), std::string::npos);
+  EXPECT_EQ(pre->get_header_value("Vary"), "Origin");
+  EXPECT_EQ(pre->get_header_value("Allow"), "POST, OPTIONS");
+
+  auto other = c.Options("/v1/reconstruct", {{"Origin", "https://evil.example"},
+                                              {"Access-Control-Request-Method", "POST"}});
+  ASSERT_TRUE(other);
+  EXPECT_EQ(other->status, 204);
+  EXPECT_FALSE(other->has_header("Access-Control-Allow-Origin"));
+  EXPECT_FALSE(other->has_header("Access-Control-Allow-Methods"));
+
+  auto actual = post_json(c, "/v1/reconstruct", points_body(circle(10)), {{"Origin", "https://app.example"}});
+  ASSERT_TRUE(actual);
+  EXPECT_EQ(actual->status, 200);
+  EXPECT_EQ(actual->get_header_value("Access-Control-Allow-Origin"), "https://app.example");
+  // Errors carry the header too, so that a browser can read them.
+  auto error = post_json(c, "/v1/reconstruct", "[]", {{"Origin", "https://app.example"}});
+  ASSERT_TRUE(error);
+  EXPECT_EQ(error->status, 422);
+  EXPECT_EQ(error->get_header_value("Access-Control-Allow-Origin"), "https://app.example");
+  expect_error(c.Options("/nowhere"), 404, "not_found");
+}
+
+TEST(Cors, WildcardAndOff) {
+  Config cfg;
+  cfg.cors_origins = {"*"};
+  Running any(cfg);
+  auto c = any.client();
+  auto r = c.Get("/healthz", {{"Origin", "https://whoever.example"}});
+  ASSERT_TRUE(r);
+  EXPECT_EQ(r->get_header_value("Access-Control-Allow-Origin"), "*");
+
+  Running off;
+  auto d = off.client();
+  auto pre = d.Options("/v1/reconstruct", {{"Origin", "https://app.example"}, {"Access-Control-Request-Method", "POST"}});
+  ASSERT_TRUE(pre);
+  EXPECT_EQ(pre->status, 204);
+  EXPECT_FALSE(pre->has_header("Access-Control-Allow-Origin"));
+}
+
+TEST(Concurrency, SixtyFourClientsGetTheirOwnAnswers) {
+  Running s;
+  std::atomic<int> good{0};
+  std::vector<std::thread> clients;
+  for (int id = 0; id < 64; ++id) {
+    clients.emplace_back([&, id] {
+      auto c = s.client();
+      for (int k = 0; k < 5; ++k) {
+        const std::size_t n = 10 + static_cast<std::size_t>(id) * 3 + static_cast<std::size_t>(k);
+        auto r = post_json(c, "/v1/reconstruct", points_body(circle(n, 50 + id)));
+        if (!r || r->status != 200) continue;
+        const json doc = json::parse(r->body);
+        if (doc["curves"].size() == 1 && doc["curves"][0]["indices"].size() == n && doc["stats"]["points"] == n)
+          ++good;
+      }
+    });
+  }
+  for (auto& t : clients) t.join();
+  EXPECT_EQ(good.load(), 64 * 5);
+}
+
+TEST(Drain, RequestsInFlightFinishAndNewOnesAreRefused) {
+  Config cfg;
+  cfg.threads = 1;
+  cfg.queue = 8;
+  Running s(cfg);
+  const std::string slow_body = points_body(flower(150000));
+  auto slow = std::async(std::launch::async, [&] {
+    auto c = s.client();
+    return post_json(c, "/v1/reconstruct", slow_body);
+  });
+  for (int i = 0; i < 2000 && s.server().in_flight() < 1; ++i) std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  ASSERT_GE(s.server().in_flight(), 1);
+  // This one waits in the queue behind the slow request, and is answered once draining started.
+  auto queued = std::async(std::launch::async, [&] {
+    auto c = s.client();
+    return c.Get("/readyz");
+  });
+  std::this_thread::sleep_for(std::chrono::milliseconds(200));
+
+  const auto t0 = std::chrono::steady_clock::now();
+  EXPECT_TRUE(s.server().drain(std::chrono::seconds(120)));
+  EXPECT_LT(std::chrono::steady_clock::now() - t0, std::chrono::seconds(120));
+  EXPECT_FALSE(s.server().ready());
+
+  auto done = slow.get();
+  ASSERT_TRUE(done) << httplib::to_string(done.error());
+  EXPECT_EQ(done->status, 200);
+  EXPECT_EQ(json::parse(done->body)["curves"].size(), 1u);
+  auto ready = queued.get();
+  expect_error(ready, 503, "draining");
+  EXPECT_EQ(ready->get_header_value("Retry-After"), "1");
+  // Nothing listens any more.
+  EXPECT_LT(connect_raw(s.port()), 0);
+  EXPECT_EQ(s.server().in_flight(), 0);
+}
+
+TEST(Overload, FullQueueIsAnswered503AtOnce) {
+  Config cfg;
+  cfg.threads = 1;
+  cfg.queue = 1;
+  Running s(cfg);
+  const std::string slow_body = points_body(flower(150000));
+  auto slow = std::async(std::launch::async, [&] {
+    auto c = s.client();
+    return post_json(c, "/v1/reconstruct", slow_body);
+  });
+  for (int i = 0; i < 2000 && s.server().in_flight() < 1; ++i) std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  ASSERT_GE(s.server().in_flight(), 1);
+  std::vector<std::future<std::pair<int, std::string>>> probes;
+  const auto t0 = std::chrono::steady_clock::now();
+  for (int i = 0; i < 6; ++i) {
+    probes.push_back(std::async(std::launch::async, [&] {
+      const std::string raw = raw_exchange(s.port(), "GET /healthz HTTP/1.1\r\nHost: x\r\n\r\n", std::chrono::seconds(30));
+      return std::make_pair(status_of(raw), raw);
+    }));
+  }
+  int rejected = 0, served = 0;
+  for (auto& p : probes) {
+    const auto [status, raw] = p.get();
+    if (status == 503) {
+      ++rejected;
+      EXPECT_EQ(body_of(raw)["error"]["code"], "queue_full") << raw;
+      EXPECT_NE(raw.find("Retry-After: 1"), std::string::npos) << raw;
+    } else if (status == 200) {
+      ++served;
+    }
+  }
+  EXPECT_GE(rejected, 4);  // one connection fits in the queue
+  EXPECT_EQ(rejected + served, 6);
+  auto done = slow.get();
+  ASSERT_TRUE(done);
+  EXPECT_EQ(done->status, 200);
+  (void)t0;
+  auto c = s.client();
+  auto m = c.Get("/metrics");
+  ASSERT_TRUE(m);
+  EXPECT_GE(metric(m->body, "connect2d_http_rejections_total{reason=\"queue_full\"}"), 4);
+}
+
+TEST(Metrics, CountWhatHappened) {
+  Running s;
+  auto c = s.client();
+  for (int i = 0; i < 3; ++i) ASSERT_EQ(post_json(c, "/v1/reconstruct", points_body(circle(25)))->status, 200);
+  ASSERT_EQ(post_json(c, "/v1/reconstruct", "[[0,0],[1,1],[2,2]]")->status, 422);
+  ASSERT_EQ(post_json(c, "/v1/reconstruct", "{")->status, 400);
+  ASSERT_EQ(c.Get("/nowhere")->status, 404);
+  auto m = c.Get("/metrics");
+  ASSERT_TRUE(m);
+  EXPECT_EQ(m->status, 200);
+  EXPECT_EQ(m->get_header_value("Content-Type").rfind("text/plain", 0), 0u);
+  const std::string& t = m->body;
+  EXPECT_EQ(metric(t, "connect2d_http_requests_total{route=\"/v1/reconstruct\",status=\"200\"}"), 3);
+  EXPECT_EQ(metric(t, "connect2d_http_requests_total{route=\"/v1/reconstruct\",status=\"422\"}"), 1);
+  EXPECT_EQ(metric(t, "connect2d_http_requests_total{route=\"/v1/reconstruct\",status=\"400\"}"), 1);
+  EXPECT_EQ(metric(t, "connect2d_http_requests_total{route=\"other\",status=\"404\"}"), 1);
+  EXPECT_EQ(metric(t, "connect2d_http_rejections_total{reason=\"collinear\"}"), 1);
+  EXPECT_EQ(metric(t, "connect2d_http_rejections_total{reason=\"parse_error\"}"), 1);
+  EXPECT_EQ(metric(t, "connect2d_http_rejections_total{reason=\"not_found\"}"), 1);
+  EXPECT_EQ(metric(t, "connect2d_points_processed_total"), 75);
+  EXPECT_EQ(metric(t, "connect2d_http_request_duration_seconds_count{route=\"/v1/reconstruct\"}"), 5);
+  EXPECT_EQ(metric(t, "connect2d_http_request_duration_seconds_bucket{route=\"/v1/reconstruct\",le=\"+Inf\"}"), 5);
+  // The /metrics request itself is in flight while it renders.
+  EXPECT_EQ(metric(t, "connect2d_http_requests_in_flight"), 1);
+  EXPECT_EQ(metric(t, "connect2d_ready"), 1);
+}
+
+TEST(Logs, OneLinePerRequestInTextAndJson) {
+  {
+    Running s;
+    auto c = s.client();
+    ASSERT_EQ(c.Get("/healthz")->status, 200);
+    ASSERT_EQ(c.Get("/nowhere")->status, 404);
+    const auto lines = s.log_lines();
+    std::size_t requests = 0;
+    for (const auto& l : lines) {
+      if (l.find(" GET /healthz 200 ") != std::string::npos) ++requests;
+      if (l.find(" GET /nowhere 404 ") != std::string::npos) ++requests;
+    }
+    EXPECT_EQ(requests, 2u);
+  }
+  Config cfg;
+  cfg.log_format = LogFormat::json;
+  Running s(cfg);
+  auto c = s.client();
+  ASSERT_EQ(post_json(c, "/v1/reconstruct", points_body(circle(10)))->status, 200);
+  bool found = false;
+  for (const auto& l : s.log_lines()) {
+    const json j = json::parse(l, nullptr, false);
+    ASSERT_TRUE(j.is_object()) << l;
+    if (j.value("path", "") == "/v1/reconstruct") {
+      found = true;
+      EXPECT_EQ(j["method"], "POST");
+      EXPECT_EQ(j["status"], 200);
+      EXPECT_TRUE(j["duration_ms"].is_number());
+      EXPECT_GT(j["bytes_in"].get<int>(), 0);
+      EXPECT_GT(j["bytes_out"].get<int>(), 0);
+    }
+  }
+  EXPECT_TRUE(found);
+}
+
+}  // namespace
+}  // namespace connect2d::server::test
