@@ -1,10 +1,13 @@
 #!/usr/bin/env bash
-# Sets up the machine, builds the release preset and runs connect2d on an example point set:
-# prints the boundary as JSON and writes a picture to build/example.svg.
+# Sets up the machine, builds the release preset, reconstructs an example point set (JSON on
+# standard output, a picture in build/example.svg), then runs the HTTP daemon connect2d-server in the
+# foreground on 127.0.0.1:8080 until Ctrl-C or SIGTERM. Arguments go to the daemon
+# (see build/release/bin/connect2d-server --help), e.g. scripts/run.sh --port 9000.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 scripts/setup.sh
 scripts/build.sh release
-input="${1:-tests/data/example-star.txt}"
-build/release/bin/connect2d reconstruct "$input" --stages --svg build/example.svg --pretty
+build/release/bin/connect2d reconstruct tests/data/example-star.txt --stages --svg build/example.svg --pretty
 echo "picture written to build/example.svg" >&2
+echo "starting connect2d-server; try: curl -s localhost:8080/healthz" >&2
+exec build/release/bin/connect2d-server "$@"

@@ -7,6 +7,7 @@ packages=(
   libopencv-dev libcgal-dev libgmp-dev libmpfr-dev
   nlohmann-json3-dev libcpp-httplib-dev
   libgtest-dev libgmock-dev libbenchmark-dev
+  wrk curl
 )
 
 missing=()

@@ -642,6 +642,12 @@ void ServerState::serve(const std::shared_ptr<Connection>& connection) {
       metrics.request_finished();
     }
     if (!ok || closed || last || c.close_after || draining) break;
+    // Fairness: with other connections waiting, this one's next request goes to the back of the
+    // queue instead of taking the worker again.
+    if (c.stream.readable_now() && pool->queued() > 0) {
+      if (!pool->try_submit([this, connection] { serve(connection); })) reject(connection);
+      return;
+    }
   }
   finish(connection);
 }
@@ -691,15 +697,14 @@ void ServerState::reject(const std::shared_ptr<Connection>& connection) {
                          "\r\nConnection: close\r\n";
   for (const auto& [k, v] : e.headers) response += k + ": " + v + "\r\n";
   response += "\r\n" + body;
-  if (c.stream.is_open()) {
-    [[maybe_unused]] const ssize_t n =
-        ::send(c.stream.socket(), response.data(), response.size(), MSG_DONTWAIT | MSG_NOSIGNAL);
-  }
-
   const Route* route = find_route(path);
   metrics.record_request(metrics.route_index(route ? route->path : ""), 503,
                          std::chrono::duration<double>(Clock::now() - start).count(), 0, body.size());
   metrics.record_rejection(e.code);
+  if (c.stream.is_open()) {
+    [[maybe_unused]] const ssize_t n =
+        ::send(c.stream.socket(), response.data(), response.size(), MSG_DONTWAIT | MSG_NOSIGNAL);
+  }
   std::string remote;
   int port = 0;
   if (c.stream.is_open()) c.stream.get_remote_ip_and_port(remote, port);

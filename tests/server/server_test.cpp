@@ -417,6 +417,8 @@ TEST(Overload, FullQueueIsAnswered503AtOnce) {
 TEST(Metrics, CountWhatHappened) {
   Running s;
   auto c = s.client();
+  // One connection: each request is accounted for before the next one is read.
+  c.set_keep_alive(true);
   for (int i = 0; i < 3; ++i) ASSERT_EQ(post_json(c, "/v1/reconstruct", points_body(circle(25)))->status, 200);
   ASSERT_EQ(post_json(c, "/v1/reconstruct", "[[0,0],[1,1],[2,2]]")->status, 422);
   ASSERT_EQ(post_json(c, "/v1/reconstruct", "{")->status, 400);
@@ -447,11 +449,15 @@ TEST(Logs, OneLinePerRequestInTextAndJson) {
     auto c = s.client();
     ASSERT_EQ(c.Get("/healthz")->status, 200);
     ASSERT_EQ(c.Get("/nowhere")->status, 404);
-    const auto lines = s.log_lines();
+    // A line is written just after its answer: give the last one a moment.
     std::size_t requests = 0;
-    for (const auto& l : lines) {
-      if (l.find(" GET /healthz 200 ") != std::string::npos) ++requests;
-      if (l.find(" GET /nowhere 404 ") != std::string::npos) ++requests;
+    for (int attempt = 0; attempt < 200 && requests != 2; ++attempt) {
+      if (attempt > 0) std::this_thread::sleep_for(std::chrono::milliseconds(10));
+      requests = 0;
+      for (const auto& l : s.log_lines()) {
+        if (l.find(" GET /healthz 200 ") != std::string::npos) ++requests;
+        if (l.find(" GET /nowhere 404 ") != std::string::npos) ++requests;
+      }
     }
     EXPECT_EQ(requests, 2u);
   }
@@ -460,6 +466,9 @@ TEST(Logs, OneLinePerRequestInTextAndJson) {
   Running s(cfg);
   auto c = s.client();
   ASSERT_EQ(post_json(c, "/v1/reconstruct", points_body(circle(10)))->status, 200);
+  ASSERT_EQ(c.Get("/healthz")->status, 200);
+  c.stop();
+  std::this_thread::sleep_for(std::chrono::milliseconds(100));
   bool found = false;
   for (const auto& l : s.log_lines()) {
     const json j = json::parse(l, nullptr, false);
