@@ -79,13 +79,16 @@ args=(--port 0 --log-format json)
 "$bin" "${args[@]}" 2> "$work/server.log" &
 pid=$!
 port=""
+daemon_pid=""
 for _ in $(seq 1 100); do
-  port="$(sed -n 's/.*"address":"http:\/\/[^"]*:\([0-9]*\)".*/\1/p' "$work/server.log" | head -1)"
-  [ -n "$port" ] && break
+  # The first line is {"address": ..., "event": "listening", "pid": ...}; wait until it is complete.
+  first="$(head -1 "$work/server.log")"
+  port="$(printf '%s' "$first" | sed -n 's/.*"address":"http:\/\/[^"]*:\([0-9]*\)".*/\1/p')"
+  daemon_pid="$(printf '%s' "$first" | sed -n 's/.*"pid":\([0-9]*\).*/\1/p')"
+  [ -n "$port" ] && [ -n "$daemon_pid" ] && break
   sleep 0.1
 done
-[ -n "$port" ] || { echo "load.sh: the daemon did not start:" >&2; cat "$work/server.log" >&2; exit 1; }
-daemon_pid="$(sed -n 's/.*"pid":\([0-9]*\).*/\1/p' "$work/server.log" | head -1)"
+[ -n "$port" ] && [ -n "$daemon_pid" ] || { echo "load.sh: the daemon did not start:" >&2; cat "$work/server.log" >&2; exit 1; }
 rss() { awk '/^VmRSS/ {print $2 " kB"}' "/proc/$daemon_pid/status"; }
 
 url="http://127.0.0.1:$port/v1/reconstruct"
