@@ -4,6 +4,10 @@ add_executable(connect2d
   args.cpp
   files.cpp
   reconstruct_command.cpp
+  image_command.cpp
+  video_command.cpp
 )
-target_link_libraries(connect2d PRIVATE connect2d::core connect2d::io connect2d::warnings)
+find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc imgcodecs videoio video)
+target_link_libraries(connect2d PRIVATE connect2d::core connect2d::io connect2d::sampling connect2d::warnings
+                      Threads::Threads opencv_core opencv_imgproc opencv_imgcodecs opencv_videoio opencv_video)
 target_compile_definitions(connect2d PRIVATE CONNECT2D_VERSION="${PROJECT_VERSION}")

@@ -46,5 +46,7 @@ struct Command {
 };
 
 int run_reconstruct(const std::vector<std::string>& args);
+int run_image(const std::vector<std::string>& args);
+int run_video(const std::vector<std::string>& args);
 
 }  // namespace connect2d::cli

@@ -22,6 +22,9 @@ const std::vector<Command>& commands() {
   static const std::vector<Command> table = {
       {"reconstruct", "closed boundary through a point set (text or JSON in; JSON, GeoJSON, SVG out)",
        run_reconstruct},
+      {"image", "closed boundaries of the shapes in a picture (PNG, JPEG, BMP, TIFF, WebP; JSON, SVG out)",
+       run_image},
+      {"video", "closed boundaries of the moving shapes in a video, one JSON line per frame", run_video},
   };
   return table;
 }

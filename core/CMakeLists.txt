@@ -31,3 +31,4 @@ target_compile_definitions(connect2d_core PUBLIC
   $<$<BOOL:${CONNECT2D_WITH_CGAL}>:CONNECT2D_WITH_CGAL=1>)
 
 add_subdirectory(io)
+add_subdirectory(sampling)

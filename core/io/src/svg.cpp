@@ -93,12 +93,14 @@ std::string format_ms(double ms) {
 // Data coordinates to canvas coordinates, y up.
 struct Frame {
   double min_x = 0;
+  double min_y = 0;
   double max_y = 0;
   double scale = 1;
   double offset_x = 0;
   double offset_y = 0;
+  bool y_down = false;
   double x(const Point& p) const { return offset_x + (p.x - min_x) * scale; }
-  double y(const Point& p) const { return offset_y + (max_y - p.y) * scale; }
+  double y(const Point& p) const { return offset_y + (y_down ? p.y - min_y : max_y - p.y) * scale; }
 };
 
 void put_xy(std::string& out, const Frame& f, const Point& p) {
@@ -130,12 +132,24 @@ std::string to_svg(const std::vector<Point>& points, const Result& result, const
     min_y = std::min(min_y, p.y);
     max_y = std::max(max_y, p.y);
   }
+  const bool background = !options.background_href.empty() && options.background_width > 0 &&
+                          options.background_height > 0 && std::isfinite(options.background_x) &&
+                          std::isfinite(options.background_y) && std::isfinite(options.background_width) &&
+                          std::isfinite(options.background_height);
+  if (background) {
+    min_x = std::min(min_x, options.background_x);
+    max_x = std::max(max_x, options.background_x + options.background_width);
+    min_y = std::min(min_y, options.background_y);
+    max_y = std::max(max_y, options.background_y + options.background_height);
+  }
   if (!(min_x <= max_x)) min_x = max_x = min_y = max_y = 0;
   double extent = std::max(max_x - min_x, max_y - min_y);
   if (!(extent > 0) || !std::isfinite(extent)) extent = 1;
   Frame f;
   f.min_x = min_x;
+  f.min_y = min_y;
   f.max_y = max_y;
+  f.y_down = options.y_down;
   f.scale = kCanvas / extent;
   const double margin = std::max(0.0, options.margin) * kCanvas;
   const double data_w = (max_x - min_x) * f.scale;
@@ -171,6 +185,7 @@ std::string to_svg(const std::vector<Point>& points, const Result& result, const
   std::size_t estimate = 4096 + points.size() * 16 + curve_vertices * 30 + result.uncovered.size() * 64 +
                          result.duplicates.size() * 48;
   for (const StageLayer& s : stages) estimate += s.edges->size() * 30;
+  if (background) estimate += options.background_href.size() + 256;
   out.reserve(estimate);
 
   out +=
@@ -188,6 +203,19 @@ std::string to_svg(const std::vector<Point>& points, const Result& result, const
       "<style>.layer{fill:none;stroke-linejoin:round;stroke-linecap:round}"
       "text{font-family:sans-serif;fill:#333}</style>\n";
   out += "<rect width=\"100%\" height=\"100%\" fill=\"#ffffff\"/>\n";
+  if (background) {
+    const Point corner{options.background_x, options.y_down
+                                                 ? options.background_y
+                                                 : options.background_y + options.background_height};
+    out += "<image id=\"background\"";
+    put_attr(out, "x", f.x(corner));
+    put_attr(out, "y", f.y(corner));
+    put_attr(out, "width", options.background_width * f.scale);
+    put_attr(out, "height", options.background_height * f.scale);
+    out += " preserveAspectRatio=\"none\" style=\"image-rendering:pixelated\" xlink:href=\"";
+    put_escaped(out, options.background_href);
+    out += "\"/>\n";
+  }
 
   // Each curve's path is written once, in <defs>, and drawn by reference: as the outline above the
   // stages and, when it is the only closed curve, as the fill beneath them.

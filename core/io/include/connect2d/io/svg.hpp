@@ -18,6 +18,19 @@ struct SvgOptions {
   bool draw_stages = true;
   // Shown at the start of the caption, e.g. the input file name.
   std::string title;
+  // Map y downwards, as image coordinates do (x right, y down), instead of upwards.
+  bool y_down = false;
+  // A picture beneath the drawing, such as the image the points were sampled from: an href (a URL
+  // or a data: URI) stretched over the data rectangle [background_x, background_x +
+  // background_width] x [background_y, background_y + background_height], in the same mapping as
+  // the points. The drawing grows to contain it. Ignored when the href is empty or the size is not
+  // positive. For a picture of W x H pixels whose pixel centres are at integer coordinates, that is
+  // x = y = -0.5, width W, height H (with y_down).
+  std::string background_href;
+  double background_x = 0;
+  double background_y = 0;
+  double background_width = 0;
+  double background_height = 0;
 };
 
 // The points as dots, each curve as one closed path (id "curve-K", K its index in the result)

@@ -1,0 +1,700 @@
+// `connect2d video`: the closed boundaries of the moving shapes in a video, one JSON line per frame.
+//
+// Pipeline: the reader (this thread) decodes frames and, by default, runs the background
+// subtractor (sequential by nature: each frame updates the model the next one is judged by); a
+// small pool samples and reconstructs frames in parallel; a writer thread puts the results out
+// strictly in frame order, draws the overlay video and shows progress. At most a few frames per
+// worker are between reading and writing, so memory stays bounded on long videos.
+#include <malloc.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <atomic>
+#include <charconv>
+#include <chrono>
+#include <cmath>
+#include <condition_variable>
+#include <csignal>
+#include <cstdio>
+#include <deque>
+#include <exception>
+#include <filesystem>
+#include <map>
+#include <memory>
+#include <mutex>
+#include <optional>
+#include <string>
+#include <thread>
+#include <utility>
+#include <vector>
+
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
+#include <opencv2/video/background_segm.hpp>
+#include <opencv2/videoio.hpp>
+
+#include "args.hpp"
+#include "cli.hpp"
+#include "connect2d/sampling/opencv.hpp"
+#include "connect2d/sampling/sampling.hpp"
+#include "image_args.hpp"
+
+namespace connect2d::cli {
+namespace {
+
+// 128 + SIGINT, as shells report a process stopped by Ctrl-C; the output is complete up to a frame.
+constexpr int kExitInterrupted = 130;
+
+volatile std::sig_atomic_t g_interrupted = 0;
+
+void on_interrupt(int) {
+  g_interrupted = 1;
+  std::signal(SIGINT, SIG_DFL);  // a second Ctrl-C stops at once
+}
+
+ArgParser video_parser() {
+  ArgParser p;
+  p.option("out", 0, "FILE", "write one JSON line per frame to FILE (- for standard output)")
+      .option("overlay", 0, "FILE",
+              "also write the video with the boundaries drawn (mp4v; MJPG .avi if not available)")
+      .option("threads", 0, "N",
+              "frames sampled and reconstructed in parallel (default: the number of cores)")
+      .option("start", 0, "N", "first frame to process (default 0)")
+      .option("end", 0, "M", "stop before frame M (default: the end of the video)");
+  add_sampling_options(p, false);
+  p.option("history", 0, "N", "background subtractor: frames of history (default 500)")
+      .option("var-threshold", 0, "V",
+              "background subtractor: squared distance to call a pixel foreground (default 16)")
+      .option("learning-rate", 0, "R", "background subtractor: model update rate, 0-1 (default automatic)")
+      .option("background", 0, "median|none|FILE",
+              "what the background model starts from: the per-pixel median of frames spread over the video "
+              "(median, the default), nothing (none: it learns from the first frames), or an image of the "
+              "empty scene")
+      .flag("quiet", 'q', "no progress or summary on standard error")
+      .flag("help", 'h', "show this help");
+  return p;
+}
+
+void print_help(const ArgParser& parser) {
+  std::string text =
+      "usage: connect2d video INPUT --out FILE [OPTIONS]\n"
+      "\n"
+      "Reads a video (anything OpenCV's video I/O opens), finds the moving shapes in every frame\n"
+      "and writes their closed boundaries, one JSON line per frame, in frame order:\n"
+      "  {\"frame\": 0, \"time_ms\": 0.0, \"curves\": [{\"closed\": true, \"points\": [[x, y], ...]}]}\n"
+      "Points are pixel coordinates (x right, y down). A frame with nothing in it has no curves.\n"
+      "\n"
+      "Foreground: by default a background subtractor (MOG2, shadows removed) for a static camera.\n"
+      "Its model starts from the per-pixel median of up to 25 frames spread over the video (an\n"
+      "estimate of the empty scene, as long as nothing stays put for half the video) and then learns\n"
+      "slowly; see --background. With --threshold T every frame is thresholded on its own instead\n"
+      "(bright objects; dark ones with --invert). Frames are sampled and reconstructed in parallel.\n"
+      "\n"
+      "Ctrl-C stops reading, finishes the frames under way and leaves the output complete up to a\n"
+      "frame (exit status 130).\n"
+      "\n"
+      "Options:\n";
+  text += parser.help();
+  text +=
+      "\n"
+      "Exit status: 0 success, 2 usage error, 3 unreadable video, 4 I/O error, 130 interrupted.\n";
+  std::fputs(text.c_str(), stdout);
+}
+
+// --- One frame -----------------------------------------------------------------------------
+
+struct FrameJob {
+  std::int64_t frame = 0;
+  double time_ms = 0;
+  cv::Mat image;  // the decoded frame (BGR); with a mask, the guide for placing its boundary
+  cv::Mat mask;   // the background subtractor's foreground, 0/255; empty with --threshold
+};
+
+struct FrameOutcome {
+  std::string line;                              // the JSON line, newline included
+  std::vector<std::vector<cv::Point2d>> curves;  // for the overlay
+};
+
+void put_number(std::string& out, double v, int decimals) {
+  char buf[40];
+  const auto r = std::to_chars(buf, buf + sizeof buf, v, std::chars_format::fixed, decimals);
+  out.append(buf, r.ec == std::errc() ? r.ptr : buf);
+}
+
+void put_escaped(std::string& out, const std::string& text) {
+  for (char c : text) {
+    if (c == '"' || c == '\\') {
+      out += '\\';
+      out += c;
+    } else if (static_cast<unsigned char>(c) < 0x20) {
+      out += ' ';
+    } else {
+      out += c;
+    }
+  }
+}
+
+std::string frame_line(const FrameJob& job, const std::vector<std::vector<cv::Point2d>>& curves,
+                       const std::vector<bool>& closed, const std::string& error_code,
+                       const std::string& error_message) {
+  std::string out = "{\"frame\": " + std::to_string(job.frame) + ", \"time_ms\": ";
+  put_number(out, job.time_ms, 3);
+  out += ", \"curves\": [";
+  for (std::size_t k = 0; k < curves.size(); ++k) {
+    if (k > 0) out += ", ";
+    out += closed[k] ? "{\"closed\": true, \"points\": [" : "{\"closed\": false, \"points\": [";
+    for (std::size_t i = 0; i < curves[k].size(); ++i) {
+      if (i > 0) out += ", ";
+      out += '[';
+      put_number(out, curves[k][i].x, 3);
+      out += ", ";
+      put_number(out, curves[k][i].y, 3);
+      out += ']';
+    }
+    out += "]}";
+  }
+  out += ']';
+  if (!error_code.empty()) {
+    out += ", \"error\": {\"code\": \"" + error_code + "\", \"message\": \"";
+    put_escaped(out, error_message);
+    out += "\"}";
+  }
+  out += "}\n";
+  return out;
+}
+
+// Turns one frame into its curves. LocalProcessor samples and reconstructs in this process. This
+// is the extension point for a remote mode (--server URL): a processor that sends the frame, or
+// its foreground mask, as a PNG to the daemon's POST /v1/reconstruct/image and reads the curves
+// back from the JSON answer; the reader, the pool and the ordered writer stay as they are.
+class FrameProcessor {
+ public:
+  virtual ~FrameProcessor() = default;
+  // Called from several threads at once.
+  virtual FrameOutcome process(const FrameJob& job) const = 0;
+};
+
+class LocalProcessor : public FrameProcessor {
+ public:
+  LocalProcessor(sampling::SamplingOptions sampling, Options geometry)
+      : sampling_(std::move(sampling)), geometry_(std::move(geometry)) {}
+
+  FrameOutcome process(const FrameJob& job) const override {
+    FrameOutcome out;
+    std::vector<bool> closed;
+    std::string code;
+    std::string message;
+    try {
+      const sampling::ImageReconstruction r =
+          job.mask.empty() ? sampling::reconstruct_image(job.image, sampling_, geometry_)
+                           : sampling::reconstruct_mask(job.mask, sampling_, geometry_, job.image);
+      for (const Curve& c : r.result.curves) {
+        std::vector<cv::Point2d> pts;
+        pts.reserve(c.indices.size());
+        for (Index i : c.indices) pts.emplace_back(r.sampled.points[i].x, r.sampled.points[i].y);
+        out.curves.push_back(std::move(pts));
+        closed.push_back(c.closed);
+      }
+    } catch (const sampling::ImageError& e) {
+      if (e.code() != sampling::ImageErrorCode::empty) {  // an empty frame simply has no curves
+        code = sampling::to_string(e.code());
+        message = e.what();
+      }
+    } catch (const Error& e) {
+      code = to_string(e.code());
+      message = e.what();
+    }
+    out.line = frame_line(job, out.curves, closed, code, message);
+    return out;
+  }
+
+ private:
+  sampling::SamplingOptions sampling_;
+  Options geometry_;
+};
+
+// --- Progress ------------------------------------------------------------------------------
+
+std::string clock_text(double seconds) {
+  const auto s = static_cast<long long>(std::llround(std::max(0.0, seconds)));
+  char buf[32];
+  if (s >= 3600) {
+    std::snprintf(buf, sizeof buf, "%lld:%02lld:%02lld", s / 3600, s / 60 % 60, s % 60);
+  } else {
+    std::snprintf(buf, sizeof buf, "%lld:%02lld", s / 60, s % 60);
+  }
+  return buf;
+}
+
+class Progress {
+ public:
+  Progress(bool enabled, std::int64_t total)
+      : enabled_(enabled), tty_(::isatty(STDERR_FILENO) == 1), total_(total) {}
+
+  void update(std::int64_t done, bool final = false) {
+    if (!enabled_) return;
+    const auto now = std::chrono::steady_clock::now();
+    const double since = std::chrono::duration<double>(now - last_).count();
+    if (!final && since < (tty_ ? 0.1 : 5.0)) return;
+    last_ = now;
+    const double elapsed = std::chrono::duration<double>(now - start_).count();
+    const double fps = elapsed > 0 ? static_cast<double>(done) / elapsed : 0;
+    char stats[128];
+    std::string line;
+    if (total_ > 0) {
+      const double left = fps > 0 ? static_cast<double>(std::max<std::int64_t>(total_ - done, 0)) / fps : 0;
+      std::snprintf(stats, sizeof stats, "%lld/%lld frames  %.1f fps  %s left", static_cast<long long>(done),
+                    static_cast<long long>(total_), fps, clock_text(left).c_str());
+      if (tty_) {
+        constexpr int kWidth = 30;
+        const auto filled =
+            static_cast<int>(kWidth * std::min(1.0, static_cast<double>(done) / static_cast<double>(total_)));
+        line = "[" + std::string(static_cast<std::size_t>(filled), '#') +
+               std::string(static_cast<std::size_t>(kWidth - filled), '.') + "] ";
+      }
+    } else {
+      std::snprintf(stats, sizeof stats, "%lld frames  %.1f fps", static_cast<long long>(done), fps);
+    }
+    line += stats;
+    if (tty_) {
+      std::fprintf(stderr, "\r%s\x1b[K%s", line.c_str(), final ? "\n" : "");
+    } else if (!final) {
+      std::fprintf(stderr, "connect2d video: %s\n", line.c_str());
+    }
+    std::fflush(stderr);
+  }
+
+  double elapsed_seconds() const {
+    return std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
+  }
+
+ private:
+  bool enabled_;
+  bool tty_;
+  std::int64_t total_;
+  std::chrono::steady_clock::time_point start_ = std::chrono::steady_clock::now();
+  std::chrono::steady_clock::time_point last_ = start_;
+};
+
+// --- Output --------------------------------------------------------------------------------
+
+class Overlay {
+ public:
+  Overlay(std::string path, double fps, bool quiet)
+      : path_(std::move(path)), fps_(fps > 0 ? fps : 25), quiet_(quiet) {}
+
+  // Opens on the first frame, when its size is known. Throws IoError.
+  void write(cv::Mat& image, const std::vector<std::vector<cv::Point2d>>& curves) {
+    if (!writer_.isOpened()) open(image.size());
+    constexpr int kShift = 4;
+    std::vector<std::vector<cv::Point>> polys;
+    for (const auto& c : curves) {
+      std::vector<cv::Point> p;
+      p.reserve(c.size());
+      for (const cv::Point2d& q : c) {
+        p.emplace_back(static_cast<int>(std::lround(q.x * (1 << kShift))),
+                       static_cast<int>(std::lround(q.y * (1 << kShift))));
+      }
+      polys.push_back(std::move(p));
+    }
+    cv::polylines(image, polys, true, cv::Scalar(0, 200, 255), 2, cv::LINE_AA, kShift);
+    writer_.write(image);
+  }
+
+  const std::string& path() const { return path_; }
+
+ private:
+  void open(cv::Size size) {
+    if (writer_.open(path_, cv::VideoWriter::fourcc('m', 'p', '4', 'v'), fps_, size, true)) return;
+    std::filesystem::path fallback(path_);
+    fallback.replace_extension(".avi");
+    if (fallback.string() == path_) fallback.replace_extension(".mjpg.avi");
+    if (!writer_.open(fallback.string(), cv::VideoWriter::fourcc('M', 'J', 'P', 'G'), fps_, size, true)) {
+      throw IoError("cannot open " + path_ + " (mp4v) or " + fallback.string() +
+                    " (MJPG) for writing the overlay");
+    }
+    if (!quiet_) {
+      std::fprintf(stderr, "connect2d video: no mp4v writer for %s; writing the overlay as MJPG to %s\n",
+                   path_.c_str(), fallback.string().c_str());
+    }
+    path_ = fallback.string();
+  }
+
+  std::string path_;
+  double fps_;
+  bool quiet_;
+  cv::VideoWriter writer_;
+};
+
+// --- The pipeline --------------------------------------------------------------------------
+
+class Pipeline {
+ public:
+  Pipeline(const FrameProcessor& processor, std::size_t workers, std::FILE* out, std::string out_name,
+           Overlay* overlay, Progress& progress)
+      : processor_(processor),
+        out_(out),
+        out_name_(std::move(out_name)),
+        overlay_(overlay),
+        progress_(progress),
+        capacity_(2 * workers + 2) {
+    for (std::size_t i = 0; i < workers; ++i) workers_.emplace_back([this] { work(); });
+    writer_ = std::thread([this] { write(); });
+  }
+
+  ~Pipeline() { finish(); }
+
+  // Blocks while the pipeline is full. False once it has failed (stop reading).
+  bool push(FrameJob job) {
+    std::unique_lock<std::mutex> lock(mutex_);
+    space_.wait(lock, [&] { return in_flight_ < capacity_ || failed(); });
+    if (failed()) return false;
+    queue_.emplace_back(read_++, std::move(job));
+    ++in_flight_;
+    work_ready_.notify_one();
+    return true;
+  }
+
+  // No more frames: waits until every frame read is written. Rethrows the first failure.
+  void finish() {
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      if (finished_) return;
+      finished_ = true;
+      closed_ = true;
+    }
+    work_ready_.notify_all();
+    done_ready_.notify_all();
+    for (std::thread& t : workers_) t.join();
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      workers_done_ = true;
+    }
+    done_ready_.notify_all();
+    writer_.join();
+  }
+
+  void rethrow() const {
+    if (error_) std::rethrow_exception(error_);
+  }
+
+  std::int64_t written() const { return written_; }
+
+ private:
+  bool failed() const { return error_ != nullptr; }
+
+  void fail(std::exception_ptr e) {
+    // Called with mutex_ held.
+    if (!error_) error_ = std::move(e);
+    space_.notify_all();
+    work_ready_.notify_all();
+    done_ready_.notify_all();
+  }
+
+  void work() {
+    for (;;) {
+      std::pair<std::int64_t, FrameJob> item;
+      {
+        std::unique_lock<std::mutex> lock(mutex_);
+        work_ready_.wait(lock, [&] { return !queue_.empty() || closed_ || failed(); });
+        if (queue_.empty() || failed()) return;
+        item = std::move(queue_.front());
+        queue_.pop_front();
+      }
+      try {
+        FrameOutcome outcome = processor_.process(item.second);
+        std::lock_guard<std::mutex> lock(mutex_);
+        done_.emplace(item.first, std::make_pair(std::move(item.second), std::move(outcome)));
+        done_ready_.notify_all();
+      } catch (...) {
+        std::lock_guard<std::mutex> lock(mutex_);
+        fail(std::current_exception());
+        return;
+      }
+    }
+  }
+
+  void write() {
+    std::int64_t next = 0;
+    for (;;) {
+      std::pair<FrameJob, FrameOutcome> item;
+      {
+        std::unique_lock<std::mutex> lock(mutex_);
+        done_ready_.wait(
+            lock, [&] { return done_.count(next) > 0 || failed() || (workers_done_ && next >= read_); });
+        const auto it = done_.find(next);
+        if (it == done_.end()) {
+          if (failed() || next >= read_) return;
+          continue;
+        }
+        item = std::move(it->second);
+        done_.erase(it);
+      }
+      try {
+        const std::string& line = item.second.line;
+        if (std::fwrite(line.data(), 1, line.size(), out_) != line.size() || std::fflush(out_) != 0) {
+          throw IoError("cannot write " + out_name_);
+        }
+        if (overlay_ != nullptr) overlay_->write(item.first.image, item.second.curves);
+      } catch (...) {
+        std::lock_guard<std::mutex> lock(mutex_);
+        fail(std::current_exception());
+        return;
+      }
+      ++next;
+      written_ = next;
+      progress_.update(next);
+      std::lock_guard<std::mutex> lock(mutex_);
+      --in_flight_;
+      space_.notify_all();
+    }
+  }
+
+  const FrameProcessor& processor_;
+  std::FILE* out_;
+  std::string out_name_;
+  Overlay* overlay_;
+  Progress& progress_;
+  const std::size_t capacity_;
+
+  std::mutex mutex_;
+  std::condition_variable work_ready_;
+  std::condition_variable done_ready_;
+  std::condition_variable space_;
+  std::deque<std::pair<std::int64_t, FrameJob>> queue_;
+  std::map<std::int64_t, std::pair<FrameJob, FrameOutcome>> done_;
+  std::int64_t read_ = 0;
+  std::size_t in_flight_ = 0;
+  bool closed_ = false;
+  bool finished_ = false;
+  bool workers_done_ = false;
+  std::exception_ptr error_;
+  std::atomic<std::int64_t> written_{0};
+  std::vector<std::thread> workers_;
+  std::thread writer_;
+};
+
+// The per-pixel median of up to `count` frames spread evenly over [start, end): the empty scene,
+// wherever moving objects cover a pixel in fewer than half of those frames. Empty when the video
+// cannot seek. Leaves `capture` at an unspecified position.
+cv::Mat median_background(cv::VideoCapture& capture, std::int64_t start, std::int64_t end, int count) {
+  if (end - start < 3) return {};
+  const std::int64_t n = std::min<std::int64_t>(count, end - start);
+  std::vector<cv::Mat> frames;
+  for (std::int64_t k = 0; k < n; ++k) {
+    const std::int64_t frame = start + k * (end - start) / n;
+    if (!capture.set(cv::CAP_PROP_POS_FRAMES, static_cast<double>(frame))) return {};
+    cv::Mat image;
+    if (!capture.read(image) || image.empty() || image.type() != CV_8UC3 ||
+        (!frames.empty() && image.size() != frames.front().size())) {
+      return {};
+    }
+    frames.push_back(std::move(image));
+  }
+  const cv::Size size = frames.front().size();
+  cv::Mat median(size, CV_8UC3);
+  cv::parallel_for_(cv::Range(0, size.height), [&](const cv::Range& rows) {
+    std::vector<std::uint8_t> values(frames.size());
+    const std::size_t mid = values.size() / 2;
+    for (int y = rows.start; y < rows.end; ++y) {
+      std::uint8_t* out = median.ptr<std::uint8_t>(y);
+      for (int i = 0; i < size.width * 3; ++i) {
+        for (std::size_t f = 0; f < frames.size(); ++f) values[f] = frames[f].ptr<std::uint8_t>(y)[i];
+        std::nth_element(values.begin(), values.begin() + static_cast<std::ptrdiff_t>(mid), values.end());
+        out[i] = values[mid];
+      }
+    }
+  });
+  return median;
+}
+
+// Positions `capture` on frame `start`: a seek when the backend reports landing there, otherwise
+// reading and dropping frames from the beginning.
+// `moved`: the capture may be anywhere (not just opened).
+bool seek(cv::VideoCapture& capture, const std::string& input, std::int64_t start, bool moved) {
+  if (start == 0 && !moved) return true;
+  if (capture.set(cv::CAP_PROP_POS_FRAMES, static_cast<double>(start)) &&
+      std::llround(capture.get(cv::CAP_PROP_POS_FRAMES)) == start) {
+    return true;
+  }
+  const int backend = static_cast<int>(capture.get(cv::CAP_PROP_BACKEND));
+  capture.release();
+  if (!capture.open(input, backend)) return false;
+  for (std::int64_t i = 0; i < start; ++i) {
+    if (!capture.grab()) return false;
+  }
+  return true;
+}
+
+}  // namespace
+
+int run_video(const std::vector<std::string>& argv) {
+  const ArgParser parser = video_parser();
+  const ParsedArgs args = parser.parse(argv);
+  if (args.has("help")) {
+    print_help(parser);
+    return exit_ok;
+  }
+  if (args.positionals.size() != 1) {
+    throw UsageError(args.positionals.empty()
+                         ? "missing input video"
+                         : "expected one input video, got " + std::to_string(args.positionals.size()));
+  }
+  const std::string input = args.positionals.front();
+  const std::optional<std::string> out_path = args.value("out");
+  if (!out_path) throw UsageError("--out FILE is required (- for standard output)");
+
+  const sampling::SamplingOptions sampling_opts = sampling_options(args);
+  const Options geometry = geometry_options(args);
+  const unsigned cores = std::max(1u, std::thread::hardware_concurrency());
+  const auto threads = static_cast<std::size_t>(integer_option(args, "threads", cores, 1, 256));
+  const std::int64_t start = integer_option(args, "start", 0, 0, std::int64_t{1} << 40);
+  const std::int64_t end = integer_option(args, "end", -1, 1, std::int64_t{1} << 40);
+  if (args.has("end") && end <= start) {
+    throw UsageError("--end (" + std::to_string(end) + ") must be after --start (" + std::to_string(start) +
+                     ")");
+  }
+  const bool use_threshold = sampling_opts.threshold.has_value();
+  const int history = static_cast<int>(integer_option(args, "history", 500, 1, 1'000'000));
+  const double var_threshold = number_option(args, "var-threshold", 16);
+  if (!(var_threshold > 0)) throw UsageError("--var-threshold must be above 0");
+  const std::optional<double> learning_rate =
+      args.has("learning-rate") ? std::optional<double>(number_option(args, "learning-rate", -1))
+                                : std::nullopt;
+  if (learning_rate && !(*learning_rate >= 0 && *learning_rate <= 1)) {
+    throw UsageError("--learning-rate must be between 0 and 1");
+  }
+  if (use_threshold && (args.has("background") || args.has("history") || args.has("var-threshold") ||
+                        args.has("learning-rate"))) {
+    throw UsageError("--threshold replaces the background subtractor; drop its options");
+  }
+  const bool quiet = args.has("quiet");
+
+  std::error_code ec;
+  if (!std::filesystem::exists(input, ec)) throw IoError("cannot open " + input + ": no such file");
+  cv::VideoCapture capture;
+  try {
+    // FFmpeg first: it opens files quickly and seeks exactly; then whatever else is built in.
+    if (!capture.open(input, cv::CAP_FFMPEG)) capture.open(input, cv::CAP_ANY);
+  } catch (const cv::Exception& e) {
+    throw InputError(input + ": cannot read it as a video: " + e.err);
+  }
+  if (!capture.isOpened()) throw InputError(input + ": cannot read it as a video");
+  const double fps = capture.get(cv::CAP_PROP_FPS);
+  const auto frame_count =
+      static_cast<std::int64_t>(std::llround(std::max(0.0, capture.get(cv::CAP_PROP_FRAME_COUNT))));
+  if (!seek(capture, input, start, false)) {
+    throw InputError(input + ": cannot go to frame " + std::to_string(start) + " (the video is shorter)");
+  }
+  std::int64_t total = 0;  // frames expected, for the progress display; 0 when unknown
+  if (frame_count > 0)
+    total = std::max<std::int64_t>(0, (end > 0 ? std::min(end, frame_count) : frame_count) - start);
+  if (frame_count <= 0 && end > 0) total = end - start;
+
+  cv::Ptr<cv::BackgroundSubtractorMOG2> subtractor;
+  double rate = learning_rate.value_or(-1);
+  if (!use_threshold) {
+    subtractor = cv::createBackgroundSubtractorMOG2(history, var_threshold, true);
+    const std::string start_from = args.value("background").value_or("median");
+    cv::Mat background;
+    if (start_from == "median") {
+      // Over the whole video, not just the range: the scene is the same, and a short range may
+      // hold a slow object at every sampled frame.
+      if (frame_count > 0) background = median_background(capture, 0, frame_count, 25);
+      if (!seek(capture, input, start, true)) {
+        throw InputError(input + ": cannot go back to frame " + std::to_string(start));
+      }
+      if (background.empty() && !quiet) {
+        std::fprintf(stderr,
+                     "connect2d video: cannot estimate the background (the video does not seek); "
+                     "the model learns from the first frames\n");
+      }
+    } else if (start_from != "none") {
+      background = cv::imread(start_from, cv::IMREAD_COLOR);
+      if (background.empty()) throw IoError("cannot read " + start_from + " as an image");
+      const int width = static_cast<int>(capture.get(cv::CAP_PROP_FRAME_WIDTH));
+      const int height = static_cast<int>(capture.get(cv::CAP_PROP_FRAME_HEIGHT));
+      if (width > 0 && height > 0 && background.size() != cv::Size(width, height)) {
+        throw UsageError("--background is " + std::to_string(background.cols) + "x" +
+                         std::to_string(background.rows) + ", the video " + std::to_string(width) + "x" +
+                         std::to_string(height));
+      }
+    }
+    if (!background.empty()) {
+      cv::Mat ignored;
+      subtractor->apply(background, ignored, 1.0);
+      // The model starts complete, so it can learn slowly; the automatic rate is fast at first.
+      if (!learning_rate) rate = 1.0 / history;
+    }
+  }
+
+  const bool to_stdout = *out_path == "-";
+  std::FILE* out = to_stdout ? stdout : std::fopen(out_path->c_str(), "wb");
+  if (out == nullptr) throw IoError("cannot open " + *out_path + " for writing");
+  const std::string out_name = to_stdout ? "standard output" : *out_path;
+  std::unique_ptr<Overlay> overlay;
+  if (auto overlay_path = args.value("overlay"))
+    overlay = std::make_unique<Overlay>(*overlay_path, fps, quiet);
+
+  // Frames of a few MB are allocated and freed at the frame rate. Keeping freed memory in the heap
+  // instead of returning it to the system at once avoids a page fault per page of every frame.
+  mallopt(M_MMAP_THRESHOLD, 64 << 20);
+  mallopt(M_TRIM_THRESHOLD, 256 << 20);
+
+  g_interrupted = 0;
+  const auto previous_handler = std::signal(SIGINT, on_interrupt);
+  Progress progress(!quiet, total);
+  const LocalProcessor processor(sampling_opts, geometry);
+  std::exception_ptr failure;
+  std::int64_t written = 0;
+  bool interrupted = false;
+  {
+    Pipeline pipeline(processor, threads, out, out_name, overlay.get(), progress);
+    try {
+      for (std::int64_t frame = start; end < 0 || frame < end; ++frame) {
+        if (g_interrupted) {
+          interrupted = true;
+          break;
+        }
+        FrameJob job;
+        job.frame = frame;
+        if (!capture.read(job.image) || job.image.empty()) break;
+        job.time_ms =
+            fps > 0 ? static_cast<double>(frame) * 1000.0 / fps : capture.get(cv::CAP_PROP_POS_MSEC);
+        if (subtractor) {
+          subtractor->apply(job.image, job.mask, rate);
+          cv::threshold(job.mask, job.mask, 200, 255, cv::THRESH_BINARY);  // shadows are 127
+        }
+        if (!pipeline.push(std::move(job))) break;
+      }
+    } catch (...) {
+      failure = std::current_exception();
+    }
+    pipeline.finish();
+    written = pipeline.written();
+    if (!failure) {
+      try {
+        pipeline.rethrow();
+      } catch (...) {
+        failure = std::current_exception();
+      }
+    }
+  }
+  std::signal(SIGINT, previous_handler == SIG_ERR ? SIG_DFL : previous_handler);
+  if (g_interrupted) interrupted = true;
+  const bool closed = to_stdout ? std::fflush(out) == 0 : std::fclose(out) == 0;
+  if (failure) std::rethrow_exception(failure);
+  if (!closed) throw IoError("cannot write " + out_name);
+
+  if (!quiet) {
+    progress.update(written, true);
+    const double seconds = progress.elapsed_seconds();
+    std::fprintf(stderr, "connect2d video: %s%lld frames in %.2f s (%.1f fps) to %s%s%s\n",
+                 interrupted ? "interrupted; " : "", static_cast<long long>(written), seconds,
+                 seconds > 0 ? static_cast<double>(written) / seconds : 0.0, out_name.c_str(),
+                 overlay ? ", overlay " : "", overlay ? overlay->path().c_str() : "");
+  }
+  return interrupted ? kExitInterrupted : exit_ok;
+}
+
+}  // namespace connect2d::cli

@@ -1,0 +1,21 @@
+// The JSON form of an image reconstruction, as POST /v1/reconstruct/image returns it.
+#pragma once
+
+#include <nlohmann/json.hpp>
+
+#include "connect2d/sampling/sampling.hpp"
+
+namespace connect2d::sampling {
+
+// io::to_json(result, with_stages) (curves index "points"), plus
+//   "image": {"width", "height", "channels", "bit_depth", "format" (when decoded from bytes)},
+//   "points": [[x, y], ...] (pixel coordinates, x right, y down, pixel centres at integers),
+//   "spacing": the sample spacing used, in pixels,
+//   "sampling": {"method", "threshold", "source": "alpha" | "gray", "boundaries" (silhouette) or
+//                "canny": [low, high] (edges), "times_ms": {"decode", "mask", "sample"}}.
+nlohmann::json to_json(const ImageReconstruction& reconstruction, bool with_stages = false);
+
+// {"error": {"code": "<ImageErrorCode name>", "message": "..."}}, the shape of io::error_to_json.
+nlohmann::json error_to_json(const ImageError& error);
+
+}  // namespace connect2d::sampling

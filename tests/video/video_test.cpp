@@ -1,0 +1,302 @@
+// `connect2d video` on a video generated at test time (MJPG in AVI, which OpenCV writes and reads
+// without external codecs): a filled shape moving and changing shape over a static background.
+#include <chrono>
+#include <cmath>
+#include <csignal>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+#include <opencv2/videoio.hpp>
+
+#include "pictures.hpp"
+#include "spawn.hpp"
+
+namespace {
+
+using namespace connect2d::test_pictures;
+using connect2d::test_cli::CliTest;
+using connect2d::test_cli::Outcome;
+using connect2d::test_cli::slurp;
+
+constexpr int kWidth = 320;
+constexpr int kHeight = 240;
+constexpr int kFrames = 40;
+constexpr double kFps = 25;
+
+// The shape in frame i of n: an ellipse that moves right along a wave, breathes and turns.
+Polygon shape(int i, int n) {
+  const double t = static_cast<double>(i) / n;
+  const cv::Point2d c(kWidth * (0.25 + 0.5 * t), kHeight * (0.5 + 0.15 * std::sin(2 * M_PI * t)));
+  const double a = kWidth * 0.12 * (1 + 0.3 * std::sin(4 * M_PI * t));
+  const double b = kHeight * 0.15 * (1 + 0.3 * std::cos(2 * M_PI * t));
+  const double turn = M_PI * t;
+  Polygon p;
+  for (int k = 0; k < 360; ++k) {
+    const double u = 2 * M_PI * k / 360;
+    const double x = a * std::cos(u);
+    const double y = b * std::sin(u);
+    p.push_back(
+        {c.x + x * std::cos(turn) - y * std::sin(turn), c.y + x * std::sin(turn) + y * std::cos(turn)});
+  }
+  return p;
+}
+
+cv::Mat background() {
+  cv::Mat bg(kHeight, kWidth, CV_8UC3);
+  for (int y = 0; y < kHeight; ++y) {
+    for (int x = 0; x < kWidth; ++x) {
+      bg.at<cv::Vec3b>(y, x) = cv::Vec3b(static_cast<std::uint8_t>(40 + 30 * x / kWidth),
+                                         static_cast<std::uint8_t>(50 + 20 * y / kHeight),
+                                         static_cast<std::uint8_t>(60 + ((x / 16 + y / 16) % 2) * 15));
+    }
+  }
+  return bg;
+}
+
+// Writes the video; `coverage` draws anti-aliased by area (slower), otherwise hard-edged.
+bool write_video(const std::string& path, int frames, bool coverage = true) {
+  cv::VideoWriter writer(path, cv::VideoWriter::fourcc('M', 'J', 'P', 'G'), kFps, {kWidth, kHeight}, true);
+  if (!writer.isOpened()) return false;
+  const cv::Mat bg = background();
+  for (int i = 0; i < frames; ++i) {
+    cv::Mat f = bg.clone();
+    fill(f, shape(i, frames), cv::Scalar(210, 220, 230), coverage ? Render::coverage : Render::hard);
+    writer.write(f);
+  }
+  return true;
+}
+
+struct Frame {
+  long long frame = -1;
+  double time_ms = -1;
+  std::size_t curves = 0;
+  double area = 0;  // of the largest curve
+  cv::Point2d centroid;
+};
+
+Frame parse_frame(const std::string& line) {
+  const nlohmann::json j = nlohmann::json::parse(line);
+  Frame f;
+  f.frame = j.at("frame").get<long long>();
+  f.time_ms = j.at("time_ms").get<double>();
+  f.curves = j.at("curves").size();
+  for (const nlohmann::json& c : j.at("curves")) {
+    EXPECT_TRUE(c.at("closed").get<bool>());
+    Polygon p;
+    for (const nlohmann::json& q : c.at("points"))
+      p.push_back({q.at(0).get<double>(), q.at(1).get<double>()});
+    double twice = 0;
+    cv::Point2d m(0, 0);
+    for (std::size_t k = 0; k < p.size(); ++k) {
+      const cv::Point2d& u = p[k];
+      const cv::Point2d& v = p[(k + 1) % p.size()];
+      const double cross = u.x * v.y - v.x * u.y;
+      twice += cross;
+      m += (u + v) * cross;
+    }
+    const double area = std::abs(twice) / 2;
+    if (area > f.area && twice != 0) {
+      f.area = area;
+      f.centroid = m * (1.0 / (3 * twice));
+    }
+  }
+  return f;
+}
+
+std::vector<Frame> parse_lines(const std::string& text) {
+  std::vector<Frame> out;
+  std::size_t pos = 0;
+  while (pos < text.size()) {
+    const std::size_t end = text.find('\n', pos);
+    if (end == std::string::npos) {
+      ADD_FAILURE() << "last line not terminated";
+      break;
+    }
+    out.push_back(parse_frame(text.substr(pos, end - pos)));
+    pos = end + 1;
+  }
+  return out;
+}
+
+cv::Point2d centroid_of(const Polygon& p) {
+  double twice = 0;
+  cv::Point2d m(0, 0);
+  for (std::size_t k = 0; k < p.size(); ++k) {
+    const double cross = p[k].x * p[(k + 1) % p.size()].y - p[(k + 1) % p.size()].x * p[k].y;
+    twice += cross;
+    m += (p[k] + p[(k + 1) % p.size()]) * cross;
+  }
+  return m * (1.0 / (3 * twice));
+}
+
+class Video : public CliTest {
+ protected:
+  void SetUp() override {
+    CliTest::SetUp();
+    video_ = path("moving.avi").string();
+    ASSERT_TRUE(write_video(video_, kFrames)) << "cannot write an MJPG video";
+    ASSERT_TRUE(cv::imwrite(path("empty.png").string(), background()));
+  }
+
+  // Runs `connect2d video` into out.ndjson and returns its frames.
+  std::vector<Frame> run_video(std::vector<std::string> args, Outcome* outcome = nullptr) {
+    std::vector<std::string> all = {"video", video_, "--out", path("out.ndjson").string(), "--quiet"};
+    all.insert(all.end(), args.begin(), args.end());
+    const Outcome r = run(all);
+    if (outcome != nullptr) *outcome = r;
+    EXPECT_EQ(r.status, 0) << r.err;
+    return parse_lines(slurp(path("out.ndjson")));
+  }
+
+  // Every frame from `first` to `last` - 1 in order, with the drawn shape as its largest curve.
+  void expect_shapes(const std::vector<Frame>& frames, int first, int last, double area_tolerance = 0.10,
+                     double centroid_tolerance = 3.0) {
+    ASSERT_EQ(frames.size(), static_cast<std::size_t>(last - first));
+    for (std::size_t k = 0; k < frames.size(); ++k) {
+      const Frame& f = frames[k];
+      const int i = first + static_cast<int>(k);
+      SCOPED_TRACE("frame " + std::to_string(i));
+      EXPECT_EQ(f.frame, i);
+      EXPECT_NEAR(f.time_ms, i * 1000.0 / kFps, 1e-3);
+      const Polygon truth = shape(i, kFrames);
+      const double area = polygon_area(truth);
+      EXPECT_NEAR(f.area, area, area_tolerance * area);
+      const cv::Point2d c = centroid_of(truth);
+      EXPECT_LT(std::hypot(f.centroid.x - c.x, f.centroid.y - c.y), centroid_tolerance);
+    }
+  }
+
+  std::string video_;
+};
+
+TEST_F(Video, ThresholdEveryFrameInOrder) {
+  const std::vector<Frame> frames = run_video({"--threshold", "150"});
+  expect_shapes(frames, 0, kFrames, 0.03, 0.5);
+  for (const Frame& f : frames) EXPECT_EQ(f.curves, 1u);
+}
+
+TEST_F(Video, BackgroundSubtractionFromTheMedianBackground) {
+  expect_shapes(run_video({}), 0, kFrames);
+}
+
+TEST_F(Video, BackgroundSubtractionFromAnImageOfTheEmptyScene) {
+  expect_shapes(run_video({"--background", path("empty.png").string()}), 0, kFrames);
+}
+
+TEST_F(Video, BackgroundSubtractionLearningFromScratch) {
+  // Without a starting model the first frame is all background, and a uniform object is slowly
+  // absorbed; every frame is still there, in order.
+  const std::vector<Frame> frames = run_video({"--background", "none"});
+  ASSERT_EQ(frames.size(), static_cast<std::size_t>(kFrames));
+  for (int i = 0; i < kFrames; ++i) EXPECT_EQ(frames[static_cast<std::size_t>(i)].frame, i);
+  EXPECT_EQ(frames[0].curves, 0u);
+}
+
+TEST_F(Video, StartAndEnd) {
+  expect_shapes(run_video({"--threshold", "150", "--start", "10", "--end", "20"}), 10, 20, 0.03, 0.5);
+  expect_shapes(run_video({"--start", "33"}), 33, kFrames);
+  expect_shapes(run_video({"--threshold", "150", "--end", "5"}), 0, 5, 0.03, 0.5);
+  // A range past the end gives nothing, not an error.
+  EXPECT_TRUE(run_video({"--threshold", "150", "--start", "38", "--end", "100"}).size() == 2u);
+}
+
+TEST_F(Video, ThreadsDoNotChangeTheOutput) {
+  run_video({"--threads", "1"});
+  const std::string one = slurp(path("out.ndjson"));
+  run_video({"--threads", "3"});
+  EXPECT_EQ(slurp(path("out.ndjson")), one);
+}
+
+TEST_F(Video, StandardOutput) {
+  const Outcome r = run({"video", video_, "--out", "-", "--threshold", "150", "--quiet"});
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_EQ(parse_lines(r.out).size(), static_cast<std::size_t>(kFrames));
+  EXPECT_TRUE(r.err.empty());
+}
+
+TEST_F(Video, ProgressAndSummaryOnStandardError) {
+  Outcome r;
+  std::vector<std::string> args = {"video",       video_, "--out", path("out.ndjson").string(),
+                                   "--threshold", "150"};
+  r = run(args);
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_NE(r.err.find("40 frames in"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("fps"), std::string::npos) << r.err;
+}
+
+TEST_F(Video, Overlay) {
+  Outcome r;
+  const std::vector<std::string> args = {
+      "video",       video_, "--out", path("out.ndjson").string(), "--overlay", path("overlay.mp4").string(),
+      "--threshold", "150"};
+  r = run(args);
+  ASSERT_EQ(r.status, 0) << r.err;
+  // mp4v when the video I/O has it, otherwise MJPG next to it (and a note on stderr).
+  std::string written = path("overlay.mp4").string();
+  if (!std::filesystem::exists(written)) {
+    written = path("overlay.avi").string();
+    EXPECT_NE(r.err.find("MJPG"), std::string::npos) << r.err;
+  }
+  cv::VideoCapture check(written);
+  ASSERT_TRUE(check.isOpened()) << written;
+  int frames = 0;
+  cv::Mat f;
+  while (check.read(f)) {
+    EXPECT_EQ(f.cols, kWidth);
+    EXPECT_EQ(f.rows, kHeight);
+    ++frames;
+  }
+  EXPECT_EQ(frames, kFrames);
+}
+
+TEST_F(Video, InterruptLeavesACompleteFile) {
+  const std::string longer = path("long.avi").string();
+  ASSERT_TRUE(write_video(longer, 600, false));
+  const std::string out = path("out.ndjson").string();
+  const pid_t pid = start({"video", longer, "--out", out, "--threads", "1", "--quiet"});
+  ASSERT_GT(pid, 0);
+  // Wait for the first frames to be written, then press Ctrl-C.
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(60);
+  while (std::chrono::steady_clock::now() < deadline) {
+    const std::string text = slurp(out);
+    if (std::count(text.begin(), text.end(), '\n') >= 5) break;
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  }
+  ::kill(pid, SIGINT);
+  const Outcome r = wait(pid);
+  EXPECT_TRUE(r.status == 130 || r.status == 0) << r.status << " " << r.err;
+  const std::string text = slurp(out);
+  ASSERT_FALSE(text.empty());
+  EXPECT_EQ(text.back(), '\n');
+  const std::vector<Frame> frames = parse_lines(text);
+  ASSERT_GE(frames.size(), 5u);
+  for (std::size_t i = 0; i < frames.size(); ++i) EXPECT_EQ(frames[i].frame, static_cast<long long>(i));
+  if (r.status == 130) {
+    EXPECT_LT(frames.size(), 600u);
+  }
+}
+
+TEST_F(Video, Errors) {
+  const std::string out = path("out.ndjson").string();
+  EXPECT_EQ(run({"video", path("missing.avi").string(), "--out", out}).status, 4);
+  connect2d::test_cli::spill(path("text.avi"), "not a video\n");
+  // Probing an unknown file loads GStreamer plugins, some of which leak (libusb); that is not ours
+  // to report when this runs under LeakSanitizer.
+  const Outcome bad =
+      run({"video", path("text.avi").string(), "--out", out}, "", {"LSAN_OPTIONS=detect_leaks=0"});
+  EXPECT_EQ(bad.status, 3) << bad.err;
+  EXPECT_EQ(run({"video", video_}).status, 2);  // no --out
+  EXPECT_EQ(run({"video", video_, "--out", out, "--start", "5", "--end", "5"}).status, 2);
+  EXPECT_EQ(run({"video", video_, "--out", out, "--threshold", "100", "--background", "none"}).status, 2);
+  EXPECT_EQ(run({"video", video_, "--out", out, "--threads", "0"}).status, 2);
+  EXPECT_EQ(run({"video", video_, "--out", out, "--spacing", "0.1"}).status, 2);
+  EXPECT_EQ(run({"video", video_, "--out", path("no/such/dir/out.ndjson").string()}).status, 4);
+  const Outcome help = run({"video", "--help"});
+  EXPECT_EQ(help.status, 0);
+  EXPECT_NE(help.out.find("--overlay"), std::string::npos);
+}
+
+}  // namespace
