@@ -176,8 +176,8 @@ class FrameProcessor {
 
 class LocalProcessor : public FrameProcessor {
  public:
-  LocalProcessor(sampling::SamplingOptions sampling, Options geometry)
-      : sampling_(std::move(sampling)), geometry_(std::move(geometry)) {}
+  LocalProcessor(const sampling::SamplingOptions& sampling, const Options& geometry)
+      : sampling_(sampling), geometry_(geometry) {}
 
   FrameOutcome process(const FrameJob& job) const override {
     FrameOutcome out;

@@ -163,7 +163,8 @@ TEST(Errors, DeclaredSizeTooLargeIsRejectedBeforeDecoding) {
 }
 
 TEST(Errors, UnsupportedFormat) {
-  EXPECT_EQ(sample_code("GIF89a\x10\x00\x10\x00\x80\x00\x00"), ImageErrorCode::unsupported_format);
+  EXPECT_EQ(sample_code(std::string("GIF89a\x10\x00\x10\x00\x80\x00\x00", 13)),
+            ImageErrorCode::unsupported_format);
   EXPECT_EQ(sample_code("P5\n16 16\n255\n" + std::string(256, '\x7f')), ImageErrorCode::unsupported_format);
   // A well-formed header over pixel data the decoder rejects.
   EXPECT_EQ(sample_code(png_header(16, 16)), ImageErrorCode::unsupported_format);

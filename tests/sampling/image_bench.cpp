@@ -144,6 +144,7 @@ double run_cli(const std::vector<std::string>& args, const std::string& err_path
   std::vector<std::string> storage = {CONNECT2D_CLI};
   storage.insert(storage.end(), args.begin(), args.end());
   std::vector<char*> argv;
+  argv.reserve(storage.size() + 1);
   for (std::string& s : storage) argv.push_back(s.data());
   argv.push_back(nullptr);
   pid_t pid = 0;
