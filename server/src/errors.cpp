@@ -4,6 +4,8 @@
 
 #include "connect2d/io/json.hpp"
 #include "connect2d/io/points.hpp"
+#include "connect2d/sampling/json.hpp"
+#include "connect2d/sampling/sampling.hpp"
 #include "connect2d/types.hpp"
 
 namespace connect2d::server {
@@ -33,6 +35,21 @@ int status_of(ErrorCode code) {
       return 422;
   }
   return 422;
+}
+
+int status_of(sampling::ImageErrorCode code) {
+  switch (code) {
+    case sampling::ImageErrorCode::too_large:
+      return 413;
+    case sampling::ImageErrorCode::unsupported_format:
+      return 415;
+    case sampling::ImageErrorCode::not_an_image:
+    case sampling::ImageErrorCode::truncated:
+    case sampling::ImageErrorCode::empty:
+    case sampling::ImageErrorCode::invalid_option:
+      return 400;
+  }
+  return 400;
 }
 
 ErrorResponse from_api(const ApiError& e) {
@@ -66,6 +83,12 @@ ErrorResponse map_exception(const std::exception_ptr& error) noexcept {
       out.status = 400;
       out.code = "parse_error";
       out.body = with_details(io::error_to_json(e));
+      return out;
+    } catch (const sampling::ImageError& e) {
+      ErrorResponse out;
+      out.status = status_of(e.code());
+      out.code = sampling::to_string(e.code());
+      out.body = with_details(sampling::error_to_json(e));
       return out;
     } catch (const Error& e) {
       ErrorResponse out;

@@ -40,7 +40,8 @@ struct ErrorResponse {
 
 // Maps any exception: ApiError as given; io::ParseError 400; connect2d::Error 422 for degenerate
 // geometry (too_few_points, collinear, non_finite) and for engine failures, 400 for invalid_option;
-// nlohmann::json errors 400; std::bad_alloc 503; anything else 500 (a bug, never user input).
+// sampling::ImageError by its code (too_large 413, unsupported_format 415, not_an_image, truncated,
+// empty and invalid_option 400); nlohmann::json errors 400; std::bad_alloc 503; anything else 500 (a bug, never user input).
 ErrorResponse map_exception(const std::exception_ptr& error) noexcept;
 
 // For statuses that cpp-httplib sets by itself before a handler runs (malformed request line 400,

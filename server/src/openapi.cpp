@@ -52,14 +52,20 @@ constexpr const char* document = R"json(
     "/v1/reconstruct/image": {
       "post": {
         "operationId": "reconstructImage",
-        "summary": "Reconstruct the silhouette of an image",
-        "description": "The foreground is the opaque part when the image has a varying alpha channel, otherwise the Otsu class of the gray image that covers less of the border. Its outer and hole contours are sampled every `spacing` px and reconstructed (components mode by default). Coordinates are pixels, x right, y down. The declared size is checked from the file header before decoding.",
+        "summary": "Reconstruct the shapes in an image",
+        "description": "Samples the picture with connect2d::sampling, as `connect2d image` does (the query parameters are its flags, with underscores), and reconstructs the points (components mode by default: one closed curve per object and one per hole). silhouette: the foreground is the alpha channel when it varies, otherwise the pixels brighter than the threshold (darker with invert); its boundary is sampled every `spacing` px and refined to sub-pixel precision. edges: Canny edges, one point per grid cell. The format (PNG, JPEG, BMP, TIFF or WebP) is read from the bytes; the declared size is checked against --max-image-pixels from the file header before decoding. The answer is the JSON `connect2d image` prints. Coordinates are pixels, x right, y down, pixel centres at whole numbers.",
         "security": [{"bearer": []}, {}],
         "parameters": [
+          {"name": "method", "in": "query", "required": false, "schema": {"type": "string", "enum": ["silhouette", "edges"], "default": "silhouette"}},
           {"name": "mode", "in": "query", "required": false, "schema": {"type": "string", "enum": ["components", "single"], "default": "components"}},
-          {"name": "spacing", "in": "query", "required": false, "description": "px between samples; default max(2, larger side / 256)", "schema": {"type": "number", "minimum": 0.5}},
-          {"name": "threshold", "in": "query", "required": false, "description": "fixed threshold on gray (or alpha) instead of Otsu", "schema": {"type": "integer", "minimum": 0, "maximum": 255}},
-          {"name": "invert", "in": "query", "required": false, "description": "swap foreground and background", "schema": {"type": "boolean", "default": false}}
+          {"name": "threshold", "in": "query", "required": false, "description": "foreground level on the 0-255 scale; default Otsu's threshold on gray, 127.5 on alpha", "schema": {"type": "number", "minimum": 0, "maximum": 255}},
+          {"name": "invert", "in": "query", "required": false, "description": "dark objects on a light background", "schema": {"type": "boolean", "default": false}},
+          {"name": "largest_only", "in": "query", "required": false, "description": "keep only the largest object and its holes", "schema": {"type": "boolean", "default": false}},
+          {"name": "spacing", "in": "query", "required": false, "description": "px between samples; default max(2, min(width, height) / 200), raised to stay within max_points", "schema": {"type": "number", "minimum": 1}},
+          {"name": "max_points", "in": "query", "required": false, "description": "most points to sample (the spacing grows to fit); default 200000, at most the server's --max-points", "schema": {"type": "integer", "minimum": 3, "default": 200000}},
+          {"name": "canny_low", "in": "query", "required": false, "description": "edges: lower Canny threshold; default half the upper one; at most canny_high", "schema": {"type": "number", "minimum": 0}},
+          {"name": "canny_high", "in": "query", "required": false, "description": "edges: upper Canny threshold; default Otsu's threshold", "schema": {"type": "number", "exclusiveMinimum": 0}},
+          {"name": "seed", "in": "query", "required": false, "description": "seed for the order of the points (and the jitter of edge points)", "schema": {"type": "integer", "minimum": 0, "maximum": 9223372036854775807}}
         ],
         "requestBody": {
           "required": true,
@@ -159,8 +165,17 @@ constexpr const char* document = R"json(
         "allOf": [
           {"$ref": "#/components/schemas/Result"},
           {"type": "object", "properties": {
-            "image": {"type": "object", "properties": {"width": {"type": "integer"}, "height": {"type": "integer"}, "spacing": {"type": "number"}, "contours": {"type": "integer"}}},
-            "points": {"type": "array", "items": {"$ref": "#/components/schemas/Point"}}
+            "image": {"type": "object", "properties": {"width": {"type": "integer"}, "height": {"type": "integer"}, "channels": {"type": "integer"}, "bit_depth": {"type": "integer"}, "format": {"type": "string", "enum": ["png", "jpeg", "bmp", "tiff", "webp"]}}},
+            "points": {"type": "array", "items": {"$ref": "#/components/schemas/Point"}},
+            "spacing": {"type": "number", "description": "the sample spacing used, px"},
+            "sampling": {"type": "object", "properties": {
+              "method": {"type": "string", "enum": ["silhouette", "edges"]},
+              "threshold": {"type": "number"},
+              "source": {"type": "string", "enum": ["alpha", "gray"]},
+              "boundaries": {"type": "integer", "description": "silhouette: boundary chains sampled"},
+              "canny": {"type": "array", "items": {"type": "number"}, "description": "edges: [low, high]"},
+              "times_ms": {"type": "object", "properties": {"decode": {"type": "number"}, "mask": {"type": "number"}, "sample": {"type": "number"}}}
+            }}
           }}
         ]
       },
@@ -181,13 +196,13 @@ constexpr const char* document = R"json(
       }
     },
     "responses": {
-      "BadRequest": {"description": "Malformed JSON, wrong types (details name the field or index), bad parameters, undecodable image (parse_error, invalid_option, invalid_parameter, invalid_image, missing_field, bad_request)", "content": {"application/json": {"schema": {"$ref": "#/components/schemas/Error"}}}},
+      "BadRequest": {"description": "Malformed JSON, wrong types (details name the field or index), bad parameters, an image that is not one, truncated or blank (parse_error, invalid_option, invalid_parameter, not_an_image, truncated, empty, missing_field, bad_request)", "content": {"application/json": {"schema": {"$ref": "#/components/schemas/Error"}}}},
       "Unauthorized": {"description": "Missing or wrong bearer token (unauthorized)", "content": {"application/json": {"schema": {"$ref": "#/components/schemas/Error"}}}},
       "NotFound": {"description": "No such path (not_found)", "content": {"application/json": {"schema": {"$ref": "#/components/schemas/Error"}}}},
       "MethodNotAllowed": {"description": "Method not allowed; the Allow header lists the allowed ones (method_not_allowed)", "content": {"application/json": {"schema": {"$ref": "#/components/schemas/Error"}}}},
       "LengthRequired": {"description": "POST without Content-Length, or with Transfer-Encoding (length_required)", "content": {"application/json": {"schema": {"$ref": "#/components/schemas/Error"}}}},
-      "TooLarge": {"description": "Body, point count or image too large (body_too_large, too_many_points, image_too_large)", "content": {"application/json": {"schema": {"$ref": "#/components/schemas/Error"}}}},
-      "UnsupportedMediaType": {"description": "Unsupported Content-Type or any Content-Encoding but identity (unsupported_media_type, unsupported_encoding)", "content": {"application/json": {"schema": {"$ref": "#/components/schemas/Error"}}}},
+      "TooLarge": {"description": "Body, point count or image too large (body_too_large, too_many_points, too_large)", "content": {"application/json": {"schema": {"$ref": "#/components/schemas/Error"}}}},
+      "UnsupportedMediaType": {"description": "Unsupported Content-Type, any Content-Encoding but identity, or an image format that cannot be decoded here (unsupported_media_type, unsupported_encoding, unsupported_format)", "content": {"application/json": {"schema": {"$ref": "#/components/schemas/Error"}}}},
       "Unprocessable": {"description": "Degenerate geometry (too_few_points, collinear, non_finite with details.index) or an engine failure (engine_unavailable, triangulation_failed)", "content": {"application/json": {"schema": {"$ref": "#/components/schemas/Error"}}}},
       "Unavailable": {"description": "Queue full or draining (queue_full, draining); Retry-After says when to retry", "headers": {"Retry-After": {"schema": {"type": "integer"}}}, "content": {"application/json": {"schema": {"$ref": "#/components/schemas/Error"}}}}
     }

@@ -14,6 +14,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <ctime>
+#include <limits>
 #include <mutex>
 #include <optional>
 #include <thread>
@@ -25,11 +26,12 @@
 #include "connect2d/io/json.hpp"
 #include "connect2d/io/points.hpp"
 #include "connect2d/reconstruct.hpp"
+#include "connect2d/sampling/json.hpp"
+#include "connect2d/sampling/sampling.hpp"
 #include "connection.hpp"
 #include "errors.hpp"
 #include "metrics.hpp"
 #include "openapi.hpp"
-#include "silhouette.hpp"
 
 #ifndef CONNECT2D_VERSION
 #define CONNECT2D_VERSION "0"
@@ -124,9 +126,14 @@ std::optional<double> number_param(const Request& req, const char* name, double 
   errno = 0;
   const double d = std::strtod(v.c_str(), &end);
   if (v.empty() || end != v.c_str() + v.size() || errno == ERANGE || !std::isfinite(d) || d < min || d > max) {
-    throw ApiError(400, "invalid_parameter",
-                   std::string("query parameter '") + name + "' must be a number from " + std::to_string(min) +
-                       " to " + std::to_string(max),
+    auto text = [](double x) {
+      char buf[32];
+      std::snprintf(buf, sizeof buf, "%g", x);
+      return std::string(buf);
+    };
+    const std::string range = max == std::numeric_limits<double>::max() ? "at least " + text(min)
+                                                                         : "from " + text(min) + " to " + text(max);
+    throw ApiError(400, "invalid_parameter", std::string("query parameter '") + name + "' must be a number " + range,
                    {{"parameter", name}, {"value", v}});
   }
   return d;
@@ -187,6 +194,12 @@ Options parse_options(const std::string& body) {
     }
   }
   return options;
+}
+
+// The image media types the image endpoint takes (lower case, without parameters).
+bool is_image_media_type(const std::string& type) {
+  return type == "image/png" || type == "image/jpeg" || type == "image/jpg" || type == "image/bmp" ||
+         type == "image/x-ms-bmp" || type == "image/tiff" || type == "image/webp";
 }
 
 std::string dump(const json& doc) { return doc.dump(-1, ' ', false, json::error_handler_t::replace); }
@@ -371,49 +384,77 @@ void handle_reconstruct(ServerState& s, const Request& req, Response& res) {
   }
 }
 
-void handle_image(ServerState& s, const Request& req, Response& res) {
-  SilhouetteOptions so;
-  so.spacing = number_param(req, "spacing", 0.5, 1e6);
-  if (auto t = number_param(req, "threshold", 0, 255)) {
-    if (*t != std::floor(*t))
-      throw ApiError(400, "invalid_parameter", "query parameter 'threshold' must be an integer from 0 to 255",
-                     {{"parameter", "threshold"}});
-    so.threshold = static_cast<int>(*t);
+// The integer query parameter `name`, from min to max (as `connect2d image` reads its flags).
+std::optional<std::int64_t> integer_param(const Request& req, const char* name, std::int64_t min, std::int64_t max) {
+  if (!req.has_param(name)) return std::nullopt;
+  const std::string v = req.get_param_value(name);
+  char* end = nullptr;
+  errno = 0;
+  const long long n = std::strtoll(v.c_str(), &end, 10);
+  if (v.empty() || end != v.c_str() + v.size() || errno == ERANGE || n < min || n > max) {
+    throw ApiError(400, "invalid_parameter",
+                   std::string("query parameter '") + name + "' must be a whole number from " + std::to_string(min) +
+                       " to " + std::to_string(max),
+                   {{"parameter", name}, {"value", v}});
   }
-  so.invert = bool_param(req, "invert");
-  so.max_pixels = s.config.max_image_pixels;
-  so.max_points = s.config.max_points;
-  Options options;
-  options.mode = mode_param(req, Mode::components);
+  return n;
+}
 
+// The sampling options of an image request, from the query parameters named like the flags of
+// `connect2d image` (method, threshold, invert, largest_only, spacing, max_points, canny_low,
+// canny_high, seed). Each bad value is a 400 naming its parameter.
+sampling::SamplingOptions sampling_params(const ServerState& s, const Request& req) {
+  constexpr std::int64_t int64_max = std::numeric_limits<std::int64_t>::max();
+  constexpr double unbounded = std::numeric_limits<double>::max();
+  sampling::SamplingOptions o;
+  if (req.has_param("method")) {
+    const std::string v = req.get_param_value("method");
+    const auto method = sampling::parse_method(v);
+    if (!method)
+      throw ApiError(400, "invalid_parameter", "query parameter 'method' must be silhouette or edges",
+                     {{"parameter", "method"}, {"value", v}, {"allowed", {"silhouette", "edges"}}});
+    o.method = *method;
+  }
+  o.threshold = number_param(req, "threshold", 0, 255);
+  o.invert = bool_param(req, "invert");
+  o.largest_only = bool_param(req, "largest_only");
+  o.spacing = number_param(req, "spacing", 1, unbounded);
+  // The server's --max-points bounds the sampled points as it bounds posted ones.
+  const auto max_points_limit = static_cast<std::int64_t>(
+      std::min<std::size_t>(s.config.max_points, static_cast<std::size_t>(int64_max)));
+  o.max_points = std::min<std::size_t>(o.max_points, s.config.max_points);
+  if (auto n = integer_param(req, "max_points", 3, std::max<std::int64_t>(3, max_points_limit)))
+    o.max_points = static_cast<std::size_t>(*n);
+  o.canny_low = number_param(req, "canny_low", 0, unbounded);
+  o.canny_high = number_param(req, "canny_high", 0, unbounded);
+  if (o.canny_high && *o.canny_high <= 0)
+    throw ApiError(400, "invalid_parameter", "query parameter 'canny_high' must be a number above 0",
+                   {{"parameter", "canny_high"}, {"value", req.get_param_value("canny_high")}});
+  if (o.canny_low && o.canny_high && *o.canny_low > *o.canny_high)
+    throw ApiError(400, "invalid_parameter", "query parameter 'canny_low' must not exceed 'canny_high'",
+                   {{"parameter", "canny_low"}, {"value", req.get_param_value("canny_low")}});
+  if (auto n = integer_param(req, "seed", 0, int64_max)) o.seed = static_cast<std::uint64_t>(*n);
+  o.max_pixels = s.config.max_image_pixels;
+  return o;
+}
+
+void handle_image(ServerState& s, const Request& req, Response& res) {
+  const sampling::SamplingOptions options = sampling_params(s, req);
+  Options geometry = sampling::image_options();
+  geometry.mode = mode_param(req, geometry.mode);
+
+  // The format is read from the bytes (sampling::probe checks the header, and the declared size
+  // against --max-image-pixels, before anything is decoded).
   std::string_view data = req.body;
-  std::optional<ImageFormat> format;
   if (req.is_multipart_form_data()) {
     const auto file = req.files.find("image");
     if (file == req.files.end())
       throw ApiError(400, "missing_field", "the multipart body has no file field 'image'", {{"field", "image"}});
     data = file->second.content;
-    format = format_from_media_type(file->second.content_type);
-    if (!format) format = sniff_format(data);
-    if (!format)
-      throw ApiError(415, "unsupported_media_type",
-                     "the 'image' part is not PNG, JPEG, BMP, TIFF or WebP",
-                     {{"field", "image"}, {"content_type", file->second.content_type}});
-  } else {
-    format = format_from_media_type(req.get_header_value("Content-Type"));
   }
-  if (!format) throw ApiError(415, "unsupported_media_type", "unsupported image type");
-
-  Silhouette sil = extract_silhouette(data, *format, so);
-  const Result result = reconstruct(sil.points, options);
-  s.metrics.add_points(sil.points.size());
-  json doc = io::to_json(result, false);
-  doc["image"] = {{"width", sil.width}, {"height", sil.height}, {"spacing", sil.spacing}, {"contours", sil.contours}};
-  json pts = json::array();
-  pts.get_ref<json::array_t&>().reserve(sil.points.size());
-  for (const Point& p : sil.points) pts.push_back({p.x, p.y});
-  doc["points"] = std::move(pts);
-  set_body(res, dump(doc), "application/json");
+  const sampling::ImageReconstruction r = sampling::reconstruct_image(data, options, geometry);
+  s.metrics.add_points(r.sampled.points.size());
+  set_body(res, dump(sampling::to_json(r)), "application/json");
 }
 
 void handle_healthz(ServerState&, const Request&, Response& res) {
@@ -507,7 +548,7 @@ void ServerState::check_body_headers(const Request& req, const Route& route) {
   } else if (route.body == BodyKind::image) {
     const bool multipart =
         type == "multipart/form-data" && req.get_header_value("Content-Type").find("boundary=") != std::string::npos;
-    if (!multipart && !format_from_media_type(type)) {
+    if (!multipart && !is_image_media_type(type)) {
       throw ApiError(415, "unsupported_media_type",
                      "send the image as image/png, image/jpeg, image/bmp, image/tiff or image/webp, or as "
                      "multipart/form-data with a file field 'image'",

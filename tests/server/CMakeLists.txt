@@ -9,9 +9,10 @@ add_executable(connect2d_server_tests
 )
 target_link_libraries(connect2d_server_tests PRIVATE connect2d::server connect2d::io connect2d::warnings
                       opencv_core opencv_imgproc opencv_imgcodecs ZLIB::ZLIB GTest::gtest_main)
-# The image header checks are tested directly, from the server's internal header.
-target_include_directories(connect2d_server_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/server/src)
-target_compile_definitions(connect2d_server_tests PRIVATE CONNECT2D_SERVER_BIN="$<TARGET_FILE:connect2d-server>")
-add_dependencies(connect2d_server_tests connect2d-server)
+target_include_directories(connect2d_server_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+# The image tests compare the endpoint's answer with `connect2d image` on the same file.
+target_compile_definitions(connect2d_server_tests PRIVATE CONNECT2D_SERVER_BIN="$<TARGET_FILE:connect2d-server>"
+                           CONNECT2D_CLI_BIN="$<TARGET_FILE:connect2d>")
+add_dependencies(connect2d_server_tests connect2d-server connect2d)
 gtest_discover_tests(connect2d_server_tests TEST_PREFIX "server." DISCOVERY_MODE PRE_TEST
                      PROPERTIES LABELS server TIMEOUT 300)

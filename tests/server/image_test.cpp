@@ -1,8 +1,14 @@
-// POST /v1/reconstruct/image with images made here by OpenCV.
+// POST /v1/reconstruct/image with images made here by OpenCV; its answers match `connect2d image`.
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <cstdio>
+#include <cstdlib>
+#include <fstream>
+
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
-#include "silhouette.hpp"
 #include "test_support.hpp"
 
 namespace connect2d::server::test {
@@ -42,12 +48,13 @@ TEST(Image, FilledDiscGivesOneClosedCurve) {
   ASSERT_TRUE(r);
   ASSERT_EQ(r->status, 200) << r->body;
   expect_disc(r->body, 200, 60);
-  // Dark on light, as a JPEG and a BMP, and with an explicit spacing.
-  auto jpeg = c.Post("/v1/reconstruct/image?spacing=3", encode(disc(200, 60, true), ".jpg"), "image/jpeg");
+  // Dark on light (invert), as a JPEG, with an explicit spacing; and a BMP.
+  auto jpeg = c.Post("/v1/reconstruct/image?spacing=3&invert=true", encode(disc(200, 60, true), ".jpg"), "image/jpeg");
   ASSERT_TRUE(jpeg);
   ASSERT_EQ(jpeg->status, 200) << jpeg->body;
   expect_disc(jpeg->body, 200, 60);
-  EXPECT_EQ(json::parse(jpeg->body)["image"]["spacing"], 3.0);
+  EXPECT_EQ(json::parse(jpeg->body)["spacing"], 3.0);
+  EXPECT_EQ(json::parse(jpeg->body)["image"]["format"], "jpeg");
   auto bmp = c.Post("/v1/reconstruct/image", encode(disc(), ".bmp"), "image/bmp");
   ASSERT_TRUE(bmp);
   ASSERT_EQ(bmp->status, 200) << bmp->body;
@@ -92,16 +99,26 @@ TEST(Image, MultipartFileField) {
   expect_error(c.Post("/v1/reconstruct/image", wrong), 400, "missing_field");
 }
 
-TEST(Image, TruncatedPngIs400) {
+TEST(Image, BadBytesAre400WithTheSamplingCode) {
   Running s;
   auto c = s.client();
   const std::string png = encode(disc(), ".png");
-  expect_error(c.Post("/v1/reconstruct/image", png.substr(0, png.size() / 2), "image/png"), 400, "invalid_image");
-  expect_error(c.Post("/v1/reconstruct/image", png.substr(0, 20), "image/png"), 400, "invalid_image");
+  expect_error(c.Post("/v1/reconstruct/image", png.substr(0, png.size() / 2), "image/png"), 400, "truncated");
+  expect_error(c.Post("/v1/reconstruct/image", png.substr(0, 20), "image/png"), 400, "truncated");
   expect_error(c.Post("/v1/reconstruct/image", std::string("not an image at all"), "image/png"), 400,
-               "invalid_image");
-  expect_error(c.Post("/v1/reconstruct/image", png, "image/jpeg"), 400, "invalid_image");
-  expect_error(c.Post("/v1/reconstruct/image", std::string(), "image/png"), 400, "invalid_image");
+               "not_an_image");
+  expect_error(c.Post("/v1/reconstruct/image", std::string(), "image/png"), 400, "empty");
+  // A blank picture has nothing to sample.
+  const cv::Mat blank(100, 100, CV_8UC1, cv::Scalar(255));
+  expect_error(c.Post("/v1/reconstruct/image", encode(blank, ".png"), "image/png"), 400, "empty");
+  // A known format that cannot be decoded here, sent under an image media type.
+  expect_error(c.Post("/v1/reconstruct/image", std::string("GIF89a header and no more"), "image/png"),
+               415, "unsupported_format");
+  // The format is read from the bytes, whatever image type the request declares.
+  auto r = c.Post("/v1/reconstruct/image", png, "image/jpeg");
+  ASSERT_TRUE(r);
+  ASSERT_EQ(r->status, 200) << r->body;
+  EXPECT_EQ(json::parse(r->body)["image"]["format"], "png");
 }
 
 TEST(Image, HugeDeclaredSizeIs413BeforeDecoding) {
@@ -115,45 +132,155 @@ TEST(Image, HugeDeclaredSizeIs413BeforeDecoding) {
   put32(16, 100000);
   put32(20, 100000);
   auto r = c.Post("/v1/reconstruct/image", png, "image/png");
-  expect_error(r, 413, "image_too_large");
-  EXPECT_EQ(json::parse(r->body)["error"]["details"]["width"], 100000);
+  expect_error(r, 413, "too_large");
+  EXPECT_NE(json::parse(r->body)["error"]["message"].get<std::string>().find("100000"), std::string::npos) << r->body;
+  // The limit is the server's --max-image-pixels.
+  Config cfg;
+  cfg.max_image_pixels = 100 * 100;
+  Running limited(cfg);
+  auto l = limited.client();
+  expect_error(l.Post("/v1/reconstruct/image", encode(disc(), ".png"), "image/png"), 413, "too_large");
+  auto small = l.Post("/v1/reconstruct/image", encode(disc(100, 30), ".png"), "image/png");
+  ASSERT_TRUE(small);
+  EXPECT_EQ(small->status, 200) << small->body;
   auto ok = c.Get("/healthz");
   ASSERT_TRUE(ok);
   EXPECT_EQ(ok->status, 200);
 }
 
-TEST(Image, BadParametersAndBlankImages) {
+TEST(Image, BadParametersNameTheParameter) {
   Running s;
   auto c = s.client();
   const std::string png = encode(disc(), ".png");
-  expect_error(c.Post("/v1/reconstruct/image?spacing=0", png, "image/png"), 400, "invalid_parameter");
-  expect_error(c.Post("/v1/reconstruct/image?spacing=abc", png, "image/png"), 400, "invalid_parameter");
-  expect_error(c.Post("/v1/reconstruct/image?threshold=300", png, "image/png"), 400, "invalid_parameter");
-  expect_error(c.Post("/v1/reconstruct/image?invert=maybe", png, "image/png"), 400, "invalid_parameter");
-  expect_error(c.Post("/v1/reconstruct/image?mode=all", png, "image/png"), 400, "invalid_parameter");
-  const cv::Mat blank(100, 100, CV_8UC1, cv::Scalar(255));
-  expect_error(c.Post("/v1/reconstruct/image", encode(blank, ".png"), "image/png"), 422, "too_few_points");
+  for (const std::string query :
+       {"spacing=0", "spacing=0.5", "spacing=abc", "threshold=300", "threshold=-1", "invert=maybe",
+        "largest_only=2", "mode=all", "method=contour", "max_points=2", "max_points=1.5", "seed=-1", "seed=x",
+        "canny_low=-1", "canny_high=0", "canny_low=nan"}) {
+    auto r = c.Post("/v1/reconstruct/image?" + query, png, "image/png");
+    expect_error(r, 400, "invalid_parameter");
+    ASSERT_TRUE(r);
+    EXPECT_EQ(json::parse(r->body)["error"]["details"]["parameter"], query.substr(0, query.find('='))) << query;
+  }
+  auto r = c.Post("/v1/reconstruct/image?method=edges&canny_low=80&canny_high=40", png, "image/png");
+  expect_error(r, 400, "invalid_parameter");
+  ASSERT_TRUE(r);
+  EXPECT_EQ(json::parse(r->body)["error"]["details"]["parameter"], "canny_low");
+}
+
+TEST(Image, ParametersReachTheSampler) {
+  Running s;
+  auto c = s.client();
+  cv::Mat two = disc(240, 70);
+  cv::circle(two, {30, 30}, 15, cv::Scalar(255), cv::FILLED);
+  const std::string png = encode(two, ".png");
+  auto all = c.Post("/v1/reconstruct/image", png, "image/png");
+  ASSERT_TRUE(all);
+  ASSERT_EQ(all->status, 200) << all->body;
+  EXPECT_EQ(json::parse(all->body)["curves"].size(), 2u);
+  auto largest = c.Post("/v1/reconstruct/image?largest_only=true&spacing=4", png, "image/png");
+  ASSERT_TRUE(largest);
+  ASSERT_EQ(largest->status, 200) << largest->body;
+  const json doc = json::parse(largest->body);
+  EXPECT_EQ(doc["curves"].size(), 1u);
+  EXPECT_EQ(doc["spacing"], 4.0);
+  EXPECT_EQ(doc["sampling"]["method"], "silhouette");
+  auto edges = c.Post("/v1/reconstruct/image?method=edges&canny_low=20&canny_high=60&seed=7", png, "image/png");
+  ASSERT_TRUE(edges);
+  ASSERT_EQ(edges->status, 200) << edges->body;
+  const json e = json::parse(edges->body);
+  EXPECT_EQ(e["sampling"]["method"], "edges");
+  EXPECT_EQ(e["sampling"]["canny"], json::array({20.0, 60.0}));
+  auto inverted = c.Post("/v1/reconstruct/image?invert=1&threshold=127.5", encode(disc(200, 60, true), ".png"),
+                         "image/png");
+  ASSERT_TRUE(inverted);
+  ASSERT_EQ(inverted->status, 200) << inverted->body;
+  expect_disc(inverted->body, 200, 60);
+  EXPECT_EQ(json::parse(inverted->body)["sampling"]["threshold"], 127.5);
+}
+
+TEST(Image, OpenApiListsTheParameters) {
+  Running s;
+  auto c = s.client();
+  auto r = c.Get("/openapi.json");
+  ASSERT_TRUE(r);
+  ASSERT_EQ(r->status, 200);
+  std::vector<std::string> names;
+  const json doc = json::parse(r->body);
+  for (const auto& p : doc["paths"]["/v1/reconstruct/image"]["post"]["parameters"]) names.push_back(p["name"]);
+  EXPECT_EQ(names, (std::vector<std::string>{"method", "mode", "threshold", "invert", "largest_only", "spacing",
+                                             "max_points", "canny_low", "canny_high", "seed"}));
+}
+
+TEST(Image, ServerMaxPointsBoundsTheSamples) {
   Config cfg;
   cfg.max_points = 100;
   Running limited(cfg);
   auto l = limited.client();
-  expect_error(l.Post("/v1/reconstruct/image?spacing=0.5", png, "image/png"), 413, "too_many_points");
+  const std::string png = encode(disc(), ".png");
+  auto r = l.Post("/v1/reconstruct/image?spacing=1", png, "image/png");
+  ASSERT_TRUE(r);
+  ASSERT_EQ(r->status, 200) << r->body;
+  const json doc = json::parse(r->body);
+  EXPECT_LE(doc["points"].size(), 100u);
+  EXPECT_GT(doc["spacing"].get<double>(), 1.0);
+  auto over = l.Post("/v1/reconstruct/image?max_points=101", png, "image/png");
+  expect_error(over, 400, "invalid_parameter");
 }
 
-TEST(ImageHeaders, DeclaredDimensionsOfEveryFormat) {
-  const cv::Mat img(30, 70, CV_8UC3, cv::Scalar(1, 2, 3));
-  for (const auto& [ext, format] : std::vector<std::pair<const char*, ImageFormat>>{
-           {".png", ImageFormat::png}, {".jpg", ImageFormat::jpeg}, {".bmp", ImageFormat::bmp},
-           {".tiff", ImageFormat::tiff}, {".webp", ImageFormat::webp}}) {
-    const std::string bytes = encode(img, ext);
-    ASSERT_EQ(sniff_format(bytes), format) << ext;
-    const auto d = declared_dimensions(bytes, format);
-    ASSERT_TRUE(d) << ext;
-    EXPECT_EQ(d->width, 70u) << ext;
-    EXPECT_EQ(d->height, 30u) << ext;
-    for (std::size_t cut : {std::size_t{0}, std::size_t{5}, std::size_t{11}})
-      EXPECT_FALSE(declared_dimensions(bytes.substr(0, cut), format)) << ext << " cut at " << cut;
+// The answer without what depends on the clock.
+json without_times(json doc) {
+  if (doc.contains("stats")) doc["stats"].erase("times_ms");
+  if (doc.contains("sampling")) doc["sampling"].erase("times_ms");
+  return doc;
+}
+
+// `connect2d image ARGS FILE`'s standard output.
+std::string run_cli(const std::string& args, const std::string& file) {
+  const std::string command = std::string("'") + CONNECT2D_CLI_BIN + "' image " + args + " '" + file + "'";
+  FILE* pipe = ::popen(command.c_str(), "r");
+  EXPECT_NE(pipe, nullptr) << command;
+  if (pipe == nullptr) return "";
+  std::string out;
+  char buf[65536];
+  std::size_t n = 0;
+  while ((n = std::fread(buf, 1, sizeof buf, pipe)) > 0) out.append(buf, n);
+  const int status = ::pclose(pipe);
+  EXPECT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 0) << command << " exited with " << status;
+  return out;
+}
+
+TEST(Image, SameJsonAsTheCommandLine) {
+  cv::Mat img = disc(240, 90);
+  cv::circle(img, {120, 120}, 40, cv::Scalar(0), cv::FILLED);
+  cv::rectangle(img, {10, 10}, {40, 30}, cv::Scalar(255), cv::FILLED);
+  const std::string png = encode(img, ".png");
+  char path[] = "/tmp/connect2d_image_test_XXXXXX";
+  const int fd = ::mkstemp(path);
+  ASSERT_GE(fd, 0);
+  ::close(fd);
+  {
+    std::ofstream out(path, std::ios::binary);
+    out.write(png.data(), static_cast<std::streamsize>(png.size()));
   }
+  Running s;
+  auto c = s.client();
+  const std::vector<std::pair<std::string, std::string>> cases = {
+      {"", ""},
+      {"--spacing 3 --seed 11 --largest-only", "spacing=3&seed=11&largest_only=true"},
+      {"--mode single --threshold 100 --max-points 500", "mode=single&threshold=100&max_points=500"},
+      {"--method edges --canny-low 30 --canny-high 90", "method=edges&canny_low=30&canny_high=90"},
+  };
+  for (const auto& [flags, query] : cases) {
+    const std::string cli = run_cli(flags, path);
+    auto r = c.Post("/v1/reconstruct/image" + (query.empty() ? "" : "?" + query), png, "image/png");
+    ASSERT_TRUE(r) << query;
+    ASSERT_EQ(r->status, 200) << query << ": " << r->body;
+    const json from_cli = without_times(json::parse(cli));
+    const json from_server = without_times(json::parse(r->body));
+    EXPECT_GT(from_cli["points"].size(), 10u) << flags;
+    EXPECT_EQ(from_server, from_cli) << flags << " / " << query;
+  }
+  std::remove(path);
 }
 
 }  // namespace
