@@ -25,6 +25,12 @@ std::optional<std::string> ParsedArgs::value(const std::string& name) const {
   return it->second;
 }
 
+std::vector<std::string> ParsedArgs::all(const std::string& name) const {
+  const auto it = occurrences.find(name);
+  if (it == occurrences.end()) return {};
+  return it->second;
+}
+
 ArgParser& ArgParser::flag(std::string name, char short_name, std::string help) {
   specs_.push_back({std::move(name), short_name, "", std::move(help), {}});
   return *this;
@@ -62,6 +68,7 @@ void ArgParser::store(const Spec& spec, const std::string& value, ParsedArgs& ou
                      join(spec.choices, " or ") + ")");
   }
   out.values[spec.name] = value;
+  out.occurrences[spec.name].push_back(value);
 }
 
 ParsedArgs ArgParser::parse(const std::vector<std::string>& args) const {

@@ -12,6 +12,7 @@ namespace connect2d::cli {
 
 struct ParsedArgs {
   std::map<std::string, std::string> values;  // by long name; the last occurrence wins
+  std::map<std::string, std::vector<std::string>> occurrences;  // by long name; every value, in order
   std::set<std::string> flags;
   std::vector<std::string> positionals;
   // With ArgParser::stop_at_positional: the arguments from the first positional on, unparsed.
@@ -19,6 +20,8 @@ struct ParsedArgs {
 
   bool has(const std::string& name) const { return flags.count(name) > 0 || values.count(name) > 0; }
   std::optional<std::string> value(const std::string& name) const;
+  // Every value given for a repeatable option, in order (empty when not given).
+  std::vector<std::string> all(const std::string& name) const;
 };
 
 class ArgParser {
