@@ -1,4 +1,5 @@
-# connect2d: the command-line client. Local work links the library directly.
+# connect2d: the command-line client. Local work links the library directly; `video --server`
+# talks to connect2d-server with cpp-httplib.
 add_executable(connect2d
   main.cpp
   args.cpp
@@ -8,6 +9,11 @@ add_executable(connect2d
   video_command.cpp
 )
 find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc imgcodecs videoio video)
+find_package(PkgConfig REQUIRED)
+# As in server/: the Debian package ships cpp-httplib compiled, and its pkg-config file carries the
+# feature macros the header must see to match the library's layout.
+pkg_check_modules(HTTPLIB REQUIRED IMPORTED_TARGET cpp-httplib)
 target_link_libraries(connect2d PRIVATE connect2d::core connect2d::io connect2d::sampling connect2d::warnings
-                      Threads::Threads opencv_core opencv_imgproc opencv_imgcodecs opencv_videoio opencv_video)
+                      PkgConfig::HTTPLIB nlohmann_json::nlohmann_json Threads::Threads
+                      opencv_core opencv_imgproc opencv_imgcodecs opencv_videoio opencv_video)
 target_compile_definitions(connect2d PRIVATE CONNECT2D_VERSION="${PROJECT_VERSION}")

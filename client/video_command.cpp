@@ -10,12 +10,14 @@
 
 #include <algorithm>
 #include <atomic>
+#include <cerrno>
 #include <charconv>
 #include <chrono>
 #include <cmath>
 #include <condition_variable>
 #include <csignal>
 #include <cstdio>
+#include <cstdlib>
 #include <deque>
 #include <exception>
 #include <filesystem>
@@ -23,11 +25,14 @@
 #include <memory>
 #include <mutex>
 #include <optional>
+#include <sstream>
 #include <string>
 #include <thread>
 #include <utility>
 #include <vector>
 
+#include <httplib.h>
+#include <nlohmann/json.hpp>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 #include <opencv2/video/background_segm.hpp>
@@ -70,6 +75,13 @@ ArgParser video_parser() {
               "what the background model starts from: the per-pixel median of frames spread over the video "
               "(median, the default), nothing (none: it learns from the first frames), or an image of the "
               "empty scene")
+      .option("server", 0, "URL",
+              "send every frame to the connect2d-server at URL (repeatable: several are used in turn; "
+              "default: the comma-separated list in CONNECT2D_SERVER, if set)")
+      .option("server-timeout", 0, "SECONDS",
+              "--server: connection, send and receive timeout per request (default 30)")
+      .option("token", 0, "TOKEN",
+              "--server: send 'Authorization: Bearer TOKEN' (default: CONNECT2D_TOKEN; prefer the variable)")
       .flag("quiet", 'q', "no progress or summary on standard error")
       .flag("help", 'h', "show this help");
   return p;
@@ -90,6 +102,18 @@ void print_help(const ArgParser& parser) {
       "slowly; see --background. With --threshold T every frame is thresholded on its own instead\n"
       "(bright objects; dark ones with --invert). Frames are sampled and reconstructed in parallel.\n"
       "\n"
+      "Remote mode (--server URL, or CONNECT2D_SERVER=URL,URL,...): the foreground is still found\n"
+      "here (background subtraction needs the whole sequence), but each frame's foreground mask (or,\n"
+      "with --threshold, the frame itself) is sent as a PNG to URL/v1/reconstruct/image with the same\n"
+      "sampling options, and the curves come back from the server; the output is the same format.\n"
+      "A mask is sent shaded near its edge by the frame's brightness, so that the server puts the\n"
+      "boundary where the local mode's refinement on the frame would (close, not bit-identical).\n"
+      "Several servers are used in turn, one connection per thread and server; a request that\n"
+      "fails with 502, 503, 504 or a connection error is retried on the next server after a short\n"
+      "pause (at most 2 x servers + 2 attempts). A frame that still fails, or that the server\n"
+      "refuses (401, 413, ...), ends the run with exit status 4, the output complete up to the\n"
+      "frame before.\n"
+      "\n"
       "Ctrl-C stops reading, finishes the frames under way and leaves the output complete up to a\n"
       "frame (exit status 130).\n"
       "\n"
@@ -97,7 +121,8 @@ void print_help(const ArgParser& parser) {
   text += parser.help();
   text +=
       "\n"
-      "Exit status: 0 success, 2 usage error, 3 unreadable video, 4 I/O error, 130 interrupted.\n";
+      "Exit status: 0 success, 2 usage error, 3 unreadable video, 4 I/O error or server failure,\n"
+      "130 interrupted.\n";
   std::fputs(text.c_str(), stdout);
 }
 
@@ -163,10 +188,10 @@ std::string frame_line(const FrameJob& job, const std::vector<std::vector<cv::Po
   return out;
 }
 
-// Turns one frame into its curves. LocalProcessor samples and reconstructs in this process. This
-// is the extension point for a remote mode (--server URL): a processor that sends the frame, or
-// its foreground mask, as a PNG to the daemon's POST /v1/reconstruct/image and reads the curves
-// back from the JSON answer; the reader, the pool and the ordered writer stay as they are.
+// Turns one frame into its curves. LocalProcessor samples and reconstructs in this process;
+// RemoteProcessor (--server URL) sends the frame, or its foreground mask, as a PNG to the daemon's
+// POST /v1/reconstruct/image and reads the curves back from the JSON answer. The reader, the pool
+// and the ordered writer are the same for both. A processor throws to end the run.
 class FrameProcessor {
  public:
   virtual ~FrameProcessor() = default;
@@ -211,6 +236,259 @@ class LocalProcessor : public FrameProcessor {
  private:
   sampling::SamplingOptions sampling_;
   Options geometry_;
+};
+
+// A daemon to send frames to: "http://host:port" (what httplib::Client takes) and the path prefix
+// the URL may carry ("http://host/connect2d" puts the endpoint at /connect2d/v1/...).
+struct ServerUrl {
+  std::string origin;
+  std::string prefix;
+  std::string text;  // as given, for messages
+};
+
+ServerUrl parse_server_url(const std::string& url) {
+  const std::size_t scheme_end = url.find("://");
+  if (scheme_end == std::string::npos || (url.compare(0, scheme_end, "http") != 0 &&
+                                          url.compare(0, scheme_end, "https") != 0)) {
+    throw UsageError("invalid server URL '" + url + "' (expected http://HOST[:PORT][/PATH])");
+  }
+  const std::size_t path_start = url.find('/', scheme_end + 3);
+  ServerUrl s;
+  s.text = url;
+  s.origin = url.substr(0, path_start);
+  if (s.origin.size() <= scheme_end + 3) throw UsageError("invalid server URL '" + url + "' (no host)");
+  if (path_start != std::string::npos) s.prefix = url.substr(path_start);
+  while (!s.prefix.empty() && s.prefix.back() == '/') s.prefix.pop_back();
+  return s;
+}
+
+std::string failure_text(httplib::Error e) {
+  switch (e) {
+    case httplib::Error::Connection:
+      return "cannot connect";
+    case httplib::Error::ConnectionTimeout:
+      return "connection timed out";
+    case httplib::Error::Read:
+      return "no complete answer (closed or timed out)";
+    case httplib::Error::Write:
+      return "cannot send the request (closed or timed out)";
+    default:
+      return httplib::to_string(e);
+  }
+}
+
+std::string query_number(double v) {
+  char buf[40];
+  const auto r = std::to_chars(buf, buf + sizeof buf, v);
+  return std::string(buf, r.ec == std::errc() ? r.ptr : buf);
+}
+
+// The foreground mask as a gray picture for the server, which has no guide frame: 255 inside and
+// 0 outside, except in a band around the mask's edge, where the value follows the frame's
+// brightness from the mean just outside (0) to the mean just inside (255) wherever those differ by
+// 24 levels or more. Its silhouette at level 127.5 then has its edge where the brightness crosses
+// midway, as the local path places a mask's samples with the frame as guide.
+cv::Mat guided_mask(const cv::Mat& mask, const cv::Mat& frame) {
+  constexpr double kMinContrast = 24;
+  cv::Mat gray;
+  if (frame.channels() == 3) {
+    cv::cvtColor(frame, gray, cv::COLOR_BGR2GRAY);
+  } else if (frame.channels() == 4) {
+    cv::cvtColor(frame, gray, cv::COLOR_BGRA2GRAY);
+  } else {
+    gray = frame;
+  }
+  if (gray.type() != CV_8UC1 || gray.size() != mask.size()) return mask;
+  const cv::Mat k5 = cv::getStructuringElement(cv::MORPH_ELLIPSE, {5, 5});
+  cv::Mat inner;
+  cv::Mat outer;
+  cv::erode(mask, inner, k5);
+  cv::dilate(mask, outer, k5);
+  cv::Mat g;
+  gray.convertTo(g, CV_32F);
+  cv::Mat in_w;   // 1 well inside the mask
+  cv::Mat out_w;  // 1 well outside it
+  inner.convertTo(in_w, CV_32F, 1.0 / 255);
+  outer.convertTo(out_w, CV_32F, -1.0 / 255, 1.0);
+  const cv::Size window(9, 9);
+  cv::Mat in_sum;
+  cv::Mat in_count;
+  cv::Mat out_sum;
+  cv::Mat out_count;
+  cv::boxFilter(g.mul(in_w), in_sum, CV_32F, window, {-1, -1}, false);
+  cv::boxFilter(in_w, in_count, CV_32F, window, {-1, -1}, false);
+  cv::boxFilter(g.mul(out_w), out_sum, CV_32F, window, {-1, -1}, false);
+  cv::boxFilter(out_w, out_count, CV_32F, window, {-1, -1}, false);
+  cv::Mat field = mask.clone();
+  for (int y = 0; y < mask.rows; ++y) {
+    const std::uint8_t* in_row = inner.ptr<std::uint8_t>(y);
+    const std::uint8_t* out_row = outer.ptr<std::uint8_t>(y);
+    const std::uint8_t* g_row = gray.ptr<std::uint8_t>(y);
+    std::uint8_t* f_row = field.ptr<std::uint8_t>(y);
+    for (int x = 0; x < mask.cols; ++x) {
+      if (in_row[x] != 0 || out_row[x] == 0) continue;  // not in the band
+      const float ni = in_count.at<float>(y, x);
+      const float no = out_count.at<float>(y, x);
+      if (ni < 0.5f || no < 0.5f) continue;
+      const double inside = in_sum.at<float>(y, x) / ni;
+      const double outside = out_sum.at<float>(y, x) / no;
+      if (std::abs(inside - outside) < kMinContrast) continue;
+      const double v = 255 * (g_row[x] - outside) / (inside - outside);
+      f_row[x] = static_cast<std::uint8_t>(std::lround(std::clamp(v, 0.0, 255.0)));
+    }
+  }
+  return field;
+}
+
+// Sends each frame to connect2d-server's POST /v1/reconstruct/image and reads the curves back.
+// The foreground mask is sent as an 8-bit gray PNG (guided_mask) with threshold=127.5, the level
+// at which the local path cuts a mask; with --threshold the frame itself is sent with the options
+// as given, so the server samples exactly what the local path would.
+class RemoteProcessor : public FrameProcessor {
+ public:
+  RemoteProcessor(std::vector<ServerUrl> servers, const sampling::SamplingOptions& sampling, const Options& geometry,
+                  double timeout_seconds, std::string token)
+      : servers_(std::move(servers)), timeout_(timeout_seconds), token_(std::move(token)) {
+    std::string common = "mode=" + std::string(to_string(geometry.mode));
+    if (sampling.method != sampling::Method::silhouette)
+      common += "&method=" + std::string(sampling::to_string(sampling.method));
+    if (sampling.largest_only) common += "&largest_only=true";
+    if (sampling.spacing) common += "&spacing=" + query_number(*sampling.spacing);
+    if (sampling.max_points != sampling::SamplingOptions{}.max_points)
+      common += "&max_points=" + std::to_string(sampling.max_points);
+    if (sampling.canny_low) common += "&canny_low=" + query_number(*sampling.canny_low);
+    if (sampling.canny_high) common += "&canny_high=" + query_number(*sampling.canny_high);
+    common += "&seed=" + std::to_string(sampling.seed);
+    mask_query_ = common + "&threshold=127.5";
+    frame_query_ = common;
+    if (sampling.threshold) frame_query_ += "&threshold=" + query_number(*sampling.threshold);
+    if (sampling.invert) frame_query_ += "&invert=true";
+  }
+
+  FrameOutcome process(const FrameJob& job) const override {
+    std::vector<uchar> png;
+    const cv::Mat picture = job.mask.empty() ? job.image : guided_mask(job.mask, job.image);
+    if (!cv::imencode(".png", picture, png, {cv::IMWRITE_PNG_COMPRESSION, 1})) {
+      throw IoError("frame " + std::to_string(job.frame) + ": cannot encode it as PNG");
+    }
+    const std::string body(png.begin(), png.end());
+    const std::string& query = job.mask.empty() ? frame_query_ : mask_query_;
+
+    const std::size_t n = servers_.size();
+    const std::size_t attempts = 2 * n + 2;
+    std::size_t server = next_.fetch_add(1) % n;
+    std::string last_failure;
+    for (std::size_t attempt = 0; attempt < attempts; ++attempt, server = (server + 1) % n) {
+      if (attempt > 0) {
+        // Backoff: 50 ms, 100 ms, ... up to 2 s; the first try on another server waits too, so that
+        // a briefly overloaded pool is not hammered.
+        const auto pause = std::min(2000, 50 << std::min<std::size_t>(attempt - 1, 6));
+        std::this_thread::sleep_for(std::chrono::milliseconds(pause));
+      }
+      httplib::Client& client = client_for(server);
+      const std::string path = servers_[server].prefix + "/v1/reconstruct/image?" + query;
+      httplib::Headers headers;
+      if (!token_.empty()) headers.emplace("Authorization", "Bearer " + token_);
+      const httplib::Result res = client.Post(path, headers, body, "image/png");
+      if (!res) {
+        last_failure = servers_[server].text + ": " + failure_text(res.error());
+        continue;
+      }
+      const int status = res->status;
+      if (status == 502 || status == 503 || status == 504) {
+        last_failure = servers_[server].text + ": HTTP " + std::to_string(status) + error_text(res->body);
+        continue;
+      }
+      return outcome(job, servers_[server], status, res->body);
+    }
+    throw IoError("frame " + std::to_string(job.frame) + ": no server answered after " + std::to_string(attempts) +
+                  " attempts (last: " + last_failure + ")");
+  }
+
+ private:
+  // One client per thread and server, made on first use; the map is only touched under the mutex,
+  // each client only by its own thread.
+  httplib::Client& client_for(std::size_t server) const {
+    std::lock_guard<std::mutex> lock(clients_mutex_);
+    auto& mine = clients_[std::this_thread::get_id()];
+    if (mine.empty()) mine.resize(servers_.size());
+    auto& client = mine[server];
+    if (!client) {
+      client = std::make_unique<httplib::Client>(servers_[server].origin);
+      const auto whole = static_cast<time_t>(timeout_);
+      const auto micros = static_cast<time_t>((timeout_ - static_cast<double>(whole)) * 1e6);
+      client->set_connection_timeout(whole, micros);
+      client->set_read_timeout(whole, micros);
+      client->set_write_timeout(whole, micros);
+      client->set_keep_alive(true);
+    }
+    return *client;
+  }
+
+  // ": CODE: message" from an error body, or nothing.
+  static std::string error_text(const std::string& body) {
+    const nlohmann::json doc = nlohmann::json::parse(body, nullptr, false);
+    if (!doc.is_object() || !doc.contains("error") || !doc["error"].is_object()) return "";
+    const nlohmann::json& e = doc["error"];
+    std::string out;
+    if (e.contains("code") && e["code"].is_string()) out += ": " + e["code"].get<std::string>();
+    if (e.contains("message") && e["message"].is_string()) out += ": " + e["message"].get<std::string>();
+    return out;
+  }
+
+  // The frame's line from the server's answer. A 422 (points that cannot be reconstructed) and a
+  // 400 for a frame with nothing in it are per-frame results, as in the local mode; any other
+  // refusal would refuse every frame, so it ends the run.
+  static FrameOutcome outcome(const FrameJob& job, const ServerUrl& server, int status, const std::string& body) {
+    const nlohmann::json doc = nlohmann::json::parse(body, nullptr, false);
+    FrameOutcome out;
+    std::vector<bool> closed;
+    std::string code;
+    std::string message;
+    const std::string where = "frame " + std::to_string(job.frame) + ": " + server.text;
+    if (status == 200) {
+      try {
+        const nlohmann::json& points = doc.at("points");
+        for (const nlohmann::json& c : doc.at("curves")) {
+          std::vector<cv::Point2d> pts;
+          const nlohmann::json& indices = c.at("indices");
+          pts.reserve(indices.size());
+          for (const nlohmann::json& i : indices) {
+            const nlohmann::json& p = points.at(i.get<std::size_t>());
+            pts.emplace_back(p.at(0).get<double>(), p.at(1).get<double>());
+          }
+          out.curves.push_back(std::move(pts));
+          closed.push_back(c.at("closed").get<bool>());
+        }
+      } catch (const nlohmann::json::exception& e) {
+        throw IoError(where + ": unexpected answer (" + e.what() + ")");
+      }
+    } else {
+      const bool has_error = doc.is_object() && doc.contains("error") && doc["error"].is_object() &&
+                             doc["error"].contains("code") && doc["error"]["code"].is_string();
+      const std::string error_code = has_error ? doc["error"]["code"].get<std::string>() : "";
+      if (status == 400 && error_code == sampling::to_string(sampling::ImageErrorCode::empty)) {
+        // An empty frame simply has no curves.
+      } else if (status == 422 && has_error) {
+        code = error_code;
+        const nlohmann::json& m = doc["error"].contains("message") ? doc["error"]["message"] : nlohmann::json();
+        message = m.is_string() ? m.get<std::string>() : "";
+      } else {
+        throw IoError(where + " refused the frame: HTTP " + std::to_string(status) + error_text(body));
+      }
+    }
+    out.line = frame_line(job, out.curves, closed, code, message);
+    return out;
+  }
+
+  std::vector<ServerUrl> servers_;
+  double timeout_;
+  std::string token_;
+  std::string mask_query_;
+  std::string frame_query_;
+  mutable std::atomic<std::size_t> next_{0};
+  mutable std::mutex clients_mutex_;
+  mutable std::map<std::thread::id, std::vector<std::unique_ptr<httplib::Client>>> clients_;
 };
 
 // --- Progress ------------------------------------------------------------------------------
@@ -383,9 +661,14 @@ class Pipeline {
  private:
   bool failed() const { return error_ != nullptr; }
 
-  void fail(std::exception_ptr e) {
+  // `at`: the frame (in reading order) that failed. The output is written up to the frame before
+  // the earliest failure, so frames still being worked on before it are waited for.
+  void fail(std::exception_ptr e, std::int64_t at) {
     // Called with mutex_ held.
-    if (!error_) error_ = std::move(e);
+    if (!error_ || at < fail_at_) {
+      error_ = std::move(e);
+      fail_at_ = at;
+    }
     space_.notify_all();
     work_ready_.notify_all();
     done_ready_.notify_all();
@@ -408,7 +691,7 @@ class Pipeline {
         done_ready_.notify_all();
       } catch (...) {
         std::lock_guard<std::mutex> lock(mutex_);
-        fail(std::current_exception());
+        fail(std::current_exception(), item.first);
         return;
       }
     }
@@ -420,11 +703,12 @@ class Pipeline {
       std::pair<FrameJob, FrameOutcome> item;
       {
         std::unique_lock<std::mutex> lock(mutex_);
-        done_ready_.wait(
-            lock, [&] { return done_.count(next) > 0 || failed() || (workers_done_ && next >= read_); });
+        const auto stop = [&] { return failed() && (next >= fail_at_ || workers_done_); };
+        done_ready_.wait(lock,
+                         [&] { return done_.count(next) > 0 || stop() || (workers_done_ && next >= read_); });
         const auto it = done_.find(next);
-        if (it == done_.end()) {
-          if (failed() || next >= read_) return;
+        if (it == done_.end() || (failed() && next >= fail_at_)) {
+          if (stop() || next >= read_) return;
           continue;
         }
         item = std::move(it->second);
@@ -438,7 +722,7 @@ class Pipeline {
         if (overlay_ != nullptr) overlay_->write(item.first.image, item.second.curves);
       } catch (...) {
         std::lock_guard<std::mutex> lock(mutex_);
-        fail(std::current_exception());
+        fail(std::current_exception(), next);
         return;
       }
       ++next;
@@ -469,6 +753,7 @@ class Pipeline {
   bool finished_ = false;
   bool workers_done_ = false;
   std::exception_ptr error_;
+  std::int64_t fail_at_ = 0;
   std::atomic<std::int64_t> written_{0};
   std::vector<std::thread> workers_;
   std::thread writer_;
@@ -570,6 +855,35 @@ int run_video(const std::vector<std::string>& argv) {
   }
   const bool quiet = args.has("quiet");
 
+  std::vector<ServerUrl> servers;
+  {
+    std::vector<std::string> urls = args.all("server");
+    if (urls.empty()) {
+      if (const char* env = std::getenv("CONNECT2D_SERVER")) {
+        std::stringstream list(env);
+        for (std::string url; std::getline(list, url, ',');) {
+          url.erase(0, url.find_first_not_of(" \t"));
+          url.erase(url.find_last_not_of(" \t") + 1);
+          if (!url.empty()) urls.push_back(url);
+        }
+      }
+    }
+    for (const std::string& url : urls) servers.push_back(parse_server_url(url));
+  }
+  const double server_timeout = number_option(args, "server-timeout", 30);
+  if (!(server_timeout > 0 && server_timeout <= 86400)) {
+    throw UsageError("--server-timeout must be above 0 and at most 86400 seconds");
+  }
+  std::string token;
+  if (auto t = args.value("token")) {
+    token = *t;
+  } else if (const char* env = std::getenv("CONNECT2D_TOKEN")) {
+    token = env;
+  }
+  if (servers.empty() && (args.has("server-timeout") || args.has("token"))) {
+    throw UsageError("--server-timeout and --token go with --server URL (or CONNECT2D_SERVER)");
+  }
+
   std::error_code ec;
   if (!std::filesystem::exists(input, ec)) throw IoError("cannot open " + input + ": no such file");
   cv::VideoCapture capture;
@@ -641,15 +955,22 @@ int run_video(const std::vector<std::string>& argv) {
   mallopt(M_MMAP_THRESHOLD, 64 << 20);
   mallopt(M_TRIM_THRESHOLD, 256 << 20);
 
+  // A server closing its end must give a failed request (retried elsewhere), not end the process.
+  if (!servers.empty()) std::signal(SIGPIPE, SIG_IGN);
   g_interrupted = 0;
   const auto previous_handler = std::signal(SIGINT, on_interrupt);
   Progress progress(!quiet, total);
-  const LocalProcessor processor(sampling_opts, geometry);
+  std::unique_ptr<FrameProcessor> processor;
+  if (servers.empty()) {
+    processor = std::make_unique<LocalProcessor>(sampling_opts, geometry);
+  } else {
+    processor = std::make_unique<RemoteProcessor>(servers, sampling_opts, geometry, server_timeout, token);
+  }
   std::exception_ptr failure;
   std::int64_t written = 0;
   bool interrupted = false;
   {
-    Pipeline pipeline(processor, threads, out, out_name, overlay.get(), progress);
+    Pipeline pipeline(*processor, threads, out, out_name, overlay.get(), progress);
     try {
       for (std::int64_t frame = start; end < 0 || frame < end; ++frame) {
         if (g_interrupted) {

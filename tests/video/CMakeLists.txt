@@ -1,5 +1,6 @@
 # The connect2d binary on generated pictures and videos: `connect2d image` and `connect2d video`
-# run as a user would (spawned), their files, exit statuses and per-frame results.
+# run as a user would (spawned), their files, exit statuses and per-frame results; `video --server`
+# against a spawned connect2d-server.
 find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc imgcodecs videoio)
 
 add_executable(connect2d_video_tests video_test.cpp image_cli_test.cpp)
@@ -8,4 +9,9 @@ target_link_libraries(connect2d_video_tests PRIVATE connect2d::core nlohmann_jso
                       opencv_core opencv_imgproc opencv_imgcodecs opencv_videoio GTest::gtest_main)
 target_compile_definitions(connect2d_video_tests PRIVATE CONNECT2D_CLI="$<TARGET_FILE:connect2d>")
 add_dependencies(connect2d_video_tests connect2d)
+# `connect2d video --server` against the real daemon, when it is part of the build.
+if(TARGET connect2d-server)
+  target_compile_definitions(connect2d_video_tests PRIVATE CONNECT2D_SERVER_BIN="$<TARGET_FILE:connect2d-server>")
+  add_dependencies(connect2d_video_tests connect2d-server)
+endif()
 gtest_discover_tests(connect2d_video_tests TEST_PREFIX "video." DISCOVERY_MODE PRE_TEST PROPERTIES LABELS video)

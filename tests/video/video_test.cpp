@@ -1,8 +1,12 @@
 // `connect2d video` on a video generated at test time (MJPG in AVI, which OpenCV writes and reads
 // without external codecs): a filled shape moving and changing shape over a static background.
+#include <netinet/in.h>
+#include <sys/socket.h>
+
 #include <chrono>
 #include <cmath>
 #include <csignal>
+#include <regex>
 #include <string>
 #include <thread>
 #include <vector>
@@ -297,6 +301,194 @@ TEST_F(Video, Errors) {
   const Outcome help = run({"video", "--help"});
   EXPECT_EQ(help.status, 0);
   EXPECT_NE(help.out.find("--overlay"), std::string::npos);
+  EXPECT_NE(help.out.find("--server URL"), std::string::npos);
+  EXPECT_NE(help.out.find("CONNECT2D_SERVER"), std::string::npos);
 }
+
+#ifdef CONNECT2D_SERVER_BIN
+
+// A connect2d-server on a free port for the test, stopped at the end.
+class Daemon {
+ public:
+  Daemon(const std::filesystem::path& log, const std::vector<std::string>& extra = {}) {
+    posix_spawn_file_actions_t actions;
+    posix_spawn_file_actions_init(&actions);
+    posix_spawn_file_actions_addopen(&actions, 0, "/dev/null", O_RDONLY, 0);
+    posix_spawn_file_actions_addopen(&actions, 1, "/dev/null", O_WRONLY, 0);
+    posix_spawn_file_actions_addopen(&actions, 2, log.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+    std::vector<std::string> storage = {CONNECT2D_SERVER_BIN, "--port", "0", "--log-format", "json"};
+    storage.insert(storage.end(), extra.begin(), extra.end());
+    std::vector<char*> argv;
+    for (std::string& a : storage) argv.push_back(a.data());
+    argv.push_back(nullptr);
+    if (posix_spawn(&pid_, CONNECT2D_SERVER_BIN, &actions, nullptr, argv.data(), environ) != 0) pid_ = -1;
+    posix_spawn_file_actions_destroy(&actions);
+    if (pid_ <= 0) return;
+    // The first log line is {"address":"http://127.0.0.1:PORT","event":"listening",...}.
+    const std::regex address("\"address\":\"(http://[^\"]*:[0-9]+)\"");
+    const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(20);
+    while (std::chrono::steady_clock::now() < deadline) {
+      const std::string text = slurp(log);
+      const std::size_t eol = text.find('\n');
+      std::smatch m;
+      const std::string first = text.substr(0, eol);
+      if (eol != std::string::npos && std::regex_search(first, m, address)) {
+        url_ = m[1];
+        return;
+      }
+      std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    }
+  }
+  ~Daemon() { stop(); }
+  void stop() {
+    if (pid_ <= 0) return;
+    ::kill(pid_, SIGTERM);
+    int status = 0;
+    ::waitpid(pid_, &status, 0);
+    pid_ = -1;
+  }
+  Daemon(const Daemon&) = delete;
+  Daemon& operator=(const Daemon&) = delete;
+
+  const std::string& url() const { return url_; }
+
+ private:
+  pid_t pid_ = -1;
+  std::string url_;
+};
+
+// A port nothing listens on: bound for a moment to get a free one, then closed.
+std::string dead_url() {
+  const int fd = ::socket(AF_INET, SOCK_STREAM, 0);
+  sockaddr_in a{};
+  a.sin_family = AF_INET;
+  a.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
+  a.sin_port = 0;
+  socklen_t len = sizeof a;
+  int port = 1;
+  if (fd >= 0 && ::bind(fd, reinterpret_cast<sockaddr*>(&a), sizeof a) == 0 &&
+      ::getsockname(fd, reinterpret_cast<sockaddr*>(&a), &len) == 0) {
+    port = ntohs(a.sin_port);
+  }
+  if (fd >= 0) ::close(fd);
+  return "http://127.0.0.1:" + std::to_string(port);
+}
+
+class RemoteVideo : public Video {
+ protected:
+  // Same frames, same curve counts, largest curves' areas within `tolerance`.
+  static void expect_similar(const std::vector<Frame>& local, const std::vector<Frame>& remote,
+                             double tolerance) {
+    ASSERT_EQ(remote.size(), local.size());
+    for (std::size_t k = 0; k < local.size(); ++k) {
+      SCOPED_TRACE("frame " + std::to_string(k));
+      EXPECT_EQ(remote[k].frame, local[k].frame);
+      EXPECT_NEAR(remote[k].time_ms, local[k].time_ms, 1e-3);
+      EXPECT_EQ(remote[k].curves, local[k].curves);
+      EXPECT_NEAR(remote[k].area, local[k].area, tolerance * local[k].area);
+    }
+  }
+};
+
+TEST_F(RemoteVideo, ThresholdMatchesTheLocalMode) {
+  const Daemon daemon(path("server.log"));
+  ASSERT_FALSE(daemon.url().empty()) << slurp(path("server.log"));
+  const std::vector<Frame> local = run_video({"--threshold", "150"});
+  const std::vector<Frame> remote = run_video({"--threshold", "150", "--server", daemon.url()});
+  expect_shapes(remote, 0, kFrames, 0.03, 0.5);
+  expect_similar(local, remote, 0.02);
+}
+
+TEST_F(RemoteVideo, BackgroundSubtractionWithFailover) {
+  const Daemon daemon(path("server.log"));
+  ASSERT_FALSE(daemon.url().empty()) << slurp(path("server.log"));
+  const std::vector<Frame> local = run_video({});
+  // One of the two servers is down: every frame still arrives, in order, from the other one.
+  const std::vector<Frame> remote =
+      run_video({"--server", dead_url(), "--server", daemon.url(), "--threads", "3"});
+  expect_shapes(remote, 0, kFrames);
+  expect_similar(local, remote, 0.02);
+}
+
+TEST_F(RemoteVideo, EmptyFramesHaveNoCurves) {
+  const Daemon daemon(path("server.log"));
+  ASSERT_FALSE(daemon.url().empty()) << slurp(path("server.log"));
+  // Without a starting model the first frame is all background: no curves, and no error.
+  const std::vector<Frame> frames = run_video({"--background", "none", "--end", "5", "--server", daemon.url()});
+  ASSERT_EQ(frames.size(), 5u);
+  EXPECT_EQ(frames[0].curves, 0u);
+  EXPECT_EQ(slurp(path("out.ndjson")).find("error"), std::string::npos);
+}
+
+TEST_F(RemoteVideo, ServersFromTheEnvironmentAndStartEnd) {
+  const Daemon daemon(path("server.log"));
+  ASSERT_FALSE(daemon.url().empty()) << slurp(path("server.log"));
+  const Outcome r = run({"video", video_, "--out", path("out.ndjson").string(), "--quiet", "--threshold", "150",
+                         "--start", "10", "--end", "20"},
+                        "", {"CONNECT2D_SERVER=" + daemon.url() + "/, " + dead_url()});
+  ASSERT_EQ(r.status, 0) << r.err;
+  expect_shapes(parse_lines(slurp(path("out.ndjson"))), 10, 20, 0.03, 0.5);
+}
+
+TEST_F(RemoteVideo, Token) {
+  const Daemon daemon(path("server.log"), {"--token", "s3cret"});
+  ASSERT_FALSE(daemon.url().empty()) << slurp(path("server.log"));
+  const std::string out = path("out.ndjson").string();
+  const Outcome refused = run({"video", video_, "--out", out, "--quiet", "--server", daemon.url()});
+  EXPECT_EQ(refused.status, 4);
+  EXPECT_NE(refused.err.find("401"), std::string::npos) << refused.err;
+  EXPECT_TRUE(slurp(path("out.ndjson")).empty());
+  const Outcome ok = run({"video", video_, "--out", out, "--quiet", "--threshold", "150", "--server", daemon.url()},
+                         "", {"CONNECT2D_TOKEN=s3cret"});
+  ASSERT_EQ(ok.status, 0) << ok.err;
+  expect_shapes(parse_lines(slurp(path("out.ndjson"))), 0, kFrames, 0.03, 0.5);
+  const Outcome flag = run({"video", video_, "--out", out, "--quiet", "--threshold", "150", "--end", "3",
+                            "--server", daemon.url(), "--token", "s3cret"});
+  EXPECT_EQ(flag.status, 0) << flag.err;
+}
+
+TEST_F(RemoteVideo, ServerGoneMidwayLeavesACompleteFile) {
+  const std::string longer = path("long.avi").string();
+  ASSERT_TRUE(write_video(longer, 400, false));
+  Daemon daemon(path("server.log"));
+  ASSERT_FALSE(daemon.url().empty()) << slurp(path("server.log"));
+  const std::string out = path("out.ndjson").string();
+  const pid_t pid = start({"video", longer, "--out", out, "--threshold", "150", "--threads", "2", "--quiet",
+                           "--server", daemon.url()});
+  ASSERT_GT(pid, 0);
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(60);
+  while (std::chrono::steady_clock::now() < deadline) {
+    const std::string text = slurp(out);
+    if (std::count(text.begin(), text.end(), '\n') >= 5) break;
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  }
+  daemon.stop();
+  const Outcome r = wait(pid);
+  const std::string text = slurp(out);
+  ASSERT_FALSE(text.empty());
+  EXPECT_EQ(text.back(), '\n');
+  const std::vector<Frame> frames = parse_lines(text);
+  for (std::size_t i = 0; i < frames.size(); ++i) EXPECT_EQ(frames[i].frame, static_cast<long long>(i));
+  if (frames.size() < 400u) {
+    EXPECT_EQ(r.status, 4) << r.err;
+    EXPECT_NE(r.err.find("no server answered"), std::string::npos) << r.err;
+  } else {
+    EXPECT_EQ(r.status, 0) << r.err;  // it finished before the server went away
+  }
+}
+
+TEST_F(RemoteVideo, NoServerAnswers) {
+  const std::string out = path("out.ndjson").string();
+  const Outcome r = run({"video", video_, "--out", out, "--quiet", "--threshold", "150", "--server", dead_url(),
+                         "--server", dead_url()});
+  EXPECT_EQ(r.status, 4);
+  EXPECT_NE(r.err.find("no server answered"), std::string::npos) << r.err;
+  EXPECT_TRUE(slurp(path("out.ndjson")).empty());
+  EXPECT_EQ(run({"video", video_, "--out", out, "--server", "127.0.0.1:8080"}).status, 2);
+  EXPECT_EQ(run({"video", video_, "--out", out, "--server", "http://localhost", "--server-timeout", "0"}).status, 2);
+  EXPECT_EQ(run({"video", video_, "--out", out, "--token", "x"}).status, 2);
+}
+
+#endif  // CONNECT2D_SERVER_BIN
 
 }  // namespace
