@@ -43,9 +43,8 @@ struct WeightedEdge {
 };
 
 // Sorts edges by ascending length, ties by their vertex indices: an LSD radix sort on the bits of
-// the (non-negative) lengths, whose order matches the order of the values, then the rare runs of
-// equal lengths (integer grids) by vertices. The edge sort dominates BC0; a comparison sort was
-// several times slower on a million points.
+// the (non-negative) lengths as floats, whose order matches the order of the values. The edge sort
+// dominates BC0; a comparison sort was several times slower on a million points.
 void sort_by_length(std::vector<WeightedEdge>& edges, const Triangulation& t) {
   auto key = [&](Triangulation::HalfEdge h) {
     const Index a = t.origin(h), b = t.target(h);
@@ -57,14 +56,17 @@ void sort_by_length(std::vector<WeightedEdge>& edges, const Triangulation& t) {
     });
     return;
   }
+  // Two 16-bit passes on the lengths rounded to float (rounding is monotone), then each run of
+  // equal float keys is put in exact order: by the double length, then by vertices.
   std::vector<WeightedEdge> buffer(edges.size());
   auto bits = [](double d) {
-    std::uint64_t u;
-    std::memcpy(&u, &d, sizeof u);
+    const float f = static_cast<float>(d);
+    std::uint32_t u;
+    std::memcpy(&u, &f, sizeof u);
     return u;
   };
   std::vector<std::size_t> count(1u << 16);
-  for (int shift = 0; shift < 64; shift += 16) {
+  for (int shift = 0; shift < 32; shift += 16) {
     std::fill(count.begin(), count.end(), 0);
     for (const WeightedEdge& e : edges) ++count[(bits(e.length) >> shift) & 0xffff];
     std::size_t sum = 0;
@@ -78,10 +80,13 @@ void sort_by_length(std::vector<WeightedEdge>& edges, const Triangulation& t) {
   }
   for (std::size_t i = 0; i < edges.size();) {
     std::size_t j = i + 1;
-    while (j < edges.size() && edges[j].length == edges[i].length) ++j;
+    const std::uint32_t run = bits(edges[i].length);
+    while (j < edges.size() && bits(edges[j].length) == run) ++j;
     if (j - i > 1) {
       std::sort(edges.begin() + static_cast<std::ptrdiff_t>(i), edges.begin() + static_cast<std::ptrdiff_t>(j),
-                [&](const WeightedEdge& l, const WeightedEdge& r) { return key(l.h) < key(r.h); });
+                [&](const WeightedEdge& l, const WeightedEdge& r) {
+                  return l.length != r.length ? l.length < r.length : key(l.h) < key(r.h);
+                });
     }
     i = j;
   }
