@@ -6,6 +6,8 @@
 #include <cmath>
 #include <vector>
 
+#include "connect2d/delaunay.hpp"
+
 namespace connect2d::testing {
 namespace {
 
@@ -275,6 +277,9 @@ TEST(EpsSampling, CircleMeetsClaimsAgainstExactLfs) {
 
 // An ellipse's smallest LFS is the radius of curvature at the ends of the major axis, b^2 / a.
 TEST(EpsSampling, EllipseLfsAndClaims) {
+  // The estimate takes circumcentres of a dense sample; subdiv2d's float grid does not resolve its
+  // flattest triangles, whose circumcentres then land near the curve.
+  if (!engine_available(DelaunayEngine::cgal)) GTEST_SKIP() << "needs the CGAL engine for exact dense triangles";
   const double a = 2.0;
   const double b = 0.5;
   const EpsSample e = eps_sample(ellipse(a, b));
