@@ -8,7 +8,13 @@ packages=(
   nlohmann-json3-dev libcpp-httplib-dev
   libgtest-dev libgmock-dev libbenchmark-dev
   wrk curl
+  clang libclang-rt-14-dev llvm
+  nginx chromium libyaml-cpp-dev
 )
+
+# Node.js 20 or later runs the JavaScript client's tests and drives Chromium for the page's tests;
+# Debian's nodejs is only installed when the machine has none.
+command -v node >/dev/null 2>&1 || packages+=(nodejs npm)
 
 missing=()
 for p in "${packages[@]}"; do

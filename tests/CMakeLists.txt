@@ -4,7 +4,7 @@ include(GoogleTest)
 # Where the public benchmark data lives; tests that need it skip when it is absent.
 set(CONNECT2D_SHARED_DATA "${PROJECT_SOURCE_DIR}/../shared/data" CACHE PATH "Public benchmark point sets")
 
-foreach(dir support unit property io cli server quality bench sampling video)
+foreach(dir support unit property io cli server quality bench sampling video client js browser deploy reliability)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/CMakeLists.txt)
     add_subdirectory(${dir})
   endif()
