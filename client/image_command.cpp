@@ -28,6 +28,7 @@ ArgParser image_parser() {
   add_sampling_options(p, true);
   p.option("svg", 0, "FILE", "also draw the curves and points over the picture into FILE")
       .flag("pretty", 0, "indent the JSON instead of one compact line")
+      .flag("no-times", 0, "leave out the times_ms members, so that equal inputs give byte-identical output")
       .option("output", 'o', "FILE", "write the JSON to FILE instead of standard output")
       .option("max-pixels", 0, "N", "largest accepted image, width x height (default 40000000)")
       .flag("help", 'h', "show this help");
@@ -208,7 +209,7 @@ int run_image(const std::vector<std::string>& argv) {
   }
 
   std::string serialized =
-      sampling::to_json(r).dump(indent, ' ', false, nlohmann::json::error_handler_t::replace);
+      sampling::to_json(r, false, !args.has("no-times")).dump(indent, ' ', false, nlohmann::json::error_handler_t::replace);
   serialized += '\n';
 
   if (auto svg_path = args.value("svg")) {

@@ -24,6 +24,7 @@ ArgParser reconstruct_parser() {
       .flag("stages", 0, "include the intermediate graphs (BC0, B_e, inflated) in the JSON and SVG")
       .option("format", 0, "json|geojson", "output format (default json)", {"json", "geojson"})
       .flag("pretty", 0, "indent the output instead of one compact line")
+      .flag("no-times", 0, "leave out stats.times_ms, so that equal inputs give byte-identical output")
       .option("output", 'o', "FILE", "write the output to FILE instead of standard output")
       .option("svg", 0, "FILE", "also write a picture of the result to FILE")
       .flag("help", 'h', "show this help");
@@ -91,7 +92,7 @@ int run_reconstruct(const std::vector<std::string>& argv) {
   }
 
   const nlohmann::json document =
-      geojson ? io::to_geojson(points, result) : io::to_json(result, options.stages);
+      geojson ? io::to_geojson(points, result) : io::to_json(result, options.stages, !args.has("no-times"));
   // Replace invalid UTF-8 rather than throw: nothing user-controlled should reach the output, but a
   // failure here must not lose a long computation.
   std::string serialized = document.dump(indent, ' ', false, nlohmann::json::error_handler_t::replace);

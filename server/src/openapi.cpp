@@ -65,7 +65,8 @@ constexpr const char* document = R"json(
           {"name": "max_points", "in": "query", "required": false, "description": "most points to sample (the spacing grows to fit); default 200000, at most the server's --max-points", "schema": {"type": "integer", "minimum": 3, "default": 200000}},
           {"name": "canny_low", "in": "query", "required": false, "description": "edges: lower Canny threshold; default half the upper one; at most canny_high", "schema": {"type": "number", "minimum": 0}},
           {"name": "canny_high", "in": "query", "required": false, "description": "edges: upper Canny threshold; default Otsu's threshold", "schema": {"type": "number", "exclusiveMinimum": 0}},
-          {"name": "seed", "in": "query", "required": false, "description": "seed for the order of the points (and the jitter of edge points)", "schema": {"type": "integer", "minimum": 0, "maximum": 9223372036854775807}}
+          {"name": "seed", "in": "query", "required": false, "description": "seed for the order of the points (and the jitter of edge points)", "schema": {"type": "integer", "minimum": 0, "maximum": 9223372036854775807}},
+          {"name": "times", "in": "query", "required": false, "description": "include the times_ms members; false gives byte-identical answers for equal requests", "schema": {"type": "boolean", "default": true}}
         ],
         "requestBody": {
           "required": true,
@@ -145,7 +146,8 @@ constexpr const char* document = R"json(
             "properties": {
               "mode": {"type": "string", "enum": ["single", "components"], "default": "single"},
               "delaunay": {"type": "string", "enum": ["auto", "subdiv2d", "cgal"], "default": "auto"},
-              "stages": {"type": "boolean", "default": false}
+              "stages": {"type": "boolean", "default": false},
+              "times": {"type": "boolean", "default": true, "description": "include stats.times_ms; without it equal requests get byte-identical answers"}
             }
           }
         }

@@ -161,19 +161,26 @@ Mode mode_param(const Request& req, Mode fallback) {
   throw ApiError(400, "invalid_option", message, std::move(details));
 }
 
+// What a reconstruct request asks for besides its points.
+struct RequestOptions {
+  Options geometry;
+  bool times = true;  // "times_ms" in the answer (false: byte-identical answers for equal requests)
+};
+
 // The "options" member of a reconstruct request. Parses the body once more keeping only that member
 // (the points were read by the streaming parser), so large point lists are not built as a DOM.
-Options parse_options(const std::string& body) {
-  Options options;
+RequestOptions parse_options(const std::string& body) {
+  RequestOptions request;
+  Options& options = request.geometry;
   const auto first = body.find_first_not_of(" \t\r\n");
-  if (first == std::string::npos || body[first] != '{') return options;
+  if (first == std::string::npos || body[first] != '{') return request;
   const json doc = json::parse(
       body, [](int depth, json::parse_event_t event, json& parsed) {
         if (depth == 1 && event == json::parse_event_t::key) return parsed == "options";
         return true;
       });
   const auto it = doc.find("options");
-  if (it == doc.end() || it->is_null()) return options;
+  if (it == doc.end() || it->is_null()) return request;
   if (!it->is_object()) bad_option("options", "options must be an object");
   for (const auto& [key, value] : it->items()) {
     const std::string field = "options." + key;
@@ -189,11 +196,14 @@ Options parse_options(const std::string& body) {
     } else if (key == "stages") {
       if (!value.is_boolean()) bad_option(field, field + " must be true or false");
       options.stages = value.get<bool>();
+    } else if (key == "times") {
+      if (!value.is_boolean()) bad_option(field, field + " must be true or false");
+      request.times = value.get<bool>();
     } else {
-      bad_option(field, field + " is not an option; known: mode, delaunay, stages");
+      bad_option(field, field + " is not an option; known: mode, delaunay, stages, times");
     }
   }
-  return options;
+  return request;
 }
 
 // The image media types the image endpoint takes (lower case, without parameters).
@@ -374,13 +384,14 @@ void handle_reconstruct(ServerState& s, const Request& req, Response& res) {
                        " are accepted",
                    {{"points", points.size()}, {"max_points", s.config.max_points}});
   }
-  const Options options = parse_options(req.body);
+  const RequestOptions request = parse_options(req.body);
+  const Options& options = request.geometry;
   const Result result = reconstruct(points, options);
   s.metrics.add_points(points.size());
   if (geojson) {
     set_body(res, dump(io::to_geojson(points, result)), "application/geo+json");
   } else {
-    set_body(res, dump(io::to_json(result, options.stages)), "application/json");
+    set_body(res, dump(io::to_json(result, options.stages, request.times)), "application/json");
   }
 }
 
@@ -454,7 +465,8 @@ void handle_image(ServerState& s, const Request& req, Response& res) {
   }
   const sampling::ImageReconstruction r = sampling::reconstruct_image(data, options, geometry);
   s.metrics.add_points(r.sampled.points.size());
-  set_body(res, dump(sampling::to_json(r)), "application/json");
+  const bool times = !req.has_param("times") || bool_param(req, "times");
+  set_body(res, dump(sampling::to_json(r, false, times)), "application/json");
 }
 
 void handle_healthz(ServerState&, const Request&, Response& res) {

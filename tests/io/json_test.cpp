@@ -57,6 +57,15 @@ TEST(ResultJson, Stats) {
                                    "sculpture", "total"}));
 }
 
+TEST(ResultJson, WithoutTimesEqualInputsGiveEqualBytes) {
+  const std::vector<Point> points = unit_square();
+  const nlohmann::json a = to_json(reconstruct(points), false, false);
+  EXPECT_FALSE(a["stats"].contains("times_ms"));
+  EXPECT_EQ(a["stats"]["points"], 4);
+  EXPECT_EQ(a.dump(), to_json(reconstruct(points), false, false).dump());
+  EXPECT_TRUE(to_json(reconstruct(points), false, true)["stats"].contains("times_ms"));
+}
+
 TEST(ResultJson, FallbackReasonOnlyWhenPresent) {
   Result r;
   EXPECT_FALSE(to_json(r, false)["stats"].contains("fallback_reason"));

@@ -208,7 +208,24 @@ TEST(Image, OpenApiListsTheParameters) {
   const json doc = json::parse(r->body);
   for (const auto& p : doc["paths"]["/v1/reconstruct/image"]["post"]["parameters"]) names.push_back(p["name"]);
   EXPECT_EQ(names, (std::vector<std::string>{"method", "mode", "threshold", "invert", "largest_only", "spacing",
-                                             "max_points", "canny_low", "canny_high", "seed"}));
+                                             "max_points", "canny_low", "canny_high", "seed", "times"}));
+}
+
+TEST(Image, WithoutTimesEqualPicturesGetEqualBytes) {
+  Running s;
+  auto c = s.client();
+  const std::string png = encode(disc(), ".png");
+  auto a = c.Post("/v1/reconstruct/image?times=false", png, "image/png");
+  auto b = c.Post("/v1/reconstruct/image?times=false", png, "image/png");
+  ASSERT_TRUE(a && b);
+  ASSERT_EQ(a->status, 200) << a->body;
+  const json doc = json::parse(a->body);
+  EXPECT_FALSE(doc["stats"].contains("times_ms"));
+  EXPECT_FALSE(doc["sampling"].contains("times_ms"));
+  EXPECT_EQ(a->body, b->body);
+  auto timed = c.Post("/v1/reconstruct/image", png, "image/png");
+  ASSERT_TRUE(timed);
+  EXPECT_TRUE(json::parse(timed->body)["sampling"].contains("times_ms"));
 }
 
 TEST(Image, ServerMaxPointsBoundsTheSamples) {

@@ -85,6 +85,25 @@ TEST(Endpoints, ReconstructTakesXYArraysAndOptions) {
   EXPECT_FALSE(json::parse(single->body).contains("stages"));
 }
 
+TEST(Endpoints, WithoutTimesEqualRequestsGetEqualBytes) {
+  Running s;
+  auto c = s.client();
+  const std::string body = points_body(circle(50), {{"times", false}});
+  auto a = post_json(c, "/v1/reconstruct", body);
+  auto b = post_json(c, "/v1/reconstruct", body);
+  ASSERT_TRUE(a && b);
+  ASSERT_EQ(a->status, 200) << a->body;
+  EXPECT_FALSE(json::parse(a->body)["stats"].contains("times_ms"));
+  EXPECT_EQ(a->body, b->body);
+  auto timed = post_json(c, "/v1/reconstruct", points_body(circle(50), {{"times", true}}));
+  ASSERT_TRUE(timed);
+  EXPECT_TRUE(json::parse(timed->body)["stats"].contains("times_ms"));
+  auto bad = post_json(c, "/v1/reconstruct", points_body(circle(50), {{"times", 1}}));
+  ASSERT_TRUE(bad);
+  EXPECT_EQ(bad->status, 400);
+  EXPECT_EQ(json::parse(bad->body)["error"]["details"]["field"], "options.times");
+}
+
 TEST(Endpoints, GeoJsonByQueryOrAccept) {
   Running s;
   auto c = s.client();

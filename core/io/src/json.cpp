@@ -10,7 +10,7 @@ nlohmann::json edge_list(const std::vector<Edge>& edges) {
   return out;
 }
 
-nlohmann::json stats_json(const Stats& s) {
+nlohmann::json stats_json(const Stats& s, bool with_times) {
   nlohmann::json out = {
       {"points", s.points},
       {"distinct_points", s.distinct_points},
@@ -26,6 +26,7 @@ nlohmann::json stats_json(const Stats& s) {
       {"engine", to_string(s.engine)},
   };
   if (!s.fallback_reason.empty()) out["fallback_reason"] = s.fallback_reason;
+  if (!with_times) return out;
   out["times_ms"] = {
       {"delaunay", s.times.delaunay_ms},
       {"boundary_complex", s.times.boundary_complex_ms},
@@ -39,7 +40,7 @@ nlohmann::json stats_json(const Stats& s) {
 
 }  // namespace
 
-nlohmann::json to_json(const Result& result, bool with_stages) {
+nlohmann::json to_json(const Result& result, bool with_stages, bool with_times) {
   nlohmann::json curves = nlohmann::json::array();
   for (const Curve& c : result.curves) curves.push_back({{"closed", c.closed}, {"indices", c.indices}});
 
@@ -50,7 +51,7 @@ nlohmann::json to_json(const Result& result, bool with_stages) {
       {"curves", std::move(curves)},
       {"uncovered", result.uncovered},
       {"duplicates", std::move(duplicates)},
-      {"stats", stats_json(result.stats)},
+      {"stats", stats_json(result.stats, with_times)},
   };
   if (with_stages && result.stages) {
     out["stages"] = {

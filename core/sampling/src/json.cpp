@@ -4,9 +4,9 @@
 
 namespace connect2d::sampling {
 
-nlohmann::json to_json(const ImageReconstruction& r, bool with_stages) {
+nlohmann::json to_json(const ImageReconstruction& r, bool with_stages, bool with_times) {
   const SampledImage& s = r.sampled;
-  nlohmann::json out = io::to_json(r.result, with_stages);
+  nlohmann::json out = io::to_json(r.result, with_stages, with_times);
 
   nlohmann::json image = {{"width", s.image.width},
                           {"height", s.image.height},
@@ -26,8 +26,10 @@ nlohmann::json to_json(const ImageReconstruction& r, bool with_stages) {
       {"method", to_string(s.method)},
       {"threshold", s.threshold},
       {"source", s.from_alpha ? "alpha" : "gray"},
-      {"times_ms", {{"decode", s.times.decode_ms}, {"mask", s.times.mask_ms}, {"sample", s.times.sample_ms}}},
   };
+  if (with_times) {
+    sampling["times_ms"] = {{"decode", s.times.decode_ms}, {"mask", s.times.mask_ms}, {"sample", s.times.sample_ms}};
+  }
   if (edges) {
     sampling["canny"] = {s.canny_low, s.canny_high};
   } else {

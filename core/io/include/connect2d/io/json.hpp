@@ -17,7 +17,9 @@ namespace connect2d::io {
 // inflated_triangles, sculptured_triangles, boundary_length), "engine", "fallback_reason" (only
 // when there is one) and "times_ms": {"delaunay", "boundary_complex", "enclosing_boundary",
 // "inflate", "sculpture", "total"}. Keys come out in alphabetical order (nlohmann::json objects).
-nlohmann::json to_json(const Result& result, bool with_stages);
+// Without `with_times` "times_ms" is left out: what remains depends only on the points and the
+// options, so the same request gives byte-identical output on every run, machine and thread count.
+nlohmann::json to_json(const Result& result, bool with_stages, bool with_times = true);
 
 // {"error": {"code": "<ErrorCode name>", "message": "...", "details": {"index": i}}}; "details"
 // only when the error names an input index.

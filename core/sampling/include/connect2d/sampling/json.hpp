@@ -13,7 +13,8 @@ namespace connect2d::sampling {
 //   "spacing": the sample spacing used, in pixels,
 //   "sampling": {"method", "threshold", "source": "alpha" | "gray", "boundaries" (silhouette) or
 //                "canny": [low, high] (edges), "times_ms": {"decode", "mask", "sample"}}.
-nlohmann::json to_json(const ImageReconstruction& reconstruction, bool with_stages = false);
+// Without `with_times` both "times_ms" members are left out (see io::to_json).
+nlohmann::json to_json(const ImageReconstruction& reconstruction, bool with_stages = false, bool with_times = true);
 
 // {"error": {"code": "<ImageErrorCode name>", "message": "..."}}, the shape of io::error_to_json.
 nlohmann::json error_to_json(const ImageError& error);
