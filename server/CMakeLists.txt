@@ -12,6 +12,7 @@ add_library(connect2d_server_lib
   src/metrics.cpp
   src/connection.cpp
   src/openapi.cpp
+  src/request.cpp
   src/server.cpp
 )
 add_library(connect2d::server ALIAS connect2d_server_lib)
