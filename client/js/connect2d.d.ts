@@ -1,0 +1,157 @@
+// Types for connect2d.js, the JavaScript client of connect2d-server. The answer types follow the
+// server's /openapi.json.
+
+/** A point set: pairs, objects, or two coordinate arrays of equal length. */
+export type Points =
+  | ReadonlyArray<readonly [number, number]>
+  | ReadonlyArray<{ readonly x: number; readonly y: number }>
+  | { readonly x: ArrayLike<number>; readonly y: ArrayLike<number> };
+
+/** The codes this client sets itself; any other code is the server's error.code. */
+export type ClientErrorCode =
+  | 'network_error'
+  | 'timeout'
+  | 'aborted'
+  | 'bad_response'
+  | 'invalid_points'
+  | 'invalid_option'
+  | 'invalid_parameter'
+  | 'invalid_image';
+
+export class Connect2DError extends Error {
+  constructor(
+    message: string,
+    init?: { status?: number; code?: string; details?: Record<string, unknown>; retryAfter?: number; cause?: unknown },
+  );
+  readonly name: 'Connect2DError';
+  /** HTTP status; 0 when no answer came (network error, timeout, abort) or the input was rejected before sending. */
+  status: number;
+  /** The server's error.code (unauthorized, parse_error, too_many_points, collinear, queue_full, ...) or a ClientErrorCode. */
+  code: ClientErrorCode | (string & {});
+  /** The server's error.details (field, index, limits, ...); for input rejected here, field and index. */
+  details: Record<string, unknown>;
+  /** Seconds the server asked to wait (Retry-After), when it said. */
+  retryAfter?: number;
+}
+
+export interface ClientSettings {
+  /** The daemon's origin, e.g. "http://127.0.0.1:8080"; '' (the default) for the page's own origin. */
+  baseUrl?: string;
+  /** Sent as "Authorization: Bearer TOKEN" (for a daemon started with --token). */
+  token?: string;
+  /** Limit for a whole call, retries and their waits included; 0 or Infinity: none. Default 30000. */
+  timeoutMs?: number;
+  /** Further attempts after a 502, 503, 504 or a network error, with backoff (Retry-After honoured). Default 2. */
+  retries?: number;
+  /** The fetch function to use. Default globalThis.fetch. */
+  fetch?: typeof globalThis.fetch;
+}
+
+export interface ReconstructOptions {
+  /** single (default): one curve through all points; components: one per cluster, holes clockwise. */
+  mode?: 'single' | 'components';
+  delaunay?: 'auto' | 'subdiv2d' | 'cgal';
+  /** Add result.stages: the edges of each stage. */
+  stages?: boolean;
+  /** false leaves out stats.times_ms, so that equal requests get byte-identical answers. Default true. */
+  times?: boolean;
+  /** geojson: the answer is a FeatureCollection. Default json. */
+  format?: 'json' | 'geojson';
+  signal?: AbortSignal;
+}
+
+/** The image endpoint's query parameters (see /openapi.json for their ranges and defaults). */
+export interface ImageParams {
+  method?: 'silhouette' | 'edges';
+  mode?: 'components' | 'single';
+  threshold?: number;
+  invert?: boolean;
+  largest_only?: boolean;
+  spacing?: number;
+  max_points?: number;
+  canny_low?: number;
+  canny_high?: number;
+  /** Up to 2^63 - 1: pass a bigint or a string of digits beyond Number.MAX_SAFE_INTEGER. */
+  seed?: number | bigint | string;
+  times?: boolean;
+  signal?: AbortSignal;
+}
+
+export type ImageInput = Blob | ArrayBuffer | ArrayBufferView;
+
+export interface Curve {
+  closed: boolean;
+  /** Indices into the points, counter-clockwise for an outer curve, clockwise for a hole (y up). */
+  indices: number[];
+}
+
+export interface Result {
+  curves: Curve[];
+  /** Points the heuristic could not put on a curve. */
+  uncovered: number[];
+  /** Coinciding points as [dropped, kept]. */
+  duplicates: [number, number][];
+  stats: Record<string, unknown> & { times_ms?: Record<string, number> };
+  /** With options.stages: index pairs per stage (boundary_complex, enclosing_boundary, inflated_boundary). */
+  stages?: Record<string, [number, number][]>;
+}
+
+export interface ImageResult extends Result {
+  image: { width: number; height: number; channels: number; bit_depth: number; format: 'png' | 'jpeg' | 'bmp' | 'tiff' | 'webp' };
+  /** The sampled points, pixel coordinates (x right, y down). */
+  points: [number, number][];
+  spacing: number;
+  sampling: Record<string, unknown>;
+}
+
+export type Position = [number, number];
+
+export interface Feature {
+  type: 'Feature';
+  geometry:
+    | { type: 'Polygon'; coordinates: Position[][] }
+    | { type: 'LineString'; coordinates: Position[] }
+    | { type: 'MultiPoint'; coordinates: Position[] };
+  properties: { indices: number[]; role: 'outer' | 'hole' | 'open' | 'uncovered' };
+}
+
+export interface FeatureCollection {
+  type: 'FeatureCollection';
+  features: Feature[];
+}
+
+export interface Health {
+  status: string;
+}
+
+export interface Client {
+  reconstruct(points: Points, options: ReconstructOptions & { format: 'geojson' }): Promise<FeatureCollection>;
+  reconstruct(points: Points, options?: ReconstructOptions): Promise<Result>;
+  reconstructImage(image: ImageInput, params?: ImageParams): Promise<ImageResult>;
+  /** GET /healthz, one attempt. */
+  health(options?: { signal?: AbortSignal }): Promise<Health>;
+}
+
+export function createClient(settings?: ClientSettings): Client;
+
+export function reconstruct(
+  points: Points,
+  options: ReconstructOptions & ClientSettings & { format: 'geojson' },
+): Promise<FeatureCollection>;
+export function reconstruct(points: Points, options?: ReconstructOptions & ClientSettings): Promise<Result>;
+
+export function reconstructImage(image: ImageInput, params?: ImageParams & ClientSettings): Promise<ImageResult>;
+
+/** The [x, y] vertices of each curve (not repeating the first); with one argument, uses result.points. */
+export function polygons(points: Points, result: { curves: ReadonlyArray<{ indices: ArrayLike<number> }> }): Position[][];
+export function polygons(result: ImageResult): Position[][];
+
+/** The [x, y] end points of index pairs, such as result.stages.boundary_complex. */
+export function segments(points: Points, edges: ReadonlyArray<readonly [number, number]>): [Position, Position][];
+
+/** The FeatureCollection the server gives for format "geojson"; with one argument, uses result.points. */
+export function toGeoJSON(
+  points: Points,
+  result: { curves: ReadonlyArray<{ closed?: boolean; indices: number[] }>; uncovered?: number[] },
+): FeatureCollection;
+export function toGeoJSON(result: ImageResult): FeatureCollection;

@@ -1,0 +1,643 @@
+// JavaScript client for the connect2d HTTP daemon (connect2d-server), for browsers and Node 20.
+//
+// One self-contained ES module with no imports, so that a page can load it as it is served
+// (`import { reconstruct } from '/js/connect2d.js'`). It speaks the API in the daemon's
+// /openapi.json: points are checked here before they are sent, the daemon's errors come back as
+// Connect2DError with the server's code, and requests the server could not take (502, 503, 504,
+// network failures) are retried with backoff.
+//
+// Types: connect2d.d.ts next to this file.
+
+/** The client's own error codes; every other code is the server's `error.code`. */
+const NETWORK_ERROR = 'network_error';
+const TIMEOUT = 'timeout';
+const ABORTED = 'aborted';
+const BAD_RESPONSE = 'bad_response';
+
+const MODES = ['single', 'components'];
+const DELAUNAY_ENGINES = ['auto', 'subdiv2d', 'cgal'];
+const FORMATS = ['json', 'geojson'];
+const IMAGE_METHODS = ['silhouette', 'edges'];
+
+// Statuses that mean "this request was not processed, another attempt may be": a full queue or a
+// draining daemon (503, with Retry-After), and a proxy in front of it that found no healthy
+// upstream (502, 504). A 4xx would fail the same way again, so it is never retried.
+const RETRY_STATUSES = new Set([502, 503, 504]);
+
+// Backoff before retry n (from 0): BACKOFF_BASE_MS * 2^n, at most BACKOFF_MAX_MS, then jittered
+// so that clients turned away together do not come back together.
+const BACKOFF_BASE_MS = 200;
+const BACKOFF_MAX_MS = 5000;
+
+/**
+ * Every failure of this module: rejected requests, unreachable servers, timeouts, aborts, answers
+ * that are not what the API promises, and input rejected before sending.
+ */
+export class Connect2DError extends Error {
+  /**
+   * @param {string} message
+   * @param {{status?: number, code?: string, details?: object, retryAfter?: number, cause?: unknown}} [init]
+   */
+  constructor(message, { status = 0, code = BAD_RESPONSE, details = {}, retryAfter, cause } = {}) {
+    super(message, cause === undefined ? undefined : { cause });
+    this.name = 'Connect2DError';
+    /** HTTP status; 0 when no answer came (network error, timeout, abort) or the input was rejected here. */
+    this.status = status;
+    /** The server's error.code, or network_error, timeout, aborted, bad_response, invalid_points, invalid_option, invalid_parameter. */
+    this.code = code;
+    /** The server's error.details (e.g. field, index, limits); for input rejected here, field and index. */
+    this.details = details;
+    /** Seconds the server asked to wait before retrying (Retry-After), when it said. */
+    this.retryAfter = retryAfter;
+  }
+}
+
+// ---- points
+
+/**
+ * The coordinates of point `i`, for each of the accepted forms of a point set.
+ * @param {unknown} points
+ * @returns {(i: number) => [number, number]}
+ */
+function point_reader(points) {
+  if (Array.isArray(points)) {
+    return (i) => {
+      const p = points[i];
+      return Array.isArray(p) ? [p[0], p[1]] : [p.x, p.y];
+    };
+  }
+  if (points && typeof points === 'object' && 'x' in points && 'y' in points) {
+    return (i) => [points.x[i], points.y[i]];
+  }
+  throw new Connect2DError('points must be [[x, y], ...], [{x, y}, ...] or {x: [...], y: [...]}', {
+    code: 'invalid_points',
+  });
+}
+
+/** Whether `v` is an array or a typed array of numbers (Float64Array from a canvas, say). */
+function is_list(v) {
+  return Array.isArray(v) || (ArrayBuffer.isView(v) && !(v instanceof DataView));
+}
+
+function invalid_points(message, details) {
+  return new Connect2DError(message, { code: 'invalid_points', details });
+}
+
+function check_coordinate(v, field, index) {
+  // NaN and Infinity would be sent as null by JSON.stringify, which the server then reports as a
+  // type error far from the cause; a string number would be accepted by nobody.
+  if (typeof v !== 'number' || !Number.isFinite(v)) {
+    throw invalid_points(`${field} is ${describe(v)}; coordinates must be finite numbers`, { field, index });
+  }
+}
+
+function describe(v) {
+  if (typeof v === 'number') return String(v);
+  if (typeof v === 'bigint') return `${v}n`;
+  if (typeof v === 'string') return `the string ${JSON.stringify(v)}`;
+  if (v === null) return 'null';
+  if (Array.isArray(v)) return `an array of ${v.length}`;
+  return typeof v;
+}
+
+/**
+ * The JSON members of a request for `points` ({points} or {x, y}), after checking every
+ * coordinate. Throws Connect2DError with code invalid_points and details {field, index}.
+ * @param {unknown} points
+ */
+function points_body(points) {
+  if (Array.isArray(points)) {
+    let pairs = true;
+    for (let i = 0; i < points.length; ++i) {
+      const p = points[i];
+      if (Array.isArray(p)) {
+        if (p.length !== 2) throw invalid_points(`points[${i}] has ${p.length} numbers; a point is [x, y]`, { field: `points[${i}]`, index: i });
+        check_coordinate(p[0], `points[${i}][0]`, i);
+        check_coordinate(p[1], `points[${i}][1]`, i);
+      } else if (p !== null && typeof p === 'object') {
+        pairs = false;
+        check_coordinate(p.x, `points[${i}].x`, i);
+        check_coordinate(p.y, `points[${i}].y`, i);
+      } else {
+        throw invalid_points(`points[${i}] is ${describe(p)}; a point is [x, y] or {x, y}`, { field: `points[${i}]`, index: i });
+      }
+    }
+    if (pairs) return { points };
+    // Objects (and a mix) travel as two arrays: fewer bytes than [[x, y], ...], and the server
+    // does not know the {x, y} form.
+    const x = new Array(points.length);
+    const y = new Array(points.length);
+    for (let i = 0; i < points.length; ++i) {
+      const p = points[i];
+      x[i] = Array.isArray(p) ? p[0] : p.x;
+      y[i] = Array.isArray(p) ? p[1] : p.y;
+    }
+    return { x, y };
+  }
+  if (points !== null && typeof points === 'object' && !ArrayBuffer.isView(points)) {
+    const { x, y } = /** @type {{x: unknown, y: unknown}} */ (points);
+    if (!is_list(x) || !is_list(y)) {
+      throw invalid_points('points as {x, y} need two arrays of numbers', { field: is_list(x) ? 'y' : 'x' });
+    }
+    if (x.length !== y.length) {
+      throw invalid_points(`x has ${x.length} numbers and y has ${y.length}; they must be as many`, { field: 'y' });
+    }
+    for (let i = 0; i < x.length; ++i) {
+      check_coordinate(x[i], `x[${i}]`, i);
+      check_coordinate(y[i], `y[${i}]`, i);
+    }
+    // JSON.stringify writes a typed array as an object with numbered keys.
+    return { x: Array.isArray(x) ? x : Array.from(x), y: Array.isArray(y) ? y : Array.from(y) };
+  }
+  throw invalid_points(`points is ${describe(points)}; expected [[x, y], ...], [{x, y}, ...] or {x: [...], y: [...]}`, {
+    field: 'points',
+  });
+}
+
+// ---- options and parameters
+
+// Members of the options of reconstruct() and the parameters of reconstructImage() that configure
+// the client, not the request.
+const CLIENT_SETTINGS = ['baseUrl', 'token', 'timeoutMs', 'retries', 'fetch'];
+
+function invalid_option(code, field, message, extra = {}) {
+  return new Connect2DError(message, { code, details: { field, ...extra } });
+}
+
+function check_enum(code, field, value, allowed) {
+  if (!allowed.includes(value)) {
+    throw invalid_option(code, field, `${field} must be ${allowed.map((a) => JSON.stringify(a)).join(' or ')}, not ${describe(value)}`, { allowed });
+  }
+}
+
+function check_boolean(code, field, value) {
+  if (typeof value !== 'boolean') throw invalid_option(code, field, `${field} must be true or false, not ${describe(value)}`);
+}
+
+/**
+ * The body options and the answer format of a reconstruct() call. Unknown members are refused,
+ * as the server refuses them: a misspelt option would otherwise be silently ignored.
+ */
+function reconstruct_options(options, accepted_settings) {
+  const body = {};
+  let format = 'json';
+  for (const [name, value] of Object.entries(options)) {
+    if (value === undefined || name === 'signal' || accepted_settings.includes(name)) continue;
+    const field = `options.${name}`;
+    switch (name) {
+      case 'mode': check_enum('invalid_option', field, value, MODES); body.mode = value; break;
+      case 'delaunay': check_enum('invalid_option', field, value, DELAUNAY_ENGINES); body.delaunay = value; break;
+      case 'stages': check_boolean('invalid_option', field, value); body.stages = value; break;
+      case 'times': check_boolean('invalid_option', field, value); body.times = value; break;
+      case 'format': check_enum('invalid_option', field, value, FORMATS); format = value; break;
+      default:
+        throw invalid_option('invalid_option', field, `${field} is not an option; known: mode, delaunay, stages, times, format, signal`);
+    }
+  }
+  return { body, format };
+}
+
+// The image endpoint's query parameters and what each holds.
+const IMAGE_PARAMETERS = {
+  method: 'method',
+  mode: 'mode',
+  threshold: 'number',
+  invert: 'boolean',
+  largest_only: 'boolean',
+  spacing: 'number',
+  max_points: 'integer',
+  canny_low: 'number',
+  canny_high: 'number',
+  seed: 'seed',
+  times: 'boolean',
+};
+
+/**
+ * The query string of an image request. Types are checked here; ranges (threshold within 0-255,
+ * canny_low at most canny_high, ...) are the server's to judge, so that there is one rule.
+ */
+function image_query(params, accepted_settings) {
+  const query = new URLSearchParams();
+  for (const [name, value] of Object.entries(params)) {
+    if (value === undefined || name === 'signal' || accepted_settings.includes(name)) continue;
+    const kind = IMAGE_PARAMETERS[name];
+    const code = 'invalid_parameter';
+    switch (kind) {
+      case 'method': check_enum(code, name, value, IMAGE_METHODS); break;
+      case 'mode': check_enum(code, name, value, MODES); break;
+      case 'boolean': check_boolean(code, name, value); break;
+      case 'number':
+        if (typeof value !== 'number' || !Number.isFinite(value)) throw invalid_option(code, name, `${name} must be a finite number, not ${describe(value)}`);
+        break;
+      case 'integer':
+        if (!Number.isSafeInteger(value)) throw invalid_option(code, name, `${name} must be a whole number, not ${describe(value)}`);
+        break;
+      case 'seed':
+        // Seeds go up to 2^63 - 1, beyond what a number holds exactly: a bigint or a decimal
+        // string carries them whole.
+        if (!((Number.isSafeInteger(value) && value >= 0) || (typeof value === 'bigint' && value >= 0n) ||
+              (typeof value === 'string' && /^[0-9]+$/.test(value)))) {
+          throw invalid_option(code, name, `seed must be a whole number from 0, as a number, a bigint or a string of digits, not ${describe(value)}`);
+        }
+        break;
+      default:
+        throw invalid_option(code, name, `${name} is not a parameter of the image endpoint; known: ${Object.keys(IMAGE_PARAMETERS).join(', ')}, signal`);
+    }
+    query.set(name, String(value));
+  }
+  return query;
+}
+
+// ---- images
+
+/**
+ * The media type of an image from its first bytes, as the server reads the format from the bytes
+ * too; undefined for anything else.
+ * @param {Uint8Array} b
+ */
+function sniff_image_type(b) {
+  const starts = (...bytes) => bytes.every((v, i) => b[i] === v);
+  if (starts(0x89, 0x50, 0x4e, 0x47, 0x0d, 0x0a, 0x1a, 0x0a)) return 'image/png';
+  if (starts(0xff, 0xd8, 0xff)) return 'image/jpeg';
+  if (starts(0x42, 0x4d)) return 'image/bmp';
+  if (starts(0x49, 0x49, 0x2a, 0x00) || starts(0x4d, 0x4d, 0x00, 0x2a)) return 'image/tiff';
+  if (starts(0x52, 0x49, 0x46, 0x46) && b[8] === 0x57 && b[9] === 0x45 && b[10] === 0x42 && b[11] === 0x50) return 'image/webp';
+  return undefined;
+}
+
+const SERVER_IMAGE_TYPES = ['image/png', 'image/jpeg', 'image/bmp', 'image/tiff', 'image/webp'];
+
+/**
+ * The request body and Content-Type for an image given as a Blob (or File), an ArrayBuffer or a
+ * typed array.
+ */
+async function image_body(image) {
+  if (typeof Blob !== 'undefined' && image instanceof Blob) {
+    const declared = image.type.split(';')[0].trim().toLowerCase();
+    if (SERVER_IMAGE_TYPES.includes(declared)) return { body: image, type: declared };
+    // A File from a drop or an <input> often has no type, or a generic one.
+    const head = new Uint8Array(await image.slice(0, 12).arrayBuffer());
+    return { body: image, type: sniff_image_type(head) ?? (declared || 'application/octet-stream') };
+  }
+  let bytes;
+  if (image instanceof ArrayBuffer) bytes = new Uint8Array(image);
+  else if (ArrayBuffer.isView(image)) bytes = new Uint8Array(image.buffer, image.byteOffset, image.byteLength);
+  else {
+    throw new Connect2DError(`the image is ${describe(image)}; expected a Blob, File, ArrayBuffer or Uint8Array`, {
+      code: 'invalid_image',
+    });
+  }
+  // Unknown bytes still go to the server, whose answer (not_an_image) names what it expects.
+  return { body: bytes, type: sniff_image_type(bytes) ?? 'application/octet-stream' };
+}
+
+// ---- transport
+
+function retry_after_seconds(header) {
+  if (header === null || header === undefined || header === '') return undefined;
+  const text = header.trim();
+  if (/^[0-9]+$/.test(text)) return Number(text);
+  const when = Date.parse(text);
+  if (Number.isNaN(when)) return undefined;
+  return Math.max(0, Math.ceil((when - Date.now()) / 1000));
+}
+
+/** Milliseconds to wait before retry `attempt` (from 0). */
+function backoff_ms(attempt, retry_after) {
+  const base = Math.min(BACKOFF_MAX_MS, BACKOFF_BASE_MS * 2 ** attempt);
+  const backoff = base / 2 + Math.random() * (base / 2);
+  if (retry_after === undefined) return backoff;
+  // The server said when; a little jitter on top still spreads the clients it turned away.
+  return retry_after * 1000 + Math.random() * Math.min(1000, base / 2);
+}
+
+/** Resolves after `ms`, or rejects with `signal.reason` as soon as `signal` aborts. */
+function sleep(ms, signal) {
+  return new Promise((resolve, reject) => {
+    if (signal.aborted) return reject(signal.reason);
+    const timer = setTimeout(() => {
+      signal.removeEventListener('abort', on_abort);
+      resolve();
+    }, ms);
+    function on_abort() {
+      clearTimeout(timer);
+      reject(signal.reason);
+    }
+    signal.addEventListener('abort', on_abort, { once: true });
+  });
+}
+
+function snippet(text) {
+  const t = text.replace(/\s+/g, ' ').trim();
+  return t.length > 200 ? `${t.slice(0, 200)}...` : t;
+}
+
+/** The Connect2DError for an answer with a status that is not 2xx. */
+function error_from_answer(res, text) {
+  const retryAfter = retry_after_seconds(res.headers.get('Retry-After'));
+  let body;
+  try {
+    body = JSON.parse(text);
+  } catch {
+    body = undefined;
+  }
+  const e = body && typeof body === 'object' ? body.error : undefined;
+  if (e && typeof e === 'object' && typeof e.code === 'string') {
+    return new Connect2DError(typeof e.message === 'string' ? e.message : e.code, {
+      status: res.status,
+      code: e.code,
+      details: e.details && typeof e.details === 'object' ? e.details : {},
+      retryAfter,
+    });
+  }
+  // Not the server's error format: a proxy's page, say.
+  return new Connect2DError(`HTTP ${res.status}${text ? `: ${snippet(text)}` : ''}`, {
+    status: res.status,
+    code: BAD_RESPONSE,
+    retryAfter,
+  });
+}
+
+/**
+ * One call to the API: attempts, retries and one deadline for all of them.
+ *
+ * @param {object} settings the client's settings (baseUrl, token, timeoutMs, retries, fetch)
+ * @param {{method: string, path: string, query?: URLSearchParams, headers?: object, body?: unknown, signal?: AbortSignal, retries?: number}} request
+ */
+async function call(settings, request) {
+  const retries = request.retries ?? settings.retries;
+  const query = request.query && [...request.query.keys()].length > 0 ? `?${request.query}` : '';
+  const url = `${settings.baseUrl}${request.path}${query}`;
+  const headers = { Accept: 'application/json', ...request.headers };
+  if (settings.token) headers.Authorization = `Bearer ${settings.token}`;
+
+  // One controller aborts whatever is under way (a fetch, a body being read, a backoff wait)
+  // when the deadline passes or the caller's signal aborts; `why` records which.
+  const controller = new AbortController();
+  let why;
+  const user_signal = request.signal;
+  const on_user_abort = () => {
+    why ??= ABORTED;
+    controller.abort(user_signal.reason);
+  };
+  if (user_signal) {
+    if (user_signal.aborted) {
+      throw new Connect2DError('the request was aborted before it was sent', { code: ABORTED, cause: user_signal.reason });
+    }
+    user_signal.addEventListener('abort', on_user_abort, { once: true });
+  }
+  const limited = Number.isFinite(settings.timeoutMs) && settings.timeoutMs > 0;
+  const deadline = limited ? Date.now() + settings.timeoutMs : Infinity;
+  const timer = limited
+    ? setTimeout(() => {
+      why ??= TIMEOUT;
+      controller.abort(new Error('timeout'));
+    }, settings.timeoutMs)
+    : undefined;
+
+  const stopped = (cause) => why === TIMEOUT
+    ? new Connect2DError(`no answer from ${url} within ${settings.timeoutMs} ms`, { code: TIMEOUT, cause })
+    : new Connect2DError('the request was aborted', { code: ABORTED, cause: user_signal?.reason ?? cause });
+
+  try {
+    for (let attempt = 0; ; ++attempt) {
+      let failure;
+      try {
+        const res = await settings.fetch(url, {
+          method: request.method,
+          headers,
+          body: request.body,
+          signal: controller.signal,
+        });
+        const text = await res.text();
+        if (res.ok) {
+          try {
+            return JSON.parse(text);
+          } catch (cause) {
+            throw new Connect2DError(`the answer from ${url} is not JSON: ${snippet(text)}`, {
+              status: res.status,
+              code: BAD_RESPONSE,
+              cause,
+            });
+          }
+        }
+        failure = error_from_answer(res, text);
+        if (!RETRY_STATUSES.has(res.status)) throw failure;
+      } catch (cause) {
+        if (why) throw stopped(cause);
+        if (cause instanceof Connect2DError) throw cause;
+        // fetch rejects with a TypeError when there is no answer at all: connection refused or
+        // reset, DNS, CORS. A reconstruction has no side effects, so sending it again is safe.
+        failure = new Connect2DError(`cannot reach ${url}: ${cause?.cause?.message ?? cause?.message ?? cause}`, {
+          code: NETWORK_ERROR,
+          cause,
+        });
+      }
+      if (attempt >= retries) throw failure;
+      const wait = backoff_ms(attempt, failure.retryAfter);
+      // A wait that would end past the deadline only delays the same failure.
+      if (Date.now() + wait >= deadline) throw failure;
+      try {
+        await sleep(wait, controller.signal);
+      } catch (cause) {
+        throw stopped(cause);
+      }
+    }
+  } finally {
+    clearTimeout(timer);
+    user_signal?.removeEventListener('abort', on_user_abort);
+  }
+}
+
+// ---- the client
+
+function client_settings({ baseUrl = '', token, timeoutMs = 30000, retries = 2, fetch = globalThis.fetch } = {}) {
+  if (typeof baseUrl !== 'string') throw invalid_option('invalid_option', 'baseUrl', 'baseUrl must be a string (empty: the same origin)');
+  if (token !== undefined && token !== null && typeof token !== 'string') throw invalid_option('invalid_option', 'token', 'token must be a string');
+  if (typeof timeoutMs !== 'number' || Number.isNaN(timeoutMs) || timeoutMs < 0) {
+    throw invalid_option('invalid_option', 'timeoutMs', 'timeoutMs must be a number of milliseconds (0 or Infinity: no limit)');
+  }
+  if (!Number.isSafeInteger(retries) || retries < 0) throw invalid_option('invalid_option', 'retries', 'retries must be a whole number, 0 or more');
+  if (typeof fetch !== 'function') throw invalid_option('invalid_option', 'fetch', 'no fetch function: pass one as the fetch setting');
+  return { baseUrl: baseUrl.replace(/\/+$/, ''), token: token || undefined, timeoutMs, retries, fetch };
+}
+
+async function reconstruct_with(settings, points, options, accepted_settings) {
+  if (options === null || typeof options !== 'object') {
+    throw invalid_option('invalid_option', 'options', `options is ${describe(options)}; expected an object`);
+  }
+  const members = points_body(points);
+  const { body, format } = reconstruct_options(options, accepted_settings);
+  const request = Object.keys(body).length > 0 ? { ...members, options: body } : members;
+  const query = new URLSearchParams();
+  if (format === 'geojson') query.set('format', 'geojson');
+  return call(settings, {
+    method: 'POST',
+    path: '/v1/reconstruct',
+    query,
+    headers: {
+      'Content-Type': 'application/json',
+      Accept: format === 'geojson' ? 'application/geo+json' : 'application/json',
+    },
+    body: JSON.stringify(request),
+    signal: options.signal,
+  });
+}
+
+async function reconstruct_image_with(settings, image, params, accepted_settings) {
+  if (params === null || typeof params !== 'object') {
+    throw invalid_option('invalid_parameter', 'params', `params is ${describe(params)}; expected an object`);
+  }
+  const query = image_query(params, accepted_settings);
+  const { body, type } = await image_body(image);
+  return call(settings, {
+    method: 'POST',
+    path: '/v1/reconstruct/image',
+    query,
+    headers: { 'Content-Type': type },
+    body,
+    signal: params.signal,
+  });
+}
+
+/**
+ * A client bound to one server.
+ *
+ * @param {{baseUrl?: string, token?: string, timeoutMs?: number, retries?: number, fetch?: typeof fetch}} [settings]
+ *   baseUrl: the daemon's origin, e.g. "http://127.0.0.1:8080" ('' for the page's own origin);
+ *   token: sent as "Authorization: Bearer TOKEN"; timeoutMs: limit for a whole call, retries
+ *   included (0 or Infinity: none); retries: further attempts after a 502, 503, 504 or a network
+ *   error; fetch: the fetch function to use.
+ */
+export function createClient(settings = {}) {
+  const s = client_settings(settings);
+  return {
+    /**
+     * The boundary through `points`.
+     * @param {unknown} points [[x, y], ...], [{x, y}, ...] or {x: [...], y: [...]}
+     * @param {{mode?: string, delaunay?: string, stages?: boolean, times?: boolean, format?: string, signal?: AbortSignal}} [options]
+     */
+    reconstruct: (points, options = {}) => reconstruct_with(s, points, options, []),
+    /**
+     * The shapes in an image.
+     * @param {Blob | ArrayBuffer | ArrayBufferView} image
+     * @param {object} [params] the image endpoint's query parameters, and signal
+     */
+    reconstructImage: (image, params = {}) => reconstruct_image_with(s, image, params, []),
+    /**
+     * The daemon's liveness answer ({status: "ok"}); one attempt, no retries.
+     * @param {{signal?: AbortSignal}} [options]
+     */
+    health: (options = {}) => call(s, { method: 'GET', path: '/healthz', signal: options.signal, retries: 0 }),
+  };
+}
+
+function settings_from(options) {
+  const picked = {};
+  if (options && typeof options === 'object') {
+    for (const name of CLIENT_SETTINGS) if (options[name] !== undefined) picked[name] = options[name];
+  }
+  return picked;
+}
+
+/**
+ * The boundary through `points`, with the client settings (baseUrl, token, timeoutMs, retries,
+ * fetch) taken from `options` next to the request's own options.
+ * @param {unknown} points
+ * @param {object} [options]
+ */
+export async function reconstruct(points, options = {}) {
+  return reconstruct_with(client_settings(settings_from(options)), points, options, CLIENT_SETTINGS);
+}
+
+/**
+ * The shapes in an image, with the client settings taken from `params`.
+ * @param {Blob | ArrayBuffer | ArrayBufferView} image
+ * @param {object} [params]
+ */
+export async function reconstructImage(image, params = {}) {
+  return reconstruct_image_with(client_settings(settings_from(params)), image, params, CLIENT_SETTINGS);
+}
+
+// ---- helpers for drawing
+
+/**
+ * The vertices of each curve of a result, as [x, y] pairs in curve order (counter-clockwise for an
+ * outer curve, clockwise for a hole, y up). A ring does not repeat its first vertex: close the path
+ * when drawing. `polygons(result)` uses `result.points` (the image endpoint's answer has them).
+ *
+ * @param {unknown} points the points that were sent, in any accepted form
+ * @param {{curves: {indices: number[]}[]}} [result]
+ * @returns {[number, number][][]}
+ */
+export function polygons(points, result) {
+  if (result === undefined) {
+    result = /** @type {any} */ (points);
+    points = result?.points;
+  }
+  const at = point_reader(points);
+  return result.curves.map((curve) => curve.indices.map(at));
+}
+
+/**
+ * The segments of a list of index pairs, such as the edges of `result.stages.boundary_complex`.
+ * @param {unknown} points
+ * @param {[number, number][]} edges
+ * @returns {[[number, number], [number, number]][]}
+ */
+export function segments(points, edges) {
+  const at = point_reader(points);
+  return edges.map(([a, b]) => [at(a), at(b)]);
+}
+
+/** Twice the signed area of a ring: positive when counter-clockwise (y up). */
+function signed_area2(ring) {
+  let sum = 0;
+  for (let i = 0, j = ring.length - 1; i < ring.length; j = i++) {
+    sum += (ring[j][0] - ring[i][0]) * (ring[j][1] + ring[i][1]);
+  }
+  return sum;
+}
+
+/**
+ * The result as an RFC 7946 FeatureCollection, as the server writes it for format "geojson": one
+ * Feature per curve (a Polygon for a closed curve, with properties.role "outer" or "hole" and
+ * properties.indices; a LineString with role "open" otherwise), and a MultiPoint of the uncovered
+ * points if there are any.
+ *
+ * The server's curves are oriented (outer curves counter-clockwise, holes clockwise), so the role
+ * of a curve here follows from the sign of its area.
+ *
+ * @param {unknown} points
+ * @param {{curves: {closed?: boolean, indices: number[]}[], uncovered?: number[]}} [result]
+ */
+export function toGeoJSON(points, result) {
+  if (result === undefined) {
+    result = /** @type {any} */ (points);
+    points = result?.points;
+  }
+  const at = point_reader(points);
+  const features = result.curves.map((curve) => {
+    const ring = curve.indices.map(at);
+    const closed = curve.closed !== false;
+    let geometry;
+    let role;
+    if (closed) {
+      role = ring.length >= 3 && signed_area2(ring) < 0 ? 'hole' : 'outer';
+      geometry = { type: 'Polygon', coordinates: [ring.length > 0 ? [...ring, ring[0]] : ring] };
+    } else {
+      role = 'open';
+      geometry = { type: 'LineString', coordinates: ring };
+    }
+    return { type: 'Feature', geometry, properties: { indices: curve.indices, role } };
+  });
+  const uncovered = result.uncovered ?? [];
+  if (uncovered.length > 0) {
+    features.push({
+      type: 'Feature',
+      geometry: { type: 'MultiPoint', coordinates: uncovered.map(at) },
+      properties: { role: 'uncovered', indices: uncovered },
+    });
+  }
+  return { type: 'FeatureCollection', features };
+}
