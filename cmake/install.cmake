@@ -1,0 +1,13 @@
+# What `cmake --install` puts into a prefix: the two programs, their documentation and the licence.
+# The container image is built from exactly this (scripts/install.sh), so that the image holds what
+# the tests in tests/deploy check and nothing from the build tree.
+include(GNUInstallDirs)
+
+install(TARGETS connect2d-server connect2d RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR} COMPONENT runtime)
+
+install(FILES README.md docs/algorithm.md DESTINATION ${CMAKE_INSTALL_DOCDIR} COMPONENT runtime)
+foreach(licence LICENSE LICENSE.md LICENSE.txt COPYING)
+  if(EXISTS ${PROJECT_SOURCE_DIR}/${licence})
+    install(FILES ${licence} DESTINATION ${CMAKE_INSTALL_DOCDIR} COMPONENT runtime)
+  endif()
+endforeach()

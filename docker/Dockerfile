@@ -1,0 +1,43 @@
+# connect2d-server and the connect2d command line in a slim Debian 12 image.
+#
+#   docker build -f docker/Dockerfile -t connect2d:0.1.0 .
+#   docker run --rm -p 8080:8080 connect2d:0.1.0
+#
+# The build stage runs the same scripts as continuous integration, so the image is built by exactly
+# the steps the test suite checks; tests/deploy also checks this file (stages, user, health check,
+# environment) and the runtime package list against the installed binaries.
+
+FROM debian:12 AS build
+WORKDIR /src
+COPY . .
+RUN scripts/setup.sh \
+ && scripts/build.sh release \
+ && scripts/install.sh /opt/connect2d build/release
+
+FROM debian:12-slim AS runtime
+# Only the shared libraries the two programs load, from one list that the tests check.
+COPY docker/runtime-packages.txt /tmp/runtime-packages.txt
+RUN apt-get update -q \
+ && DEBIAN_FRONTEND=noninteractive apt-get install -y -q --no-install-recommends \
+      $(grep -v '^#' /tmp/runtime-packages.txt) \
+ && rm -rf /var/lib/apt/lists/* /tmp/runtime-packages.txt
+COPY --from=build /opt/connect2d/ /usr/local/
+# A fixed numeric id, so that Kubernetes can verify runAsNonRoot without resolving a name.
+RUN groupadd --system --gid 10001 connect2d \
+ && useradd --system --uid 10001 --gid 10001 --no-create-home --home-dir /nonexistent \
+      --shell /usr/sbin/nologin connect2d
+USER 10001:10001
+
+# Listen on every interface inside the container; JSON logs for the log collector. The drain
+# timeout stays well below the grace periods of docker/compose.yaml and docker/k8s (30 s), so that
+# requests in flight finish before the orchestrator resorts to SIGKILL.
+ENV CONNECT2D_HOST=0.0.0.0 \
+    CONNECT2D_PORT=8080 \
+    CONNECT2D_LOG_FORMAT=json \
+    CONNECT2D_DRAIN_TIMEOUT=10
+EXPOSE 8080
+HEALTHCHECK --interval=10s --timeout=3s --start-period=5s --retries=3 \
+  CMD ["connect2d", "health", "--server", "http://127.0.0.1:8080", "--timeout", "2"]
+# The daemon stops taking new work on SIGTERM, finishes what is in flight, then exits 0.
+STOPSIGNAL SIGTERM
+ENTRYPOINT ["connect2d-server"]
