@@ -135,7 +135,7 @@ function points_body(points) {
     return { x, y };
   }
   if (points !== null && typeof points === 'object' && !ArrayBuffer.isView(points)) {
-    const { x, y } = /** @type {{x: unknown, y: unknown}} */ (points);
+    const { x, y } = /** @type {{x: any, y: any}} */ (points);
     if (!is_list(x) || !is_list(y)) {
       throw invalid_points('points as {x, y} need two arrays of numbers', { field: is_list(x) ? 'y' : 'x' });
     }
@@ -366,7 +366,8 @@ function error_from_answer(res, text) {
  */
 async function call(settings, request) {
   const retries = request.retries ?? settings.retries;
-  const query = request.query && [...request.query.keys()].length > 0 ? `?${request.query}` : '';
+  const search = request.query ? request.query.toString() : '';
+  const query = search ? `?${search}` : '';
   const url = `${settings.baseUrl}${request.path}${query}`;
   const headers = { Accept: 'application/json', ...request.headers };
   if (settings.token) headers.Authorization = `Bearer ${settings.token}`;
@@ -451,6 +452,10 @@ async function call(settings, request) {
 
 // ---- the client
 
+/**
+ * The settings of a client, checked, with their defaults.
+ * @param {{baseUrl?: string, token?: string, timeoutMs?: number, retries?: number, fetch?: Function}} [settings]
+ */
 function client_settings({ baseUrl = '', token, timeoutMs = 30000, retries = 2, fetch = globalThis.fetch } = {}) {
   if (typeof baseUrl !== 'string') throw invalid_option('invalid_option', 'baseUrl', 'baseUrl must be a string (empty: the same origin)');
   if (token !== undefined && token !== null && typeof token !== 'string') throw invalid_option('invalid_option', 'token', 'token must be a string');
@@ -567,7 +572,7 @@ export async function reconstructImage(image, params = {}) {
  * when drawing. `polygons(result)` uses `result.points` (the image endpoint's answer has them).
  *
  * @param {unknown} points the points that were sent, in any accepted form
- * @param {{curves: {indices: number[]}[]}} [result]
+ * @param {{curves: {indices: number[]}[], points?: unknown}} [result]
  * @returns {[number, number][][]}
  */
 export function polygons(points, result) {
@@ -609,7 +614,7 @@ function signed_area2(ring) {
  * of a curve here follows from the sign of its area.
  *
  * @param {unknown} points
- * @param {{curves: {closed?: boolean, indices: number[]}[], uncovered?: number[]}} [result]
+ * @param {{curves: {closed?: boolean, indices: number[]}[], uncovered?: number[], points?: unknown}} [result]
  */
 export function toGeoJSON(points, result) {
   if (result === undefined) {

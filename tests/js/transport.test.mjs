@@ -1,0 +1,233 @@
+// Timeouts, retries, aborts and unexpected answers, against small node:http servers that behave
+// as a busy, broken or silent daemon would.
+
+import { test } from 'node:test';
+import assert from 'node:assert/strict';
+import { createServer } from 'node:http';
+
+import { Connect2DError, createClient, reconstruct } from '../../client/js/connect2d.js';
+
+const square = [[0, 0], [1, 0], [1, 1], [0, 1]];
+const ANSWER = { curves: [{ closed: true, indices: [0, 1, 2, 3] }], uncovered: [], duplicates: [], stats: {} };
+
+/**
+ * A loopback server whose n-th request (from 0) is answered by `handlers[min(n, last)]`, a
+ * function (req, res) => void. Records each request's arrival time and headers.
+ */
+async function fakeServer(t, ...handlers) {
+  const requests = [];
+  const server = createServer((req, res) => {
+    const n = requests.length;
+    requests.push({ at: performance.now(), headers: req.headers, url: req.url, method: req.method, closed: false });
+    req.on('close', () => { requests[n].closed = true; });
+    req.resume();
+    req.on('end', () => handlers[Math.min(n, handlers.length - 1)](req, res));
+  });
+  await new Promise((resolve) => server.listen(0, '127.0.0.1', resolve));
+  t.after(() => new Promise((resolve) => {
+    server.closeAllConnections();
+    server.close(resolve);
+  }));
+  return { url: `http://127.0.0.1:${server.address().port}`, requests };
+}
+
+function json(status, body, headers = {}) {
+  return (req, res) => {
+    res.writeHead(status, { 'Content-Type': 'application/json', ...headers });
+    res.end(JSON.stringify(body));
+  };
+}
+
+const ok = json(200, ANSWER);
+const busy = (retryAfter) => json(503, { error: { code: 'queue_full', message: 'the server is busy; retry later', details: {} } },
+  retryAfter === undefined ? {} : { 'Retry-After': String(retryAfter) });
+const silent = () => {};
+
+function isError(code, status, check = () => {}) {
+  return (e) => {
+    assert.ok(e instanceof Connect2DError, `expected a Connect2DError, got ${e}`);
+    assert.equal(e.code, code, e.message);
+    assert.equal(e.status, status);
+    check(e);
+    return true;
+  };
+}
+
+test('a server that never answers gives code "timeout" and the fetch is aborted', async (t) => {
+  const server = await fakeServer(t, silent);
+  const signals = [];
+  const fetch = (url, init) => {
+    signals.push(init.signal);
+    return globalThis.fetch(url, init);
+  };
+  const client = createClient({ baseUrl: server.url, timeoutMs: 500, fetch });
+  await assert.rejects(client.reconstruct(square), isError('timeout', 0));
+  assert.equal(signals.length, 1, 'a timeout is not retried');
+  assert.equal(signals[0].aborted, true, 'the fetch was aborted, not left running');
+  // How far the request got in 500 ms depends on the machine; if it arrived, its connection is
+  // closed now rather than left open until the server gives up.
+  if (server.requests.length > 0) await waitFor(() => server.requests[0].closed);
+  assert.ok(server.requests.length <= 1);
+});
+
+test('the timeout also covers an answer whose body never ends', async () => {
+  // The headers come at once and the body never ends; as fetch does, the stream fails when the
+  // request's signal aborts.
+  const fetch = async (url, init) => new Response(new ReadableStream({
+    start(controller) {
+      controller.enqueue(new TextEncoder().encode('{"curves": ['));
+      init.signal.addEventListener('abort', () => controller.error(init.signal.reason));
+    },
+  }), { status: 200, headers: { 'Content-Type': 'application/json' } });
+  await assert.rejects(reconstruct(square, { baseUrl: 'http://unused.invalid', timeoutMs: 200, fetch }), isError('timeout', 0));
+});
+
+test('a real answer whose body stalls times out too', async (t) => {
+  const server = await fakeServer(t, (req, res) => {
+    res.writeHead(200, { 'Content-Type': 'application/json', 'Content-Length': '1000' });
+    res.write('{"curves": [');
+  });
+  await assert.rejects(reconstruct(square, { baseUrl: server.url, timeoutMs: 500 }), isError('timeout', 0));
+});
+
+test('503 with Retry-After is retried until it succeeds', async (t) => {
+  const server = await fakeServer(t, busy(0), busy(0), ok);
+  const result = await createClient({ baseUrl: server.url }).reconstruct(square);
+  assert.deepEqual(result, ANSWER);
+  assert.equal(server.requests.length, 3);
+});
+
+test('Retry-After is honoured: the next attempt waits that long', async (t) => {
+  const server = await fakeServer(t, busy(1), ok);
+  await createClient({ baseUrl: server.url, retries: 1 }).reconstruct(square);
+  assert.equal(server.requests.length, 2);
+  // A lower bound only: a slow machine makes the gap longer, never shorter. The small margin
+  // covers timer rounding between the client's clock and this one.
+  const gap = server.requests[1].at - server.requests[0].at;
+  assert.ok(gap >= 990, `the retry came ${gap.toFixed(0)} ms after the 503 that asked for 1 s`);
+});
+
+test('when retries run out the last error is given, with retryAfter', async (t) => {
+  const server = await fakeServer(t, busy(0));
+  await assert.rejects(createClient({ baseUrl: server.url, retries: 2 }).reconstruct(square),
+    isError('queue_full', 503, (e) => assert.equal(e.retryAfter, 0)));
+  assert.equal(server.requests.length, 3, 'one attempt and two retries');
+});
+
+test('a Retry-After beyond the deadline fails at once instead of waiting', async (t) => {
+  const server = await fakeServer(t, busy(60), ok);
+  await assert.rejects(createClient({ baseUrl: server.url, timeoutMs: 10000 }).reconstruct(square),
+    isError('queue_full', 503, (e) => assert.equal(e.retryAfter, 60)));
+  assert.equal(server.requests.length, 1);
+});
+
+test('502 and 504 from a proxy are retried; their non-JSON bodies give bad_response', async (t) => {
+  const html = (status) => (req, res) => {
+    res.writeHead(status, { 'Content-Type': 'text/html' });
+    res.end(`<html><body><h1>${status} Bad Gateway</h1></body></html>`);
+  };
+  const server = await fakeServer(t, html(502), html(504), ok);
+  assert.deepEqual(await createClient({ baseUrl: server.url }).reconstruct(square), ANSWER);
+  assert.equal(server.requests.length, 3);
+
+  const down = await fakeServer(t, html(502));
+  await assert.rejects(createClient({ baseUrl: down.url, retries: 1 }).reconstruct(square),
+    isError('bad_response', 502, (e) => assert.match(e.message, /502 Bad Gateway/)));
+  assert.equal(down.requests.length, 2);
+});
+
+test('4xx and 500 are never retried', async (t) => {
+  for (const [status, code] of [[400, 'parse_error'], [401, 'unauthorized'], [413, 'too_many_points'], [422, 'collinear'], [429, 'too_many_requests'], [500, 'internal']]) {
+    const server = await fakeServer(t, json(status, { error: { code, message: code, details: { field: 'x' } } }, { 'Retry-After': '0' }), ok);
+    await assert.rejects(createClient({ baseUrl: server.url, retries: 3 }).reconstruct(square),
+      isError(code, status, (e) => assert.deepEqual(e.details, { field: 'x' })));
+    assert.equal(server.requests.length, 1, `${status} must not be retried`);
+  }
+});
+
+test('network errors are retried, then reported as network_error', async (t) => {
+  // A port that was free a moment ago: nothing listens there, connections are refused.
+  const probe = createServer();
+  await new Promise((resolve) => probe.listen(0, '127.0.0.1', resolve));
+  const deadUrl = `http://127.0.0.1:${probe.address().port}`;
+  await new Promise((resolve) => probe.close(resolve));
+  let attempts = 0;
+  const counting = (...args) => {
+    ++attempts;
+    return globalThis.fetch(...args);
+  };
+  await assert.rejects(createClient({ baseUrl: deadUrl, retries: 2, fetch: counting }).reconstruct(square),
+    isError('network_error', 0));
+  assert.equal(attempts, 3);
+
+  // One connection reset, then the server answers.
+  const server = await fakeServer(t, ok);
+  let first = true;
+  const flaky = (...args) => {
+    if (first) {
+      first = false;
+      return Promise.reject(new TypeError('fetch failed', { cause: new Error('ECONNRESET') }));
+    }
+    return globalThis.fetch(...args);
+  };
+  assert.deepEqual(await createClient({ baseUrl: server.url, fetch: flaky }).reconstruct(square), ANSWER);
+  assert.equal(server.requests.length, 1);
+});
+
+test('a signal aborts a request in flight, and an aborted signal sends nothing', async (t) => {
+  const server = await fakeServer(t, silent);
+  const client = createClient({ baseUrl: server.url, timeoutMs: 0 });
+  const controller = new AbortController();
+  const pending = client.reconstruct(square, { signal: controller.signal });
+  await waitFor(() => server.requests.length === 1);
+  controller.abort();
+  await assert.rejects(pending, isError('aborted', 0));
+  await waitFor(() => server.requests[0].closed);
+
+  await assert.rejects(client.reconstruct(square, { signal: AbortSignal.abort() }), isError('aborted', 0));
+  assert.equal(server.requests.length, 1);
+});
+
+test('a signal also ends the wait between retries', async (t) => {
+  const server = await fakeServer(t, busy(60));
+  const controller = new AbortController();
+  const pending = createClient({ baseUrl: server.url, timeoutMs: 0 }).reconstruct(square, { signal: controller.signal });
+  await waitFor(() => server.requests.length === 1);
+  // The client now waits 60 s before retrying; the abort must end that wait.
+  setTimeout(() => controller.abort(), 50);
+  await assert.rejects(pending, isError('aborted', 0));
+  assert.equal(server.requests.length, 1);
+});
+
+test('a 200 that is not JSON gives bad_response', async (t) => {
+  const server = await fakeServer(t, (req, res) => {
+    res.writeHead(200, { 'Content-Type': 'text/html' });
+    res.end('<html>a captive portal</html>');
+  });
+  await assert.rejects(createClient({ baseUrl: server.url }).reconstruct(square), isError('bad_response', 200));
+  assert.equal(server.requests.length, 1);
+});
+
+test('the token goes in the Authorization header, and health() is one GET without retries', async (t) => {
+  const server = await fakeServer(t, ok, json(503, { error: { code: 'draining', message: 'x', details: {} } }, { 'Retry-After': '0' }));
+  const client = createClient({ baseUrl: `${server.url}/`, token: 'abc' });
+  await client.reconstruct(square);
+  assert.equal(server.requests[0].headers.authorization, 'Bearer abc');
+  assert.equal(server.requests[0].headers['content-type'], 'application/json');
+  assert.equal(server.requests[0].url, '/v1/reconstruct');
+  await assert.rejects(client.health(), isError('draining', 503));
+  assert.equal(server.requests.length, 2);
+  assert.equal(server.requests[1].method, 'GET');
+  assert.equal(server.requests[1].url, '/healthz');
+});
+
+test('retries: 0 makes exactly one attempt', async (t) => {
+  const server = await fakeServer(t, busy(0), ok);
+  await assert.rejects(createClient({ baseUrl: server.url, retries: 0 }).reconstruct(square), isError('queue_full', 503));
+  assert.equal(server.requests.length, 1);
+});
+
+/** Resolves once `condition()` holds; the test's own timeout bounds the wait. */
+async function waitFor(condition) {
+  while (!condition()) await new Promise((resolve) => setTimeout(resolve, 10));
+}
