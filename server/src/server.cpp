@@ -33,6 +33,7 @@
 #include "metrics.hpp"
 #include "openapi.hpp"
 #include "request.hpp"
+#include "static_files.hpp"
 
 #ifndef CONNECT2D_VERSION
 #define CONNECT2D_VERSION "0"
@@ -438,6 +439,9 @@ void handle_metrics(ServerState& s, const Request&, Response& res) {
 
 void handle_openapi(ServerState& s, const Request&, Response& res) { set_body(res, s.openapi_text, "application/json"); }
 
+// The metrics label of the web page's files (served by the gate, not routes of the API).
+constexpr const char* page_route_label = "page";
+
 const std::vector<Route> route_table = {
     {"POST", "/v1/reconstruct", true, BodyKind::json_points, handle_reconstruct},
     {"POST", "/v1/reconstruct/image", true, BodyKind::image, handle_image},
@@ -450,6 +454,7 @@ const std::vector<Route> route_table = {
 std::vector<std::string> route_names() {
   std::vector<std::string> names;
   for (const Route& r : route_table) names.emplace_back(r.path);
+  names.emplace_back(page_route_label);
   return names;
 }
 
@@ -526,12 +531,13 @@ void ServerState::check_body_headers(const Request& req, const Route& route) {
 HandlerResponse ServerState::gate(const Request& req, Response& res) {
   Connection* c = t_connection;
   const Route* route = find_route(req.path);
+  const StaticFile* page_file = route ? nullptr : find_static_file(req.path);
   if (c) {
     if (!c->counted) {
       c->counted = true;
       metrics.request_started();
     }
-    c->route = route ? metrics.route_index(route->path) : metrics.route_index("");
+    c->route = metrics.route_index(route ? route->path : page_file ? page_route_label : "");
   }
   add_cors(req, res);
   const std::string length = trim(req.get_header_value("Content-Length"));
@@ -545,6 +551,22 @@ HandlerResponse ServerState::gate(const Request& req, Response& res) {
     }
   };
   try {
+    if (page_file) {
+      // The page is open to everyone (the API it calls asks for the token), and answered here:
+      // it is not part of the API the route table and /openapi.json describe.
+      close_unread(false);
+      if (req.method == "OPTIONS") {
+        res.status = 204;
+        res.set_header("Allow", "GET, HEAD, OPTIONS");
+        return HandlerResponse::Handled;
+      }
+      if (req.method != "GET" && req.method != "HEAD") {
+        throw ApiError(405, "method_not_allowed", req.method + " is not allowed on " + req.path,
+                       {{"allow", "GET, HEAD, OPTIONS"}}, {{"Allow", "GET, HEAD, OPTIONS"}});
+      }
+      answer_static_file(*page_file, req, res);
+      return HandlerResponse::Handled;
+    }
     if (req.method == "OPTIONS") {
       close_unread(false);
       if (!route) throw ApiError(404, "not_found", "no such endpoint", {{"path", req.path}});
