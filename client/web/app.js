@@ -1,0 +1,651 @@
+// The page served at / by connect2d-server: draw points, see the boundary the server finds
+// through them. Everything goes through the JavaScript client in /js/connect2d.js.
+
+import { createClient, Connect2DError, polygons, toGeoJSON } from '/js/connect2d.js';
+import { examples, makeExample } from './shapes.js';
+import { parsePoints, PointFileError } from './pointfile.js';
+import { STAGES, edgePath, fitBox, fromDisplay, ringPoints, signedArea, standaloneSvg, svgElement, toDisplay } from './drawing.js';
+
+// Wait this long after the last change before asking the server: a drag sends a few requests per
+// second rather than one per mouse event.
+const DEBOUNCE_MS = 60;
+// How close (in screen pixels) a click must be to a point to grab it.
+const HIT_RADIUS_PX = 9;
+const POINT_RADIUS_PX = 4;
+const IMAGE_TYPES = /^image\/(png|jpeg|bmp|x-ms-bmp|tiff|webp)$/;
+const IMAGE_NAMES = /\.(png|jpe?g|bmp|tiff?|webp)$/i;
+
+const $ = (id) => document.getElementById(id);
+const round = (v) => Math.round(v * 1000) / 1000;
+
+const ui = {
+  svg: $('canvas'),
+  view: $('view'),
+  background: $('layer-image'),
+  stageLayer: $('layer-stages'),
+  curveLayer: $('layer-curves'),
+  pointLayer: $('layer-points'),
+  uncoveredLayer: $('layer-uncovered'),
+  cursor: $('cursor'),
+  empty: $('empty-state'),
+  busy: $('busy'),
+  message: $('message'),
+  messageText: $('message-text'),
+  messageCode: $('message-code'),
+  mode: $('mode'),
+  delaunay: $('delaunay'),
+  showPoints: $('show-points'),
+  showUncovered: $('show-uncovered'),
+  stageToggles: Object.fromEntries(STAGES.map((s) => [s.key, $(`show-${s.cls}`)])),
+  examples: $('examples'),
+  fileInput: $('file-input'),
+  imageMethod: $('image-method'),
+  imageInvert: $('image-invert'),
+  pointsText: $('points-text'),
+  tokenSection: $('token-section'),
+  tokenForm: $('token-form'),
+  tokenInput: $('token'),
+  numbers: Object.fromEntries(
+    ['points', 'curves', 'uncovered', 'engine', 'server-ms', 'round-trip-ms', 'length'].map((k) => [k, $(`n-${k}`)]),
+  ),
+  stageTimes: $('stage-times'),
+  server: $('server-status'),
+};
+
+// What the page shows. `points` are data coordinates: y up for point sets, y down (pixels) for a
+// picture, drawn flipped accordingly.
+const state = {
+  points: [],
+  flipY: true,
+  picture: null,  // { blob, url, width, height, name } while a picture is the source
+  pictureIsSource: false,  // true until the sampled points are edited
+  result: null,
+  sentPoints: [],  // the points the result is for
+  box: { x: -400, y: -260, width: 800, height: 520 },
+  cursor: null,  // keyboard cursor, display coordinates
+  token: sessionStorage.getItem('connect2d-token') ?? '',
+};
+
+let client = makeClient();
+let pending = null;  // AbortController of the request in flight
+let timer = 0;
+let generation = 0;  // bumps with every change: answers to older states are dropped
+
+function makeClient() {
+  return createClient({ baseUrl: '', token: state.token || undefined, timeoutMs: 60000, retries: 2 });
+}
+
+// ---------------------------------------------------------------------------------------------
+// Requests
+
+function options() {
+  return {
+    mode: ui.mode.value,
+    delaunay: ui.delaunay.value,
+    stages: STAGES.some((s) => ui.stageToggles[s.key].checked),
+  };
+}
+
+function schedule(immediately = false) {
+  generation++;
+  clearTimeout(timer);
+  if (immediately) run();
+  else timer = setTimeout(run, DEBOUNCE_MS);
+}
+
+async function run() {
+  pending?.abort();
+  const controller = new AbortController();
+  pending = controller;
+  const mine = generation;
+  const points = state.points.slice();
+  if (!state.pictureIsSource && points.length < 3) {
+    state.result = null;
+    state.sentPoints = points;
+    ui.busy.hidden = true;
+    render();
+    showNumbers(null, null);
+    if (points.length > 0) hideMessage();
+    return;
+  }
+  ui.busy.hidden = false;
+  const started = performance.now();
+  try {
+    let result;
+    if (state.pictureIsSource) {
+      result = await client.reconstructImage(state.picture.blob, {
+        mode: ui.mode.value,
+        method: ui.imageMethod.value,
+        invert: ui.imageInvert.checked,
+        signal: controller.signal,
+      });
+    } else {
+      result = await client.reconstruct(points, { ...options(), signal: controller.signal });
+    }
+    const roundTrip = performance.now() - started;
+    if (mine !== generation) return;
+    if (state.pictureIsSource) {
+      state.points = result.points.map((p) => [p[0], p[1]]);
+      state.picture.width = result.image.width;
+      state.picture.height = result.image.height;
+      state.box = fitBox([[-0.5, -0.5], [result.image.width - 0.5, result.image.height - 0.5]], false, 1);
+      state.sentPoints = state.points.slice();
+    } else {
+      state.sentPoints = points;
+    }
+    state.result = result;
+    hideMessage();
+    render();
+    showNumbers(result, roundTrip);
+  } catch (error) {
+    if (controller.signal.aborted || error?.code === 'aborted') return;
+    if (mine !== generation) return;
+    state.result = null;
+    render();
+    showNumbers(null, null);
+    showError(error);
+  } finally {
+    if (pending === controller) {
+      pending = null;
+      ui.busy.hidden = true;
+    }
+  }
+}
+
+// ---------------------------------------------------------------------------------------------
+// Messages
+
+function showError(error) {
+  if (error instanceof Connect2DError) {
+    if (error.status === 401) {
+      ui.tokenSection.hidden = false;
+      showMessage(
+        state.token
+          ? `The server refused the token: ${error.message}. Enter the right one below.`
+          : `This server needs a bearer token: ${error.message}. Enter it below.`,
+        error.code,
+      );
+      ui.tokenInput.focus();
+      return;
+    }
+    const where = error.details && typeof error.details === 'object' ? describeDetails(error.details) : '';
+    const status = error.status ? ` (HTTP ${error.status})` : '';
+    showMessage(`${error.message}${where}${status}`, error.code);
+    return;
+  }
+  if (error instanceof PointFileError) {
+    showMessage(`Could not read the points: ${error.message}`, 'bad_file');
+    return;
+  }
+  showMessage(String(error?.message ?? error), 'error');
+}
+
+function describeDetails(details) {
+  const parts = [];
+  if (details.field !== undefined) parts.push(`field ${details.field}`);
+  if (details.index !== undefined) parts.push(`point ${details.index}`);
+  if (details.parameter !== undefined) parts.push(`parameter ${details.parameter}`);
+  return parts.length ? ` — ${parts.join(', ')}` : '';
+}
+
+function showMessage(text, code, kind = 'error') {
+  ui.messageText.textContent = text;
+  ui.messageCode.textContent = code ?? '';
+  ui.messageCode.hidden = !code;
+  ui.message.dataset.kind = kind;
+  ui.message.hidden = false;
+}
+
+function hideMessage() {
+  ui.message.hidden = true;
+}
+
+// ---------------------------------------------------------------------------------------------
+// Drawing
+
+function pixelsPerUnit() {
+  const m = ui.svg.getScreenCTM();
+  return m ? Math.hypot(m.a, m.b) || 1 : 1;
+}
+
+function setViewBox() {
+  const b = state.box;
+  ui.svg.setAttribute('viewBox', `${b.x} ${b.y} ${b.width} ${b.height}`);
+}
+
+function render() {
+  setViewBox();
+  const unit = 1 / pixelsPerUnit();
+  const flip = state.flipY;
+  const pts = state.points;
+
+  ui.background.replaceChildren();
+  if (state.picture) {
+    ui.background.append(
+      svgElement('image', {
+        id: 'picture',
+        href: state.picture.url,
+        x: -0.5,
+        y: -0.5,
+        width: state.picture.width || 1,
+        height: state.picture.height || 1,
+        preserveAspectRatio: 'none',
+      }),
+    );
+  }
+
+  ui.pointLayer.replaceChildren();
+  ui.pointLayer.classList.toggle('off', !ui.showPoints.checked);
+  const r = POINT_RADIUS_PX * unit * (pts.length > 2000 ? 0.5 : 1);
+  pts.forEach((p, i) => {
+    const [x, y] = toDisplay(p, flip);
+    ui.pointLayer.append(svgElement('circle', { cx: x, cy: y, r, 'data-index': i }));
+  });
+
+  const result = state.result;
+  const sent = state.sentPoints;
+  ui.curveLayer.replaceChildren();
+  ui.stageLayer.replaceChildren();
+  ui.uncoveredLayer.replaceChildren();
+  if (result) {
+    for (const s of STAGES) {
+      const edges = result.stages?.[s.key];
+      if (!edges || !ui.stageToggles[s.key].checked) continue;
+      ui.stageLayer.append(svgElement('path', { class: `stage ${s.cls}`, d: edgePath(sent, edges, flip) }));
+    }
+    const rings = polygons(sent, result);
+    rings.forEach((ring, i) => {
+      const hole = signedArea(ring) < 0 && ui.mode.value === 'components';
+      ui.curveLayer.append(
+        svgElement('polygon', {
+          class: hole ? 'curve hole' : 'curve',
+          points: ringPoints(ring, flip),
+          'data-curve': i,
+          'data-indices': result.curves[i].indices.join(' '),
+        }),
+      );
+    });
+    ui.uncoveredLayer.classList.toggle('off', !ui.showUncovered.checked);
+    for (const i of result.uncovered ?? []) {
+      if (!sent[i]) continue;
+      const [x, y] = toDisplay(sent[i], flip);
+      ui.uncoveredLayer.append(svgElement('circle', { cx: x, cy: y, r: 2.5 * r, 'data-index': i }));
+    }
+  }
+
+  if (state.cursor) {
+    const [cx, cy] = state.cursor;
+    const s = 8 * unit;
+    ui.cursor.setAttribute('d', `M${cx - s} ${cy}H${cx + s}M${cx} ${cy - s}V${cy + s}`);
+  }
+  ui.cursor.classList.toggle('off', !state.cursor);
+  ui.empty.hidden = pts.length > 0 || state.picture !== null;
+  const canDownload = result !== null;
+  for (const id of ['download-json', 'download-geojson', 'download-svg']) $(id).disabled = !canDownload;
+}
+
+function fmtMs(ms) {
+  if (ms === undefined || ms === null || !Number.isFinite(ms)) return '–';
+  return ms < 10 ? `${ms.toFixed(2)} ms` : `${ms.toFixed(0)} ms`;
+}
+
+function showNumbers(result, roundTrip) {
+  const n = ui.numbers;
+  const stats = result?.stats ?? {};
+  n.points.textContent = result ? String(stats.points ?? state.sentPoints.length) : String(state.points.length);
+  n.curves.textContent = result ? String(result.curves.length) : '–';
+  n.uncovered.textContent = result ? String(result.uncovered.length) : '–';
+  n.engine.textContent = result ? String(stats.engine ?? '–') : '–';
+  n.length.textContent = result && Number.isFinite(stats.boundary_length) ? stats.boundary_length.toFixed(1) : '–';
+  const times = stats.times_ms ?? {};
+  n['server-ms'].textContent = result ? fmtMs(times.total) : '–';
+  n['round-trip-ms'].textContent = result ? fmtMs(roundTrip) : '–';
+  ui.stageTimes.replaceChildren();
+  const rows = Object.entries(times).filter(([k]) => k !== 'total');
+  const sampling = result?.sampling?.times_ms ?? {};
+  rows.push(...Object.entries(sampling).map(([k, v]) => [`picture: ${k}`, v]));
+  for (const [k, v] of rows) {
+    const dt = document.createElement('dt');
+    dt.textContent = k.replaceAll('_', ' ');
+    const dd = document.createElement('dd');
+    dd.textContent = fmtMs(v);
+    ui.stageTimes.append(dt, dd);
+  }
+}
+
+// ---------------------------------------------------------------------------------------------
+// Editing
+
+function toData(displayPoint) {
+  return fromDisplay(displayPoint, state.flipY);
+}
+
+function eventDisplayPoint(event) {
+  const m = ui.svg.getScreenCTM();
+  if (!m) return [0, 0];
+  const p = new DOMPoint(event.clientX, event.clientY).matrixTransform(m.inverse());
+  return [p.x, p.y];
+}
+
+function nearestPoint(display, radiusPx = HIT_RADIUS_PX) {
+  const limit = radiusPx / pixelsPerUnit();
+  let best = -1;
+  let bestD = limit;
+  state.points.forEach((p, i) => {
+    const [x, y] = toDisplay(p, state.flipY);
+    const d = Math.hypot(x - display[0], y - display[1]);
+    if (d <= bestD) {
+      best = i;
+      bestD = d;
+    }
+  });
+  return best;
+}
+
+// Sampled points become editable points: from then on they go to /v1/reconstruct and the picture
+// stays as the background.
+function editing() {
+  if (state.pictureIsSource) state.pictureIsSource = false;
+}
+
+function setPoints(points, { flipY = true, fit = true, picture = null } = {}) {
+  if (state.picture && state.picture !== picture) URL.revokeObjectURL(state.picture.url);
+  state.picture = picture;
+  state.pictureIsSource = picture !== null;
+  state.points = points;
+  state.flipY = flipY;
+  state.result = null;
+  state.cursor = null;
+  if (fit) state.box = fitBox(points, flipY) ?? { x: -400, y: -260, width: 800, height: 520 };
+  render();
+  showNumbers(null, null);
+  schedule(true);
+}
+
+let drag = null;
+
+ui.svg.addEventListener('pointerdown', (event) => {
+  if (event.button !== 0) return;
+  event.preventDefault();
+  ui.svg.focus({ preventScroll: true });
+  const at = eventDisplayPoint(event);
+  let index = nearestPoint(at);
+  if (index < 0) {
+    editing();
+    state.points.push(toData(at));
+    index = state.points.length - 1;
+    render();
+    schedule();
+  }
+  drag = { index, pointer: event.pointerId, moved: false };
+  ui.svg.setPointerCapture(event.pointerId);
+});
+
+ui.svg.addEventListener('pointermove', (event) => {
+  if (!drag || event.pointerId !== drag.pointer) return;
+  editing();
+  state.points[drag.index] = toData(eventDisplayPoint(event));
+  drag.moved = true;
+  render();
+  schedule();
+});
+
+function endDrag(event) {
+  if (!drag || event.pointerId !== drag.pointer) return;
+  drag = null;
+  if (ui.svg.hasPointerCapture(event.pointerId)) ui.svg.releasePointerCapture(event.pointerId);
+}
+ui.svg.addEventListener('pointerup', endDrag);
+ui.svg.addEventListener('pointercancel', endDrag);
+
+ui.svg.addEventListener('contextmenu', (event) => {
+  event.preventDefault();
+  const index = nearestPoint(eventDisplayPoint(event));
+  if (index < 0) return;
+  removePoint(index);
+});
+
+function removePoint(index) {
+  editing();
+  state.points.splice(index, 1);
+  render();
+  schedule();
+}
+
+// Keyboard: arrows move a cross-hair (Shift: faster), Enter or Space adds a point there, Delete
+// removes the nearest one, Escape hides the cross-hair.
+ui.svg.addEventListener('keydown', (event) => {
+  const step = (event.shiftKey ? 40 : 8) / pixelsPerUnit();
+  const b = state.box;
+  if (!state.cursor) state.cursor = [b.x + b.width / 2, b.y + b.height / 2];
+  const moves = { ArrowLeft: [-step, 0], ArrowRight: [step, 0], ArrowUp: [0, -step], ArrowDown: [0, step] };
+  if (moves[event.key]) {
+    state.cursor = [state.cursor[0] + moves[event.key][0], state.cursor[1] + moves[event.key][1]];
+  } else if (event.key === 'Enter' || event.key === ' ') {
+    editing();
+    state.points.push(toData(state.cursor));
+    schedule();
+  } else if (event.key === 'Delete' || event.key === 'Backspace') {
+    const index = nearestPoint(state.cursor, 30);
+    if (index >= 0) removePoint(index);
+  } else if (event.key === 'Escape') {
+    state.cursor = null;
+  } else {
+    return;
+  }
+  event.preventDefault();
+  render();
+});
+ui.svg.addEventListener('blur', () => {
+  state.cursor = null;
+  render();
+});
+
+new ResizeObserver(() => render()).observe(ui.svg);
+
+// ---------------------------------------------------------------------------------------------
+// Input: examples, files, drops, pastes, text
+
+for (const example of examples) {
+  const button = document.createElement('button');
+  button.type = 'button';
+  button.textContent = example.label;
+  button.dataset.example = example.id;
+  button.addEventListener('click', () => {
+    const { points, mode } = makeExample(example.id, 1);
+    ui.mode.value = mode;
+    setPoints(points);
+  });
+  ui.examples.append(button);
+}
+
+$('clear').addEventListener('click', () => {
+  pending?.abort();
+  setPoints([]);
+  hideMessage();
+});
+
+function isImage(file) {
+  return IMAGE_TYPES.test(file.type) || (!file.type && IMAGE_NAMES.test(file.name ?? ''));
+}
+
+function loadImage(file) {
+  const picture = { blob: file, url: URL.createObjectURL(file), width: 0, height: 0, name: file.name || 'picture' };
+  ui.mode.value = 'components';
+  setPoints([], { flipY: false, fit: false, picture });
+}
+
+function loadText(text, source) {
+  try {
+    const points = parsePoints(text);
+    if (points.length === 0) throw new PointFileError('no points in it');
+    setPoints(points);
+    showMessage(`${points.length} points from ${source}.`, null, 'info');
+  } catch (error) {
+    showError(error);
+  }
+}
+
+async function loadFile(file) {
+  if (isImage(file)) loadImage(file);
+  else loadText(await file.text(), file.name || 'the file');
+}
+
+ui.fileInput.addEventListener('change', () => {
+  const file = ui.fileInput.files?.[0];
+  if (file) loadFile(file);
+  ui.fileInput.value = '';
+});
+
+const dropZone = $('drop-zone');
+dropZone.addEventListener('dragover', (event) => {
+  event.preventDefault();
+  dropZone.classList.add('dragging');
+});
+dropZone.addEventListener('dragleave', () => dropZone.classList.remove('dragging'));
+dropZone.addEventListener('drop', (event) => {
+  event.preventDefault();
+  dropZone.classList.remove('dragging');
+  const file = event.dataTransfer?.files?.[0];
+  if (file) {
+    loadFile(file);
+    return;
+  }
+  const text = event.dataTransfer?.getData('text/plain');
+  if (text) loadText(text, 'the dropped text');
+});
+
+document.addEventListener('paste', (event) => {
+  const target = event.target;
+  if (target instanceof HTMLInputElement || target instanceof HTMLTextAreaElement) return;
+  const file = [...(event.clipboardData?.files ?? [])].find(isImage);
+  if (file) {
+    event.preventDefault();
+    loadImage(file);
+    return;
+  }
+  const text = event.clipboardData?.getData('text/plain');
+  if (text) {
+    event.preventDefault();
+    loadText(text, 'the clipboard');
+  }
+});
+
+$('points-form').addEventListener('submit', (event) => {
+  event.preventDefault();
+  loadText(ui.pointsText.value, 'the text box');
+});
+
+$('copy-points').addEventListener('click', () => {
+  ui.pointsText.value = state.points.map(([x, y]) => `${round(x)} ${round(y)}`).join('\n');
+  ui.pointsText.focus();
+});
+
+// ---------------------------------------------------------------------------------------------
+// Options and toggles
+
+ui.mode.addEventListener('change', () => schedule(true));
+ui.delaunay.addEventListener('change', () => schedule(true));
+ui.imageMethod.addEventListener('change', () => state.picture && state.pictureIsSource && schedule(true));
+ui.imageInvert.addEventListener('change', () => state.picture && state.pictureIsSource && schedule(true));
+for (const s of STAGES) {
+  ui.stageToggles[s.key].addEventListener('change', () => {
+    // The stages come with the answer only when asked for: ask again when one is turned on.
+    if (ui.stageToggles[s.key].checked && state.result && !state.result.stages && !state.pictureIsSource) schedule(true);
+    else render();
+  });
+}
+ui.showPoints.addEventListener('change', render);
+ui.showUncovered.addEventListener('change', render);
+
+ui.tokenForm.addEventListener('submit', (event) => {
+  event.preventDefault();
+  state.token = ui.tokenInput.value.trim();
+  if (state.token) sessionStorage.setItem('connect2d-token', state.token);
+  else sessionStorage.removeItem('connect2d-token');
+  client = makeClient();
+  hideMessage();
+  schedule(true);
+});
+
+$('message-close').addEventListener('click', hideMessage);
+document.addEventListener('keydown', (event) => {
+  if (event.key === 'Escape' && !ui.message.hidden && document.activeElement !== ui.svg) hideMessage();
+});
+
+// ---------------------------------------------------------------------------------------------
+// Downloads
+
+function baseName() {
+  return state.picture ? state.picture.name.replace(/\.[^.]*$/, '') || 'picture' : 'connect2d';
+}
+
+function save(text, type, name) {
+  const url = URL.createObjectURL(new Blob([text], { type }));
+  const a = document.createElement('a');
+  a.href = url;
+  a.download = name;
+  document.body.append(a);
+  a.click();
+  a.remove();
+  setTimeout(() => URL.revokeObjectURL(url), 10000);
+}
+
+$('download-json').addEventListener('click', () => {
+  if (!state.result) return;
+  const doc = { points: state.sentPoints, ...state.result };
+  save(`${JSON.stringify(doc, null, 1)}\n`, 'application/json', `${baseName()}.json`);
+});
+
+$('download-geojson').addEventListener('click', () => {
+  if (!state.result) return;
+  save(`${JSON.stringify(toGeoJSON(state.sentPoints, state.result))}\n`, 'application/geo+json', `${baseName()}.geojson`);
+});
+
+$('download-svg').addEventListener('click', async () => {
+  if (!state.result) return;
+  let background = null;
+  if (state.picture) {
+    const href = await new Promise((resolve) => {
+      const reader = new FileReader();
+      reader.onload = () => resolve(reader.result);
+      reader.readAsDataURL(state.picture.blob);
+    });
+    background = { href, width: state.picture.width, height: state.picture.height };
+  }
+  const rings = polygons(state.sentPoints, state.result);
+  const text = standaloneSvg({
+    points: ui.showPoints.checked ? state.sentPoints : [],
+    rings,
+    holes: rings.map((r) => signedArea(r) < 0 && ui.mode.value === 'components'),
+    uncovered: ui.showUncovered.checked ? state.result.uncovered ?? [] : [],
+    stages: STAGES.filter((s) => ui.stageToggles[s.key].checked && state.result.stages?.[s.key]).map((s) => ({
+      cls: s.cls,
+      edges: state.result.stages[s.key],
+    })),
+    flipY: state.flipY,
+    background,
+  });
+  save(text, 'image/svg+xml', `${baseName()}.svg`);
+});
+
+// ---------------------------------------------------------------------------------------------
+// Start
+
+async function checkServer() {
+  try {
+    const health = await client.health();
+    ui.server.textContent = `server ${health.status}`;
+    ui.server.dataset.state = 'ok';
+  } catch (error) {
+    ui.server.textContent = 'server unreachable';
+    ui.server.dataset.state = 'down';
+    showError(error);
+  }
+}
+
+if (state.token) ui.tokenInput.value = state.token;
+render();
+showNumbers(null, null);
+checkServer();
+document.body.dataset.ready = 'true';

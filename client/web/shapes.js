@@ -1,0 +1,113 @@
+// Example point sets, generated from a seed so that every visit (and every test) sees the same
+// points. Coordinates are y up, around the origin, a few hundred units across.
+
+// Mulberry32: small, fast, and good enough to scatter points; Math.random() cannot be seeded.
+export function seededRandom(seed) {
+  let a = seed >>> 0;
+  return () => {
+    a = (a + 0x6d2b79f5) >>> 0;
+    let t = a;
+    t = Math.imul(t ^ (t >>> 15), t | 1);
+    t ^= t + Math.imul(t ^ (t >>> 7), t | 61);
+    return ((t ^ (t >>> 14)) >>> 0) / 4294967296;
+  };
+}
+
+// Points in random order: the algorithm takes unorganised points, and an ordered list would hide
+// that it does not need the order.
+function shuffled(points, random) {
+  const out = points.slice();
+  for (let i = out.length - 1; i > 0; i--) {
+    const j = Math.floor(random() * (i + 1));
+    [out[i], out[j]] = [out[j], out[i]];
+  }
+  return out;
+}
+
+const round = (v) => Math.round(v * 100) / 100;
+
+function ring(n, radius, cx = 0, cy = 0, phase = 0) {
+  const out = [];
+  for (let i = 0; i < n; i++) {
+    const a = phase + (2 * Math.PI * i) / n;
+    out.push([round(cx + radius * Math.cos(a)), round(cy + radius * Math.sin(a))]);
+  }
+  return out;
+}
+
+// Samples the closed polyline `corners` every `step` units along its length.
+function along(corners, step) {
+  const out = [];
+  for (let i = 0; i < corners.length; i++) {
+    const [ax, ay] = corners[i];
+    const [bx, by] = corners[(i + 1) % corners.length];
+    const n = Math.max(1, Math.round(Math.hypot(bx - ax, by - ay) / step));
+    for (let k = 0; k < n; k++) out.push([round(ax + ((bx - ax) * k) / n), round(ay + ((by - ay) * k) / n)]);
+  }
+  return out;
+}
+
+function star(random) {
+  const corners = [];
+  for (let i = 0; i < 10; i++) {
+    const a = Math.PI / 2 + (Math.PI * i) / 5;
+    const r = i % 2 === 0 ? 220 : 90;
+    corners.push([r * Math.cos(a), r * Math.sin(a)]);
+  }
+  return shuffled(along(corners, 26), random);
+}
+
+// The outline of a band wound twice around the centre: deep, narrow concavities.
+function spiral(random) {
+  const turns = 2.25 * 2 * Math.PI;
+  const width = 34;
+  const radius = (t) => 30 + 22 * t;
+  const outer = [];
+  const inner = [];
+  for (let t = 0; t <= turns; ) {
+    const r = radius(t);
+    outer.push([r * Math.cos(t), r * Math.sin(t)]);
+    inner.push([(r - width) * Math.cos(t), (r - width) * Math.sin(t)]);
+    t += 14 / r;  // about 14 units between samples on the outer side
+  }
+  return shuffled(along([...outer, ...inner.reverse()], 12), random);
+}
+
+function circle(random) {
+  return shuffled(ring(36, 200), random);
+}
+
+function noisy(random) {
+  const out = [];
+  for (let i = 0; i < 90; i++) {
+    const a = (2 * Math.PI * (i + 0.6 * random())) / 90;
+    const r = 180 + 40 * Math.sin(3 * a) + 10 * (random() - 0.5);
+    out.push([round(r * Math.cos(a)), round(r * Math.sin(a))]);
+  }
+  return shuffled(out, random);
+}
+
+function twoObjects(random) {
+  const square = along([[-320, -110], [-100, -110], [-100, 110], [-320, 110]], 24);
+  return shuffled([...square, ...ring(30, 120, 170, 0)], random);
+}
+
+function hole(random) {
+  return shuffled([...ring(48, 220), ...ring(24, 90, 0, 0, 0.13)], random);
+}
+
+// The buttons on the page, in order. `mode` is the reconstruction mode the example needs.
+export const examples = [
+  { id: 'circle', label: 'Circle', mode: 'single', make: circle },
+  { id: 'star', label: 'Star', mode: 'single', make: star },
+  { id: 'spiral', label: 'Spiral', mode: 'single', make: spiral },
+  { id: 'noisy', label: 'Noisy samples', mode: 'single', make: noisy },
+  { id: 'two', label: 'Two objects', mode: 'components', make: twoObjects },
+  { id: 'hole', label: 'With a hole', mode: 'components', make: hole },
+];
+
+export function makeExample(id, seed = 1) {
+  const example = examples.find((e) => e.id === id);
+  if (!example) throw new Error(`no example ${id}`);
+  return { points: example.make(seededRandom(seed)), mode: example.mode };
+}
