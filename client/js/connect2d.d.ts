@@ -1,11 +1,14 @@
 // Types for connect2d.js, the JavaScript client of connect2d-server. The answer types follow the
 // server's /openapi.json.
 
-/** A point set: pairs, objects, or two coordinate arrays of equal length. */
-export type Points =
-  | ReadonlyArray<readonly [number, number]>
-  | ReadonlyArray<{ readonly x: number; readonly y: number }>
-  | { readonly x: ArrayLike<number>; readonly y: ArrayLike<number> };
+/** One point: [x, y] (an array or a typed array of two) or {x, y}. */
+export type PointLike = readonly [number, number] | Float64Array | Float32Array | { readonly x: number; readonly y: number };
+
+/**
+ * A point set: points, or two coordinate arrays (or typed arrays) of equal length. Coordinates
+ * must be finite numbers; anything else is refused before sending (code invalid_points).
+ */
+export type Points = ReadonlyArray<PointLike> | { readonly x: ArrayLike<number>; readonly y: ArrayLike<number> };
 
 /** The codes this client sets itself; any other code is the server's error.code. */
 export type ClientErrorCode =

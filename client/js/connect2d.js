@@ -63,7 +63,7 @@ function point_reader(points) {
   if (Array.isArray(points)) {
     return (i) => {
       const p = points[i];
-      return Array.isArray(p) ? [p[0], p[1]] : [p.x, p.y];
+      return is_list(p) ? [p[0], p[1]] : [p.x, p.y];
     };
   }
   if (points && typeof points === 'object' && 'x' in points && 'y' in points) {
@@ -110,7 +110,9 @@ function points_body(points) {
     let pairs = true;
     for (let i = 0; i < points.length; ++i) {
       const p = points[i];
-      if (Array.isArray(p)) {
+      if (is_list(p)) {
+        // A typed array pair would be written by JSON.stringify as an object.
+        if (!Array.isArray(p)) pairs = false;
         if (p.length !== 2) throw invalid_points(`points[${i}] has ${p.length} numbers; a point is [x, y]`, { field: `points[${i}]`, index: i });
         check_coordinate(p[0], `points[${i}][0]`, i);
         check_coordinate(p[1], `points[${i}][1]`, i);
@@ -123,14 +125,14 @@ function points_body(points) {
       }
     }
     if (pairs) return { points };
-    // Objects (and a mix) travel as two arrays: fewer bytes than [[x, y], ...], and the server
-    // does not know the {x, y} form.
+    // Objects (and a mix, and typed array pairs) travel as two arrays: fewer bytes than
+    // [[x, y], ...], and the server does not know the {x, y} form.
     const x = new Array(points.length);
     const y = new Array(points.length);
     for (let i = 0; i < points.length; ++i) {
       const p = points[i];
-      x[i] = Array.isArray(p) ? p[0] : p.x;
-      y[i] = Array.isArray(p) ? p[1] : p.y;
+      x[i] = is_list(p) ? p[0] : p.x;
+      y[i] = is_list(p) ? p[1] : p.y;
     }
     return { x, y };
   }

@@ -3,7 +3,9 @@
 
 import { after, before, test } from 'node:test';
 import assert from 'node:assert/strict';
+import { spawnSync } from 'node:child_process';
 import { existsSync, readFileSync } from 'node:fs';
+import { fileURLToPath } from 'node:url';
 
 import * as connect2d from '../../client/js/connect2d.js';
 import { startDaemon } from './daemon.mjs';
@@ -131,4 +133,16 @@ test('the module is one file: it imports nothing', () => {
   assert.doesNotMatch(code, /\bimport\s*\(/);
   assert.doesNotMatch(code, /\brequire\s*\(/);
   assert.doesNotMatch(code, /^\s*export\s+(?:\*|\{[^}]*\}\s*from)/m);
+});
+
+test('usage.ts type-checks against connect2d.d.ts (needs tsc)', (t) => {
+  const tsc = process.env.TSC || 'tsc';
+  const usage = fileURLToPath(new URL('usage.ts', import.meta.url));
+  const run = spawnSync(tsc, ['--noEmit', '--strict', '--target', 'es2022', '--module', 'nodenext',
+    '--moduleResolution', 'nodenext', '--lib', 'es2022,dom', usage], { encoding: 'utf8' });
+  if (run.error?.code === 'ENOENT') {
+    t.skip(`${tsc} not found (npm install -g typescript, or TSC=path/to/tsc)`);
+    return;
+  }
+  assert.equal(run.status, 0, `tsc:\n${run.stdout}${run.stderr}`);
 });

@@ -4,10 +4,6 @@
 // parse, so that it can say so and exit with the status ctest counts as skipped.
 'use strict';
 
-const { spawnSync } = require('node:child_process');
-const fs = require('node:fs');
-const path = require('node:path');
-
 const SKIP = 77; // SKIP_RETURN_CODE in CMakeLists.txt
 
 const major = Number(process.versions.node.split('.')[0]);
@@ -15,6 +11,10 @@ if (!(major >= 20)) {
   console.log('SKIP: the JavaScript client tests need Node 20 or newer; this is Node ' + process.versions.node);
   process.exit(SKIP);
 }
+
+const spawnSync = require('child_process').spawnSync;
+const fs = require('fs');
+const path = require('path');
 
 const binary = process.env.CONNECT2D_SERVER_BINARY;
 if (!binary || !fs.existsSync(binary)) {

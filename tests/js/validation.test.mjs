@@ -65,6 +65,7 @@ test('point sets of the wrong shape are refused before sending', async () => {
   const client = createClient({ baseUrl: 'http://unused.invalid', fetch });
   const cases = [
     [[[0, 0], [1, 0, 2], [1, 1]], 'points[1]'],
+    [[[0, 0], new Float64Array(3), [1, 1]], 'points[1]'],
     [[[0, 0], [1], [1, 1]], 'points[1]'],
     [[[0, 0], 5, [1, 1]], 'points[1]'],
     [[[0, 0], null, [1, 1]], 'points[1]'],
@@ -147,9 +148,10 @@ test('the request: path, body for each point form, options, format and token', a
   await client.reconstruct(square);
   await client.reconstruct(square.map(([x, y]) => ({ x, y })), { mode: 'components', stages: true, times: false });
   await client.reconstruct({ x: new Float32Array([0, 1, 1, 0]), y: [0, 0, 1, 1] }, { format: 'geojson', delaunay: 'subdiv2d' });
+  await client.reconstruct(square.map((p) => Float64Array.from(p)));
 
-  assert.equal(calls.length, 3);
-  const [first, second, third] = calls;
+  assert.equal(calls.length, 4);
+  const [first, second, third, fourth] = calls;
   assert.equal(first.url, 'http://example.invalid:8080/v1/reconstruct');
   assert.equal(first.init.method, 'POST');
   assert.equal(first.init.headers['Content-Type'], 'application/json');
@@ -166,6 +168,7 @@ test('the request: path, body for each point form, options, format and token', a
   assert.equal(third.init.headers.Accept, 'application/geo+json');
   // A typed array is sent as a JSON array, not as an object with numbered keys.
   assert.deepEqual(JSON.parse(third.init.body), { x: [0, 1, 1, 0], y: [0, 0, 1, 1], options: { delaunay: 'subdiv2d' } });
+  assert.deepEqual(JSON.parse(fourth.init.body), { x: [0, 1, 1, 0], y: [0, 0, 1, 1] });
 });
 
 test('the standalone functions take the client settings from the options', async () => {
@@ -222,6 +225,7 @@ test('polygons gives the [x, y] ring of each curve from every point form', () =>
   ];
   assert.deepEqual(polygons(pairs, result), expected);
   assert.deepEqual(polygons(pairs.map(([x, y]) => ({ x, y })), result), expected);
+  assert.deepEqual(polygons(pairs.map((p) => Float64Array.from(p)), result), expected);
   assert.deepEqual(polygons({ x: pairs.map((p) => p[0]), y: Float64Array.from(pairs, (p) => p[1]) }, result), expected);
   // The image endpoint's answer carries its points.
   assert.deepEqual(polygons({ ...result, points: pairs }), expected);

@@ -1,0 +1,50 @@
+// Code a web app would write against connect2d.d.ts; type-checked by declarations.test.mjs when
+// the TypeScript compiler (tsc) is installed. Each @ts-expect-error line must stay an error.
+
+import {
+  Connect2DError,
+  createClient,
+  polygons,
+  reconstruct,
+  reconstructImage,
+  segments,
+  toGeoJSON,
+  type FeatureCollection,
+  type ImageResult,
+  type Result,
+} from '../../client/js/connect2d.js';
+
+export async function usage(file: File): Promise<void> {
+  const client = createClient({ baseUrl: 'http://127.0.0.1:8080', token: 't', timeoutMs: 5000, retries: 1, fetch });
+  const result: Result = await client.reconstruct([[0, 0], [1, 0], [1, 1]], { mode: 'components', stages: true });
+  const mixed: Result = await client.reconstruct([[0, 0], { x: 1, y: 0 }, new Float64Array([1, 1])]);
+  const geo: FeatureCollection = await client.reconstruct({ x: new Float64Array(3), y: [1, 2, 3] }, { format: 'geojson' });
+  const image: ImageResult = await client.reconstructImage(file, { method: 'edges', seed: 5n, times: false });
+  await reconstruct([{ x: 1, y: 2 }], { baseUrl: '', signal: AbortSignal.timeout(5), delaunay: 'cgal' });
+  await reconstructImage(new ArrayBuffer(4), { invert: true, token: 'x', largest_only: true });
+  const rings: [number, number][][] = polygons([[0, 0]], result);
+  polygons(image);
+  toGeoJSON(image);
+  toGeoJSON([[0, 0]], mixed);
+  segments([[0, 0]], result.stages?.boundary_complex ?? []);
+  try {
+    await client.health();
+  } catch (e) {
+    if (e instanceof Connect2DError) {
+      const status: number = e.status;
+      const code: string = e.code;
+      const wait: number | undefined = e.retryAfter;
+      console.log(status, code, e.details, wait);
+    }
+  }
+  console.log(geo.features[0]?.properties.role, rings, image.image.width);
+
+  // @ts-expect-error not a mode
+  await client.reconstruct([[0, 0]], { mode: 'all' });
+  // @ts-expect-error a client setting belongs to createClient()
+  await client.reconstruct([[0, 0]], { baseUrl: 'http://elsewhere' });
+  // @ts-expect-error not an image parameter
+  await client.reconstructImage(file, { largestOnly: true });
+  // @ts-expect-error points are numbers
+  await client.reconstruct([['0', '0']]);
+}
