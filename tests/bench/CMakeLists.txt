@@ -6,6 +6,7 @@ endif()
 add_executable(connect2d_bench bench.cpp)
 target_link_libraries(connect2d_bench PRIVATE connect2d::test_support connect2d::core connect2d::warnings
                       nlohmann_json::nlohmann_json)
+target_compile_options(connect2d_bench PRIVATE -O3)
 
 # Keeps the binary from rotting: a fast run over the small sizes.
 add_test(NAME bench_smoke COMMAND connect2d_bench --quick --max 10000 --repeat 1)

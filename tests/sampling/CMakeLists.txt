@@ -22,6 +22,9 @@ target_link_libraries(connect2d_image_bench PRIVATE connect2d::sampling connect2
                       opencv_core opencv_imgproc opencv_imgcodecs opencv_videoio)
 target_compile_definitions(connect2d_image_bench PRIVATE CONNECT2D_CLI="$<TARGET_FILE:connect2d>")
 add_dependencies(connect2d_image_bench connect2d)
+if(NOT CONNECT2D_SANITIZE)
+  target_compile_options(connect2d_image_bench PRIVATE -O3)
+endif()
 
 add_test(NAME image_bench_smoke COMMAND connect2d_image_bench --quick)
 set_tests_properties(image_bench_smoke PROPERTIES LABELS bench TIMEOUT 300)
