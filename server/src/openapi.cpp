@@ -10,7 +10,7 @@ constexpr const char* document = R"json(
   "openapi": "3.0.3",
   "info": {
     "title": "connect2d",
-    "description": "Closed boundaries through unorganised 2D points (the Connect2D algorithm). Every error is JSON: {\"error\": {\"code\", \"message\", \"details\"}}. Every path also answers OPTIONS (204 with Allow, and CORS preflight headers for allowed origins) and GET paths answer HEAD.",
+    "description": "Closed boundaries through unorganised 2D points (the Connect2D algorithm). Every error is JSON: {\"error\": {\"code\", \"message\", \"details\"}}. Every path also answers OPTIONS (204 with Allow, and CORS preflight headers for allowed origins) and GET paths answer HEAD. GET / serves a web page for trying the service in a browser (with its scripts, such as /js/connect2d.js, the JavaScript client); those files are not part of this API and need no token.",
     "license": {"name": "see the repository"}
   },
   "paths": {
