@@ -13,7 +13,7 @@ enum ExitStatus : int {
   exit_internal = 1,   // a bug or resource exhaustion, not the user's doing
   exit_usage = 2,      // unknown command or option, bad option value, missing argument
   exit_bad_input = 3,  // the input cannot be parsed or reconstructed
-  exit_io = 4,         // a file cannot be opened, read or written
+  exit_io = 4,         // a file cannot be opened, read or written; no server, or a server failure
 };
 
 // Wrong command line. main() adds the pointer to --help.
@@ -37,8 +37,8 @@ class IoError : public std::runtime_error {
 
 // A subcommand: `connect2d NAME ARGS...`. run() gets the arguments after NAME, writes its results
 // and returns an ExitStatus; failures are thrown as the errors above and reported by main().
-// New commands (image, video) are one more entry in the table in main.cpp; a remote mode
-// (--server URL) is a per-command option that swaps the local reconstruct() call for a request.
+// New commands are one more entry in the table in main.cpp; the remote mode (--server URL, see
+// remote.hpp) is a per-command option that swaps the local reconstruct() call for a request.
 struct Command {
   const char* name;
   const char* summary;
@@ -48,5 +48,6 @@ struct Command {
 int run_reconstruct(const std::vector<std::string>& args);
 int run_image(const std::vector<std::string>& args);
 int run_video(const std::vector<std::string>& args);
+int run_health(const std::vector<std::string>& args);
 
 }  // namespace connect2d::cli

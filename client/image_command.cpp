@@ -6,6 +6,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <limits>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -19,6 +20,7 @@
 #include "connect2d/sampling/sampling.hpp"
 #include "files.hpp"
 #include "image_args.hpp"
+#include "remote.hpp"
 
 namespace connect2d::cli {
 namespace {
@@ -30,8 +32,10 @@ ArgParser image_parser() {
       .flag("pretty", 0, "indent the JSON instead of one compact line")
       .flag("no-times", 0, "leave out the times_ms members, so that equal inputs give byte-identical output")
       .option("output", 'o', "FILE", "write the JSON to FILE instead of standard output")
-      .option("max-pixels", 0, "N", "largest accepted image, width x height (default 40000000)")
-      .flag("help", 'h', "show this help");
+      .option("max-pixels", 0, "N",
+              "largest accepted image, width x height (default 40000000; with --server, the server's limit)");
+  add_remote_options(p, "sample and reconstruct on the connect2d-server at URL instead of here");
+  p.flag("help", 'h', "show this help");
   return p;
 }
 
@@ -51,11 +55,19 @@ void print_help(const ArgParser& parser) {
       "              boundary is sampled every --spacing pixels and refined to sub-pixel precision\n"
       "  edges       Canny edges (thresholds from Otsu's by default), one point per grid cell\n"
       "\n"
+      "Remote mode (--server URL, or CONNECT2D_SERVER=URL,URL,...): the file is sent as it is to\n"
+      "URL/v1/reconstruct/image with the sampling options, and the answer is written with the same\n"
+      "writers, so the JSON and the SVG are the same as without --server (byte for byte with\n"
+      "--no-times; otherwise only the times differ). A request that fails with 502, 503, 504 or a\n"
+      "connection error is retried, on the next server when there are several, after a growing\n"
+      "pause that honours Retry-After (at most 2 x servers + 2 attempts).\n"
+      "\n"
       "Options:\n";
   text += parser.help();
   text +=
       "\n"
-      "Exit status: 0 success, 2 usage error, 3 bad image, 4 I/O error.\n";
+      "Exit status: 0 success, 2 usage error, 3 bad image (also when a server refuses it), 4 I/O\n"
+      "error, no server answered, or a server failure (401 without the right token, 5xx).\n";
   std::fputs(text.c_str(), stdout);
 }
 
@@ -196,23 +208,31 @@ int run_image(const std::vector<std::string>& argv) {
   const sampling::SamplingOptions sampling_opts = sampling_options(args);
   const Options geometry = geometry_options(args);
   const int indent = args.has("pretty") ? 2 : -1;
+  const bool with_times = !args.has("no-times");
+  const std::unique_ptr<client::Client> remote = remote_client(args);
 
   const std::string source = display_name(input);
   const std::string bytes = read_input(input);
   sampling::ImageReconstruction r;
   try {
-    r = sampling::reconstruct_image(bytes, sampling_opts, geometry);
+    r = remote ? remote->reconstruct_image(bytes, sampling_opts, geometry.mode, with_times)
+               : sampling::reconstruct_image(bytes, sampling_opts, geometry);
   } catch (const sampling::ImageError& e) {
     rethrow_image_error(e, source);
   } catch (const Error& e) {
     throw InputError(source + ": " + e.what());
+  } catch (const client::ClientError& e) {
+    rethrow_remote(e, source);
   }
 
   std::string serialized =
-      sampling::to_json(r, false, !args.has("no-times")).dump(indent, ' ', false, nlohmann::json::error_handler_t::replace);
+      sampling::to_json(r, false, with_times).dump(indent, ' ', false, nlohmann::json::error_handler_t::replace);
   serialized += '\n';
 
   if (auto svg_path = args.value("svg")) {
+    // The caption shows the total time; without times it shows 0 in both modes, so that equal
+    // inputs give equal pictures too.
+    if (!with_times) r.result.stats.times = {};
     io::SvgOptions svg;
     svg.title = source;
     svg.y_down = true;

@@ -25,6 +25,7 @@ const std::vector<Command>& commands() {
       {"image", "closed boundaries of the shapes in a picture (PNG, JPEG, BMP, TIFF, WebP; JSON, SVG out)",
        run_image},
       {"video", "closed boundaries of the moving shapes in a video, one JSON line per frame", run_video},
+      {"health", "whether a connect2d-server answers (prints ok; for health checks)", run_health},
   };
   return table;
 }
@@ -52,8 +53,10 @@ void print_help() {
       "Options:\n" +
       global_parser().help() +
       "\n"
+      "reconstruct, image and video run here, on the embedded library, or with --server URL (or\n"
+      "CONNECT2D_SERVER=URL,URL,...) on connect2d-server daemons, with the same output.\n"
       "Run 'connect2d COMMAND --help' for the options of a command.\n"
-      "Exit status: 0 success, 2 usage error, 3 bad input, 4 I/O error.\n";
+      "Exit status: 0 success, 2 usage error, 3 bad input, 4 I/O error or server failure.\n";
   std::fputs(text.c_str(), stdout);
 }
 

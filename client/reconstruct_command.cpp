@@ -1,5 +1,6 @@
 // `connect2d reconstruct`: points from a file or stdin, curves as JSON or GeoJSON, optionally a picture.
 #include <cstdio>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -11,6 +12,7 @@
 #include "connect2d/io/svg.hpp"
 #include "connect2d/reconstruct.hpp"
 #include "files.hpp"
+#include "remote.hpp"
 
 namespace connect2d::cli {
 namespace {
@@ -26,8 +28,9 @@ ArgParser reconstruct_parser() {
       .flag("pretty", 0, "indent the output instead of one compact line")
       .flag("no-times", 0, "leave out stats.times_ms, so that equal inputs give byte-identical output")
       .option("output", 'o', "FILE", "write the output to FILE instead of standard output")
-      .option("svg", 0, "FILE", "also write a picture of the result to FILE")
-      .flag("help", 'h', "show this help");
+      .option("svg", 0, "FILE", "also write a picture of the result to FILE");
+  add_remote_options(p, "reconstruct on the connect2d-server at URL instead of here");
+  p.flag("help", 'h', "show this help");
   return p;
 }
 
@@ -44,11 +47,19 @@ void print_help(const ArgParser& parser) {
       "         comment; an optional first line of two words (\"x y\") is a header\n"
       "  JSON   {\"points\": [[x, y], ...]}, {\"x\": [...], \"y\": [...]} or [[x, y], ...]\n"
       "\n"
+      "Remote mode (--server URL, or CONNECT2D_SERVER=URL,URL,...): the points are read here and\n"
+      "sent to URL/v1/reconstruct; the answer is written with the same writers, so the output is\n"
+      "the same as without --server (byte for byte with --no-times; otherwise only the times\n"
+      "differ). A request that fails with 502, 503, 504 or a connection error is retried, on the\n"
+      "next server when there are several, after a growing pause that honours Retry-After (at\n"
+      "most 2 x servers + 2 attempts). The server's limits apply (--max-points, --max-body-bytes).\n"
+      "\n"
       "Options:\n";
   text += parser.help();
   text +=
       "\n"
-      "Exit status: 0 success, 2 usage error, 3 bad input, 4 I/O error.\n";
+      "Exit status: 0 success, 2 usage error, 3 bad input (also when a server refuses it), 4 I/O\n"
+      "error, no server answered, or a server failure (401 without the right token, 5xx).\n";
   std::fputs(text.c_str(), stdout);
 }
 
@@ -68,6 +79,8 @@ int run_reconstruct(const std::vector<std::string>& argv) {
     throw UsageError("--svg - would mix the picture with the JSON on standard output; use --output FILE");
   }
 
+  const std::unique_ptr<client::Client> remote = remote_client(args);
+
   Options options;
   if (auto mode = args.value("mode")) options.mode = *parse_mode(*mode);
   if (auto engine = args.value("delaunay")) options.delaunay = *parse_engine(*engine);
@@ -84,21 +97,27 @@ int run_reconstruct(const std::vector<std::string>& argv) {
     throw InputError(e.what());
   }
 
+  const bool with_times = !args.has("no-times");
   Result result;
   try {
-    result = reconstruct(points, options);
+    result = remote ? remote->reconstruct(points, options, with_times) : reconstruct(points, options);
   } catch (const Error& e) {
     throw InputError(source + ": " + e.what());
+  } catch (const client::ClientError& e) {
+    rethrow_remote(e, source);
   }
 
   const nlohmann::json document =
-      geojson ? io::to_geojson(points, result) : io::to_json(result, options.stages, !args.has("no-times"));
+      geojson ? io::to_geojson(points, result) : io::to_json(result, options.stages, with_times);
   // Replace invalid UTF-8 rather than throw: nothing user-controlled should reach the output, but a
   // failure here must not lose a long computation.
   std::string serialized = document.dump(indent, ' ', false, nlohmann::json::error_handler_t::replace);
   serialized += '\n';
 
   if (auto svg_path = args.value("svg")) {
+    // The caption shows the total time; without times it shows 0 in both modes, so that equal
+    // inputs give equal pictures too.
+    if (!with_times) result.stats.times = {};
     io::SvgOptions svg;
     svg.draw_stages = options.stages;
     svg.title = source;

@@ -31,7 +31,6 @@
 #include <utility>
 #include <vector>
 
-#include <httplib.h>
 #include <nlohmann/json.hpp>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
@@ -43,6 +42,7 @@
 #include "connect2d/sampling/opencv.hpp"
 #include "connect2d/sampling/sampling.hpp"
 #include "image_args.hpp"
+#include "remote.hpp"
 
 namespace connect2d::cli {
 namespace {
@@ -74,15 +74,9 @@ ArgParser video_parser() {
       .option("background", 0, "median|none|FILE",
               "what the background model starts from: the per-pixel median of frames spread over the video "
               "(median, the default), nothing (none: it learns from the first frames), or an image of the "
-              "empty scene")
-      .option("server", 0, "URL",
-              "send every frame to the connect2d-server at URL (repeatable: several are used in turn; "
-              "default: the comma-separated list in CONNECT2D_SERVER, if set)")
-      .option("server-timeout", 0, "SECONDS",
-              "--server: connection, send and receive timeout per request (default 30)")
-      .option("token", 0, "TOKEN",
-              "--server: send 'Authorization: Bearer TOKEN' (default: CONNECT2D_TOKEN; prefer the variable)")
-      .flag("quiet", 'q', "no progress or summary on standard error")
+              "empty scene");
+  add_remote_options(p, "send every frame to the connect2d-server at URL");
+  p.flag("quiet", 'q', "no progress or summary on standard error")
       .flag("help", 'h', "show this help");
   return p;
 }
@@ -109,10 +103,10 @@ void print_help(const ArgParser& parser) {
       "A mask is sent shaded near its edge by the frame's brightness, so that the server puts the\n"
       "boundary where the local mode's refinement on the frame would (close, not bit-identical).\n"
       "Several servers are used in turn, one connection per thread and server; a request that\n"
-      "fails with 502, 503, 504 or a connection error is retried on the next server after a short\n"
-      "pause (at most 2 x servers + 2 attempts). A frame that still fails, or that the server\n"
-      "refuses (401, 413, ...), ends the run with exit status 4, the output complete up to the\n"
-      "frame before.\n"
+      "fails with 502, 503, 504 or a connection error is retried on the next server after a growing\n"
+      "pause that honours Retry-After (at most 2 x servers + 2 attempts). A frame that still fails,\n"
+      "or that the server refuses (401, 413, ...), ends the run with exit status 4, the output\n"
+      "complete up to the frame before.\n"
       "\n"
       "Ctrl-C stops reading, finishes the frames under way and leaves the output complete up to a\n"
       "frame (exit status 130).\n"
@@ -199,27 +193,34 @@ class FrameProcessor {
   virtual FrameOutcome process(const FrameJob& job) const = 0;
 };
 
+// The frame's line and overlay curves from a reconstruction (empty when `code` says why not).
+FrameOutcome outcome(const FrameJob& job, const sampling::ImageReconstruction& r, const std::string& code,
+                     const std::string& message) {
+  FrameOutcome out;
+  std::vector<bool> closed;
+  for (const Curve& c : r.result.curves) {
+    std::vector<cv::Point2d> pts;
+    pts.reserve(c.indices.size());
+    for (Index i : c.indices) pts.emplace_back(r.sampled.points[i].x, r.sampled.points[i].y);
+    out.curves.push_back(std::move(pts));
+    closed.push_back(c.closed);
+  }
+  out.line = frame_line(job, out.curves, closed, code, message);
+  return out;
+}
+
 class LocalProcessor : public FrameProcessor {
  public:
   LocalProcessor(const sampling::SamplingOptions& sampling, const Options& geometry)
       : sampling_(sampling), geometry_(geometry) {}
 
   FrameOutcome process(const FrameJob& job) const override {
-    FrameOutcome out;
-    std::vector<bool> closed;
     std::string code;
     std::string message;
+    sampling::ImageReconstruction r;
     try {
-      const sampling::ImageReconstruction r =
-          job.mask.empty() ? sampling::reconstruct_image(job.image, sampling_, geometry_)
+      r = job.mask.empty() ? sampling::reconstruct_image(job.image, sampling_, geometry_)
                            : sampling::reconstruct_mask(job.mask, sampling_, geometry_, job.image);
-      for (const Curve& c : r.result.curves) {
-        std::vector<cv::Point2d> pts;
-        pts.reserve(c.indices.size());
-        for (Index i : c.indices) pts.emplace_back(r.sampled.points[i].x, r.sampled.points[i].y);
-        out.curves.push_back(std::move(pts));
-        closed.push_back(c.closed);
-      }
     } catch (const sampling::ImageError& e) {
       if (e.code() != sampling::ImageErrorCode::empty) {  // an empty frame simply has no curves
         code = sampling::to_string(e.code());
@@ -229,59 +230,13 @@ class LocalProcessor : public FrameProcessor {
       code = to_string(e.code());
       message = e.what();
     }
-    out.line = frame_line(job, out.curves, closed, code, message);
-    return out;
+    return outcome(job, r, code, message);
   }
 
  private:
   sampling::SamplingOptions sampling_;
   Options geometry_;
 };
-
-// A daemon to send frames to: "http://host:port" (what httplib::Client takes) and the path prefix
-// the URL may carry ("http://host/connect2d" puts the endpoint at /connect2d/v1/...).
-struct ServerUrl {
-  std::string origin;
-  std::string prefix;
-  std::string text;  // as given, for messages
-};
-
-ServerUrl parse_server_url(const std::string& url) {
-  const std::size_t scheme_end = url.find("://");
-  if (scheme_end == std::string::npos || (url.compare(0, scheme_end, "http") != 0 &&
-                                          url.compare(0, scheme_end, "https") != 0)) {
-    throw UsageError("invalid server URL '" + url + "' (expected http://HOST[:PORT][/PATH])");
-  }
-  const std::size_t path_start = url.find('/', scheme_end + 3);
-  ServerUrl s;
-  s.text = url;
-  s.origin = url.substr(0, path_start);
-  if (s.origin.size() <= scheme_end + 3) throw UsageError("invalid server URL '" + url + "' (no host)");
-  if (path_start != std::string::npos) s.prefix = url.substr(path_start);
-  while (!s.prefix.empty() && s.prefix.back() == '/') s.prefix.pop_back();
-  return s;
-}
-
-std::string failure_text(httplib::Error e) {
-  switch (e) {
-    case httplib::Error::Connection:
-      return "cannot connect";
-    case httplib::Error::ConnectionTimeout:
-      return "connection timed out";
-    case httplib::Error::Read:
-      return "no complete answer (closed or timed out)";
-    case httplib::Error::Write:
-      return "cannot send the request (closed or timed out)";
-    default:
-      return httplib::to_string(e);
-  }
-}
-
-std::string query_number(double v) {
-  char buf[40];
-  const auto r = std::to_chars(buf, buf + sizeof buf, v);
-  return std::string(buf, r.ec == std::errc() ? r.ptr : buf);
-}
 
 // The foreground mask as a gray picture for the server, which has no guide frame: 255 inside and
 // 0 outside, except in a band around the mask's edge, where the value follows the frame's
@@ -340,29 +295,17 @@ cv::Mat guided_mask(const cv::Mat& mask, const cv::Mat& frame) {
   return field;
 }
 
-// Sends each frame to connect2d-server's POST /v1/reconstruct/image and reads the curves back.
-// The foreground mask is sent as an 8-bit gray PNG (guided_mask) with threshold=127.5, the level
-// at which the local path cuts a mask; with --threshold the frame itself is sent with the options
-// as given, so the server samples exactly what the local path would.
+// Sends each frame to connect2d-server's POST /v1/reconstruct/image through connect2d::client,
+// which spreads the frames over the servers and retries elsewhere when one is overloaded or down.
+// The foreground mask is sent as an 8-bit gray PNG (guided_mask) with threshold 127.5, the level at
+// which the local path cuts a mask; with --threshold the frame itself is sent with the options as
+// given, so the server samples exactly what the local path would.
 class RemoteProcessor : public FrameProcessor {
  public:
-  RemoteProcessor(std::vector<ServerUrl> servers, const sampling::SamplingOptions& sampling, const Options& geometry,
-                  double timeout_seconds, std::string token)
-      : servers_(std::move(servers)), timeout_(timeout_seconds), token_(std::move(token)) {
-    std::string common = "mode=" + std::string(to_string(geometry.mode));
-    if (sampling.method != sampling::Method::silhouette)
-      common += "&method=" + std::string(sampling::to_string(sampling.method));
-    if (sampling.largest_only) common += "&largest_only=true";
-    if (sampling.spacing) common += "&spacing=" + query_number(*sampling.spacing);
-    if (sampling.max_points != sampling::SamplingOptions{}.max_points)
-      common += "&max_points=" + std::to_string(sampling.max_points);
-    if (sampling.canny_low) common += "&canny_low=" + query_number(*sampling.canny_low);
-    if (sampling.canny_high) common += "&canny_high=" + query_number(*sampling.canny_high);
-    common += "&seed=" + std::to_string(sampling.seed);
-    mask_query_ = common + "&threshold=127.5";
-    frame_query_ = common;
-    if (sampling.threshold) frame_query_ += "&threshold=" + query_number(*sampling.threshold);
-    if (sampling.invert) frame_query_ += "&invert=true";
+  RemoteProcessor(const client::Client& client, const sampling::SamplingOptions& sampling, const Options& geometry)
+      : client_(client), frame_options_(sampling), mask_options_(sampling), mode_(geometry.mode) {
+    mask_options_.threshold = 127.5;
+    mask_options_.invert = false;
   }
 
   FrameOutcome process(const FrameJob& job) const override {
@@ -371,124 +314,36 @@ class RemoteProcessor : public FrameProcessor {
     if (!cv::imencode(".png", picture, png, {cv::IMWRITE_PNG_COMPRESSION, 1})) {
       throw IoError("frame " + std::to_string(job.frame) + ": cannot encode it as PNG");
     }
-    const std::string body(png.begin(), png.end());
-    const std::string& query = job.mask.empty() ? frame_query_ : mask_query_;
-
-    const std::size_t n = servers_.size();
-    const std::size_t attempts = 2 * n + 2;
-    std::size_t server = next_.fetch_add(1) % n;
-    std::string last_failure;
-    for (std::size_t attempt = 0; attempt < attempts; ++attempt, server = (server + 1) % n) {
-      if (attempt > 0) {
-        // Backoff: 50 ms, 100 ms, ... up to 2 s; the first try on another server waits too, so that
-        // a briefly overloaded pool is not hammered.
-        const auto pause = std::min(2000, 50 << std::min<std::size_t>(attempt - 1, 6));
-        std::this_thread::sleep_for(std::chrono::milliseconds(pause));
+    const std::string_view body(reinterpret_cast<const char*>(png.data()), png.size());
+    const sampling::SamplingOptions& options = job.mask.empty() ? frame_options_ : mask_options_;
+    const std::string where = "frame " + std::to_string(job.frame) + ": ";
+    std::string code;
+    std::string message;
+    sampling::ImageReconstruction r;
+    try {
+      r = client_.reconstruct_image(body, options, mode_, false);
+    } catch (const client::ServerError& e) {
+      // A 422 (points that cannot be reconstructed) and a 400 for a frame with nothing in it are
+      // per-frame results, as in the local mode; any other refusal would refuse every frame, so it
+      // ends the run.
+      if (e.status() == 422) {
+        code = e.code();
+        message = e.message();
+      } else if (!(e.status() == 400 && e.code() == sampling::to_string(sampling::ImageErrorCode::empty))) {
+        throw IoError(where + e.server() + " refused the frame: HTTP " + std::to_string(e.status()) + ": " +
+                      e.code() + ": " + e.message());
       }
-      httplib::Client& client = client_for(server);
-      const std::string path = servers_[server].prefix + "/v1/reconstruct/image?" + query;
-      httplib::Headers headers;
-      if (!token_.empty()) headers.emplace("Authorization", "Bearer " + token_);
-      const httplib::Result res = client.Post(path, headers, body, "image/png");
-      if (!res) {
-        last_failure = servers_[server].text + ": " + failure_text(res.error());
-        continue;
-      }
-      const int status = res->status;
-      if (status == 502 || status == 503 || status == 504) {
-        last_failure = servers_[server].text + ": HTTP " + std::to_string(status) + error_text(res->body);
-        continue;
-      }
-      return outcome(job, servers_[server], status, res->body);
+    } catch (const client::ClientError& e) {
+      throw IoError(where + e.what());
     }
-    throw IoError("frame " + std::to_string(job.frame) + ": no server answered after " + std::to_string(attempts) +
-                  " attempts (last: " + last_failure + ")");
+    return outcome(job, r, code, message);
   }
 
  private:
-  // One client per thread and server, made on first use; the map is only touched under the mutex,
-  // each client only by its own thread.
-  httplib::Client& client_for(std::size_t server) const {
-    std::lock_guard<std::mutex> lock(clients_mutex_);
-    auto& mine = clients_[std::this_thread::get_id()];
-    if (mine.empty()) mine.resize(servers_.size());
-    auto& client = mine[server];
-    if (!client) {
-      client = std::make_unique<httplib::Client>(servers_[server].origin);
-      const auto whole = static_cast<time_t>(timeout_);
-      const auto micros = static_cast<time_t>((timeout_ - static_cast<double>(whole)) * 1e6);
-      client->set_connection_timeout(whole, micros);
-      client->set_read_timeout(whole, micros);
-      client->set_write_timeout(whole, micros);
-      client->set_keep_alive(true);
-    }
-    return *client;
-  }
-
-  // ": CODE: message" from an error body, or nothing.
-  static std::string error_text(const std::string& body) {
-    const nlohmann::json doc = nlohmann::json::parse(body, nullptr, false);
-    if (!doc.is_object() || !doc.contains("error") || !doc["error"].is_object()) return "";
-    const nlohmann::json& e = doc["error"];
-    std::string out;
-    if (e.contains("code") && e["code"].is_string()) out += ": " + e["code"].get<std::string>();
-    if (e.contains("message") && e["message"].is_string()) out += ": " + e["message"].get<std::string>();
-    return out;
-  }
-
-  // The frame's line from the server's answer. A 422 (points that cannot be reconstructed) and a
-  // 400 for a frame with nothing in it are per-frame results, as in the local mode; any other
-  // refusal would refuse every frame, so it ends the run.
-  static FrameOutcome outcome(const FrameJob& job, const ServerUrl& server, int status, const std::string& body) {
-    const nlohmann::json doc = nlohmann::json::parse(body, nullptr, false);
-    FrameOutcome out;
-    std::vector<bool> closed;
-    std::string code;
-    std::string message;
-    const std::string where = "frame " + std::to_string(job.frame) + ": " + server.text;
-    if (status == 200) {
-      try {
-        const nlohmann::json& points = doc.at("points");
-        for (const nlohmann::json& c : doc.at("curves")) {
-          std::vector<cv::Point2d> pts;
-          const nlohmann::json& indices = c.at("indices");
-          pts.reserve(indices.size());
-          for (const nlohmann::json& i : indices) {
-            const nlohmann::json& p = points.at(i.get<std::size_t>());
-            pts.emplace_back(p.at(0).get<double>(), p.at(1).get<double>());
-          }
-          out.curves.push_back(std::move(pts));
-          closed.push_back(c.at("closed").get<bool>());
-        }
-      } catch (const nlohmann::json::exception& e) {
-        throw IoError(where + ": unexpected answer (" + e.what() + ")");
-      }
-    } else {
-      const bool has_error = doc.is_object() && doc.contains("error") && doc["error"].is_object() &&
-                             doc["error"].contains("code") && doc["error"]["code"].is_string();
-      const std::string error_code = has_error ? doc["error"]["code"].get<std::string>() : "";
-      if (status == 400 && error_code == sampling::to_string(sampling::ImageErrorCode::empty)) {
-        // An empty frame simply has no curves.
-      } else if (status == 422 && has_error) {
-        code = error_code;
-        const nlohmann::json& m = doc["error"].contains("message") ? doc["error"]["message"] : nlohmann::json();
-        message = m.is_string() ? m.get<std::string>() : "";
-      } else {
-        throw IoError(where + " refused the frame: HTTP " + std::to_string(status) + error_text(body));
-      }
-    }
-    out.line = frame_line(job, out.curves, closed, code, message);
-    return out;
-  }
-
-  std::vector<ServerUrl> servers_;
-  double timeout_;
-  std::string token_;
-  std::string mask_query_;
-  std::string frame_query_;
-  mutable std::atomic<std::size_t> next_{0};
-  mutable std::mutex clients_mutex_;
-  mutable std::map<std::thread::id, std::vector<std::unique_ptr<httplib::Client>>> clients_;
+  const client::Client& client_;
+  sampling::SamplingOptions frame_options_;
+  sampling::SamplingOptions mask_options_;
+  Mode mode_;
 };
 
 // --- Progress ------------------------------------------------------------------------------
@@ -855,34 +710,7 @@ int run_video(const std::vector<std::string>& argv) {
   }
   const bool quiet = args.has("quiet");
 
-  std::vector<ServerUrl> servers;
-  {
-    std::vector<std::string> urls = args.all("server");
-    if (urls.empty()) {
-      if (const char* env = std::getenv("CONNECT2D_SERVER")) {
-        std::stringstream list(env);
-        for (std::string url; std::getline(list, url, ',');) {
-          url.erase(0, url.find_first_not_of(" \t"));
-          url.erase(url.find_last_not_of(" \t") + 1);
-          if (!url.empty()) urls.push_back(url);
-        }
-      }
-    }
-    for (const std::string& url : urls) servers.push_back(parse_server_url(url));
-  }
-  const double server_timeout = number_option(args, "server-timeout", 30);
-  if (!(server_timeout > 0 && server_timeout <= 86400)) {
-    throw UsageError("--server-timeout must be above 0 and at most 86400 seconds");
-  }
-  std::string token;
-  if (auto t = args.value("token")) {
-    token = *t;
-  } else if (const char* env = std::getenv("CONNECT2D_TOKEN")) {
-    token = env;
-  }
-  if (servers.empty() && (args.has("server-timeout") || args.has("token"))) {
-    throw UsageError("--server-timeout and --token go with --server URL (or CONNECT2D_SERVER)");
-  }
+  const std::unique_ptr<client::Client> remote = remote_client(args);
 
   std::error_code ec;
   if (!std::filesystem::exists(input, ec)) throw IoError("cannot open " + input + ": no such file");
@@ -955,16 +783,14 @@ int run_video(const std::vector<std::string>& argv) {
   mallopt(M_MMAP_THRESHOLD, 64 << 20);
   mallopt(M_TRIM_THRESHOLD, 256 << 20);
 
-  // A server closing its end must give a failed request (retried elsewhere), not end the process.
-  if (!servers.empty()) std::signal(SIGPIPE, SIG_IGN);
   g_interrupted = 0;
   const auto previous_handler = std::signal(SIGINT, on_interrupt);
   Progress progress(!quiet, total);
   std::unique_ptr<FrameProcessor> processor;
-  if (servers.empty()) {
-    processor = std::make_unique<LocalProcessor>(sampling_opts, geometry);
+  if (remote) {
+    processor = std::make_unique<RemoteProcessor>(*remote, sampling_opts, geometry);
   } else {
-    processor = std::make_unique<RemoteProcessor>(servers, sampling_opts, geometry, server_timeout, token);
+    processor = std::make_unique<LocalProcessor>(sampling_opts, geometry);
   }
   std::exception_ptr failure;
   std::int64_t written = 0;

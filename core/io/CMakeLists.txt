@@ -3,6 +3,7 @@
 add_library(connect2d_io
   src/points.cpp
   src/json.cpp
+  src/result_json.cpp
   src/curve_roles.cpp
   src/geojson.cpp
   src/svg.cpp

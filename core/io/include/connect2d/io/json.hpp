@@ -1,6 +1,10 @@
 // The JSON form of a reconstruction and of its errors, shared by the command line and the server.
 #pragma once
 
+#include <cstddef>
+#include <optional>
+#include <string_view>
+
 #include <nlohmann/json.hpp>
 
 #include "connect2d/io/points.hpp"
@@ -20,6 +24,16 @@ namespace connect2d::io {
 // Without `with_times` "times_ms" is left out: what remains depends only on the points and the
 // options, so the same request gives byte-identical output on every run, machine and thread count.
 nlohmann::json to_json(const Result& result, bool with_stages, bool with_times = true);
+
+// The inverse of to_json: the Result a to_json document describes, so that a program talking to
+// connect2d-server gets the same value a local reconstruct() call returns. "curves" is required;
+// "uncovered", "duplicates", "stats" and its members, "times_ms" and "stages" may be missing (they
+// are then empty or zero); other members are ignored, so an image answer parses too. Every index
+// is checked: below `point_count` when given, else below stats.points when present. For documents
+// from to_json, to_json(result_from_json(d), with_stages, with_times) == d. Throws ParseError
+// naming `source_name` and the field ("curves[2].indices[5]").
+Result result_from_json(const nlohmann::json& document, std::optional<std::size_t> point_count = std::nullopt,
+                        std::string_view source_name = "result");
 
 // {"error": {"code": "<ErrorCode name>", "message": "...", "details": {"index": i}}}; "details"
 // only when the error names an input index.
