@@ -1,0 +1,552 @@
+// The page connect2d-server serves at /, in Debian's Chromium driven by playwright-core: what is
+// drawn must be what the server answered, for clicks, drags, deletions, examples, stages, pictures,
+// pastes and the keyboard; errors appear in words; downloads hold the result.
+//
+//   CONNECT2D_SERVER_BINARY=build/release/bin/connect2d-server \
+//   CONNECT2D_BROWSER_DEPS=build/release/tests/browser/node node tests/browser/page.test.mjs
+//
+// (ctest sets these, and installs the packages first: `ctest -L browser`.)
+
+import assert from 'node:assert/strict';
+import { existsSync, mkdirSync, mkdtempSync, readFileSync, rmSync } from 'node:fs';
+import { createRequire } from 'node:module';
+import { tmpdir } from 'node:os';
+import path from 'node:path';
+import { after, before, describe, test } from 'node:test';
+
+import { startDaemon } from '../js/daemon.mjs';
+import { framePng } from '../js/png.mjs';
+
+const SKIP = 77;  // SKIP_RETURN_CODE in CMakeLists.txt
+const CHROMIUM = '/usr/bin/chromium';
+
+if (!existsSync(CHROMIUM)) {
+  console.log(`SKIP: ${CHROMIUM} not found; install Debian's chromium package (scripts/setup.sh does) to run the browser tests`);
+  process.exit(SKIP);
+}
+let chromium;
+try {
+  const deps = process.env.CONNECT2D_BROWSER_DEPS ?? path.join(process.cwd(), 'node');
+  chromium = createRequire(path.join(deps, 'package.json'))('playwright-core').chromium;
+} catch (error) {
+  console.log(`SKIP: playwright-core is not installed (${error.message}); ctest's browser.install puts it in the build tree`);
+  process.exit(SKIP);
+}
+
+const OUT = process.env.CONNECT2D_BROWSER_OUT ?? path.join(tmpdir(), 'connect2d-browser');
+mkdirSync(OUT, { recursive: true });
+
+// Waits for the page's asynchronous work (debounce, request, drawing): long enough on a loaded
+// shared machine, and only ever a limit, never a measurement.
+const SETTLE_MS = 20000;
+
+let daemon;
+let context;
+let profile;
+
+before(async () => {
+  daemon = await startDaemon();
+  profile = mkdtempSync(path.join(tmpdir(), 'connect2d-chromium-'));
+  context = await chromium.launchPersistentContext(profile, {
+    executablePath: CHROMIUM,
+    headless: true,
+    viewport: { width: 1280, height: 860 },
+    acceptDownloads: true,
+    args: [
+      '--headless',
+      '--no-sandbox',
+      '--disable-gpu',
+      '--disable-quic',
+      '--no-first-run',
+      '--disable-background-networking',
+      '--disable-component-update',
+      '--disable-sync',
+    ],
+  });
+});
+
+after(async () => {
+  await context?.close();
+  await daemon?.stop();
+  if (profile) rmSync(profile, { recursive: true, force: true });
+});
+
+// ---- helpers
+
+/**
+ * Opens the page and records what happens on it: console errors, uncaught exceptions, CSP
+ * violations, requests to other origins, and every finished /v1/reconstruct* exchange.
+ */
+async function open(url = daemon.url) {
+  const page = await context.newPage();
+  const seen = { errors: [], foreign: [], exchanges: [] };
+  page.on('console', (m) => {
+    if (m.type() === 'error') seen.errors.push(m.text());
+  });
+  page.on('pageerror', (e) => seen.errors.push(e.message));
+  page.on('request', (r) => {
+    if (!r.url().startsWith(url) && !/^(data|blob):/.test(r.url())) seen.foreign.push(r.url());
+  });
+  page.on('response', async (r) => {
+    if (!new URL(r.url()).pathname.startsWith('/v1/reconstruct')) return;
+    try {
+      const body = await r.json();
+      const request = r.request().postData() && !r.url().includes('/image') ? r.request().postDataJSON() : null;
+      seen.exchanges.push({ status: r.status(), url: r.url(), request, body });
+    } catch {
+      // aborted by the page (a newer change replaced it): no body
+    }
+  });
+  await page.addInitScript(() => {
+    window.__cspViolations = [];
+    document.addEventListener('securitypolicyviolation', (e) => window.__cspViolations.push(e.violatedDirective));
+  });
+  await page.goto(url);
+  await page.waitForSelector('body[data-ready="true"]');
+  return { page, seen };
+}
+
+/** Polls `probe` until it returns a truthy value; fails with `what` after SETTLE_MS. */
+async function until(probe, what) {
+  const deadline = Date.now() + SETTLE_MS;
+  let last;
+  for (;;) {
+    try {
+      last = await probe();
+      if (last) return last;
+    } catch (error) {
+      last = error;
+    }
+    if (Date.now() > deadline) assert.fail(`${what} (last: ${last instanceof Error ? last.message : JSON.stringify(last)})`);
+    await new Promise((r) => setTimeout(r, 50));
+  }
+}
+
+/** The points drawn (display coordinates) and the curves (polygon vertices and data-indices). */
+function drawing(page) {
+  return page.evaluate(() => {
+    const pairs = (s) => s.trim().split(/\s+/).filter(Boolean).map((p) => p.split(',').map(Number));
+    return {
+      points: [...document.querySelectorAll('#layer-points circle')].map((c) => [Number(c.getAttribute('cx')), Number(c.getAttribute('cy'))]),
+      curves: [...document.querySelectorAll('#layer-curves polygon')].map((p) => ({
+        vertices: pairs(p.getAttribute('points')),
+        hole: p.classList.contains('hole'),
+      })),
+      busy: !document.getElementById('busy').hidden,
+    };
+  });
+}
+
+const close = (a, b, eps = 2e-3) => Math.abs(a - b) <= eps;
+
+/**
+ * Waits until the page shows the answer of the last successful exchange for the points it draws,
+ * and checks it vertex by vertex: each polygon has the curve's vertices, in the server's order.
+ * `flipY`: point sets are drawn y up (display y = -y), pictures as pixels.
+ */
+async function expectDrawnAsAnswered(page, seen, { flipY = true, points } = {}) {
+  return until(async () => {
+    const d = await drawing(page);
+    if (d.busy) return false;
+    const last = seen.exchanges.filter((e) => e.status === 200).at(-1);
+    if (!last) return false;
+    const sent = points ?? last.request?.points ?? last.body.points;
+    const shown = sent.map(([x, y]) => [x, flipY ? -y : y]);
+    if (shown.length !== d.points.length || !shown.every((p, i) => close(p[0], d.points[i][0]) && close(p[1], d.points[i][1]))) {
+      return false;
+    }
+    if (d.curves.length !== last.body.curves.length) return false;
+    last.body.curves.forEach((curve, k) => {
+      const vertices = d.curves[k].vertices;
+      assert.equal(vertices.length, curve.indices.length, `curve ${k}: vertex count`);
+      curve.indices.forEach((index, j) => {
+        const [x, y] = shown[index];
+        assert.ok(close(vertices[j][0], x) && close(vertices[j][1], y), `curve ${k} vertex ${j}: ${vertices[j]} is not point ${index} (${x}, ${y})`);
+      });
+    });
+    return { drawn: d, answer: last.body, sent };
+  }, 'the drawing never matched the last answer');
+}
+
+async function numbers(page) {
+  return page.evaluate(() => Object.fromEntries([...document.querySelectorAll('.numbers dd')].map((dd) => [dd.id.replace(/^n-/, ''), dd.textContent])));
+}
+
+/** The screen position of display point `p` of the drawing area. */
+function screenOf(page, [x, y]) {
+  return page.evaluate(([px, py]) => {
+    const svg = document.getElementById('canvas');
+    const q = new DOMPoint(px, py).matrixTransform(svg.getScreenCTM());
+    return [q.x, q.y];
+  }, [x, y]);
+}
+
+async function canvasBox(page) {
+  const box = await page.locator('#canvas').boundingBox();
+  assert.ok(box && box.width > 300 && box.height > 300, `drawing area too small: ${JSON.stringify(box)}`);
+  return box;
+}
+
+async function clickPoints(page, fractions) {
+  const box = await canvasBox(page);
+  const clicked = [];
+  for (const [fx, fy] of fractions) {
+    const at = [box.x + fx * box.width, box.y + fy * box.height];
+    await page.mouse.click(at[0], at[1]);
+    clicked.push(at);
+  }
+  return clicked;
+}
+
+function dropFile(page, { bytes, name, type }) {
+  return page.evaluate(({ bytes, name, type }) => {
+    const file = new File([new Uint8Array(bytes)], name, { type });
+    const data = new DataTransfer();
+    data.items.add(file);
+    const zone = document.getElementById('drop-zone');
+    zone.dispatchEvent(new DragEvent('dragover', { dataTransfer: data, bubbles: true, cancelable: true }));
+    zone.dispatchEvent(new DragEvent('drop', { dataTransfer: data, bubbles: true, cancelable: true }));
+  }, { bytes: [...bytes], name, type });
+}
+
+function paste(page, text) {
+  return page.evaluate((t) => {
+    const data = new DataTransfer();
+    data.setData('text/plain', t);
+    document.body.dispatchEvent(new ClipboardEvent('paste', { clipboardData: data, bubbles: true, cancelable: true }));
+  }, text);
+}
+
+async function expectClean(page, seen) {
+  assert.deepEqual(seen.errors, [], 'console errors');
+  assert.deepEqual(seen.foreign, [], 'requests to other origins');
+  assert.deepEqual(await page.evaluate(() => window.__cspViolations), [], 'Content-Security-Policy violations');
+}
+
+const PENTAGON = [[0.5, 0.2], [0.8, 0.45], [0.68, 0.8], [0.32, 0.8], [0.2, 0.45]];
+
+// ---- tests
+
+describe('page', () => {
+  test('loads with its empty state, from its own origin only', async () => {
+    const { page, seen } = await open();
+    assert.match(await page.title(), /connect2d/);
+    assert.ok(await page.locator('#empty-state').isVisible(), 'the empty state says what to do');
+    assert.match(await page.locator('#empty-state').textContent(), /Click anywhere/);
+    await until(async () => (await page.locator('#server-status').textContent()) === 'server ok', 'server status');
+    assert.ok(await page.locator('#message').isHidden());
+    assert.ok(await page.locator('#token-section').isHidden(), 'no token field while none is needed');
+    assert.ok(await page.locator('#download-json').isDisabled());
+    await expectClean(page, seen);
+    await page.close();
+  });
+
+  test('clicked points are drawn where clicked, with the server\'s curve', async () => {
+    const { page, seen } = await open();
+    const clicked = await clickPoints(page, PENTAGON);
+    const { answer, sent } = await expectDrawnAsAnswered(page, seen);
+    assert.equal(sent.length, 5);
+    assert.equal(answer.curves.length, 1);
+    assert.equal(answer.curves[0].indices.length, 5);
+    assert.deepEqual([...answer.curves[0].indices].sort(), [0, 1, 2, 3, 4]);
+    // Each point lies under the pointer that made it.
+    for (let i = 0; i < 5; i++) {
+      const [sx, sy] = await screenOf(page, [sent[i][0], -sent[i][1]]);
+      assert.ok(Math.hypot(sx - clicked[i][0], sy - clicked[i][1]) < 1.5, `point ${i} at ${sx},${sy}, clicked ${clicked[i]}`);
+    }
+    // Clicked on screen (y down), sent y up: the first point, at the top, has the largest y.
+    assert.equal(Math.max(...sent.map((p) => p[1])), sent[0][1]);
+    const n = await numbers(page);
+    assert.equal(n.points, '5');
+    assert.equal(n.curves, '1');
+    assert.equal(n.uncovered, '0');
+    assert.equal(n.engine, answer.stats.engine);
+    assert.match(n['server-ms'], /^\d+(\.\d+)? ms$/);
+    assert.match(n['round-trip-ms'], /^\d+(\.\d+)? ms$/);
+    assert.ok(await page.locator('#empty-state').isHidden());
+    assert.ok(await page.locator('#download-json').isEnabled());
+    await expectClean(page, seen);
+    await page.close();
+  });
+
+  test('dragging moves a point and right-click deletes one', async () => {
+    const { page, seen } = await open();
+    await clickPoints(page, PENTAGON);
+    const first = await expectDrawnAsAnswered(page, seen);
+    const box = await canvasBox(page);
+    // Drag point 2 well outward; the curve follows.
+    const [fromX, fromY] = await screenOf(page, first.drawn.points[2]);
+    const to = [box.x + 0.9 * box.width, box.y + 0.9 * box.height];
+    await page.mouse.move(fromX, fromY);
+    await page.mouse.down();
+    await page.mouse.move((fromX + to[0]) / 2, (fromY + to[1]) / 2, { steps: 4 });
+    await page.mouse.move(to[0], to[1], { steps: 4 });
+    await page.mouse.up();
+    const moved = await until(async () => {
+      const r = await expectDrawnAsAnswered(page, seen);
+      const [sx, sy] = await screenOf(page, r.drawn.points[2]);
+      return Math.hypot(sx - to[0], sy - to[1]) < 1.5 ? r : false;
+    }, 'point 2 did not follow the drag');
+    assert.equal(moved.sent.length, 5, 'a drag moves a point, it does not add one');
+    assert.ok(first.sent.slice(0, 2).every((p, i) => close(p[0], moved.sent[i][0]) && close(p[1], moved.sent[i][1])));
+
+    // Right-click point 0: four points remain, and so four vertices.
+    const [x0, y0] = await screenOf(page, moved.drawn.points[0]);
+    await page.mouse.click(x0, y0, { button: 'right' });
+    const after = await until(async () => {
+      const r = await expectDrawnAsAnswered(page, seen);
+      return r.sent.length === 4 ? r : false;
+    }, 'the right-clicked point was not deleted');
+    assert.equal(after.answer.curves[0].indices.length, 4);
+    assert.ok(!after.sent.some((p) => close(p[0], moved.sent[0][0]) && close(p[1], moved.sent[0][1])));
+    assert.equal((await numbers(page)).points, '4');
+    await expectClean(page, seen);
+    await page.close();
+  });
+
+  test('example shapes: the same points every time, holes and objects in components mode', async () => {
+    const { page, seen } = await open();
+    const expectations = {
+      circle: { mode: 'single', curves: 1, holes: 0, points: 36 },
+      star: { mode: 'single', curves: 1, holes: 0 },
+      spiral: { mode: 'single', curves: 1, holes: 0 },
+      noisy: { mode: 'single', curves: 1, holes: 0, points: 90 },
+      two: { mode: 'components', curves: 2, holes: 0 },
+      hole: { mode: 'components', curves: 2, holes: 1, points: 72 },
+    };
+    for (const [id, want] of Object.entries(expectations)) {
+      await page.click(`button[data-example="${id}"]`);
+      const r = await until(async () => {
+        const last = seen.exchanges.at(-1);
+        if (!last || last.request?.options?.mode !== want.mode) return false;
+        return expectDrawnAsAnswered(page, seen);
+      }, `example ${id}`);
+      assert.equal(await page.inputValue('#mode'), want.mode, id);
+      assert.equal(r.answer.curves.length, want.curves, id);
+      assert.equal(r.drawn.curves.filter((c) => c.hole).length, want.holes, `${id}: holes`);
+      assert.deepEqual(r.answer.uncovered, [], `${id}: every point on a curve`);
+      if (want.points) assert.equal(r.sent.length, want.points, id);
+      assert.equal((await numbers(page)).curves, String(want.curves), id);
+    }
+    // Seeded: the star again gives the very same points.
+    const stars = () => seen.exchanges.filter((e) => e.request?.points?.length && e.status === 200);
+    await page.click('button[data-example="star"]');
+    await expectDrawnAsAnswered(page, seen);
+    const all = stars();
+    const starRequests = all.filter((e) => JSON.stringify(e.request.points) === JSON.stringify(all.at(-1).request.points));
+    assert.ok(starRequests.length >= 2, 'clicking Star twice sends the same points');
+    await expectClean(page, seen);
+    await page.close();
+  });
+
+  test('stage toggles draw BC0, the enclosing and the inflated boundary from the answer', async () => {
+    const { page, seen } = await open();
+    await page.click('button[data-example="spiral"]');
+    await expectDrawnAsAnswered(page, seen);
+    for (const [id, cls, key] of [
+      ['#show-stage-bc0', 'stage-bc0', 'boundary_complex'],
+      ['#show-stage-enclosing', 'stage-enclosing', 'enclosing_boundary'],
+      ['#show-stage-inflated', 'stage-inflated', 'inflated_boundary'],
+    ]) {
+      await page.check(id);
+      const edges = await until(async () => {
+        const last = seen.exchanges.at(-1);
+        if (!last?.request?.options?.stages || !last.body.stages) return false;
+        const d = await page.locator(`path.${cls}`).getAttribute('d', { timeout: 100 }).catch(() => null);
+        return d ? { d, expected: last.body.stages[key] } : false;
+      }, `${cls} drawn`);
+      assert.ok(edges.expected.length > 0);
+      assert.equal((edges.d.match(/M/g) ?? []).length, edges.expected.length, `${cls}: one segment per edge`);
+      await page.uncheck(id);
+      await until(async () => (await page.locator(`path.${cls}`).count()) === 0, `${cls} hidden`);
+    }
+    // With every stage off, the next change asks without stages again.
+    await page.click('button[data-example="circle"]');
+    await until(async () => seen.exchanges.at(-1)?.request?.points?.length === 36, 'circle sent');
+    assert.equal(seen.exchanges.at(-1).request.options.stages, false);
+    assert.equal(seen.exchanges.at(-1).body.stages, undefined);
+    await expectClean(page, seen);
+    await page.close();
+  });
+
+  test('a dropped picture is shown with its sampled points and boundary', async () => {
+    const { page, seen } = await open();
+    await dropFile(page, { bytes: framePng(), name: 'frame.png', type: 'image/png' });
+    const r = await until(async () => {
+      const last = seen.exchanges.at(-1);
+      if (!last?.url.includes('/v1/reconstruct/image')) return false;
+      return expectDrawnAsAnswered(page, seen, { flipY: false, points: last.body.points });
+    }, 'the picture\'s boundary');
+    assert.equal(r.answer.image.width, 64);
+    assert.equal(r.answer.image.height, 48);
+    assert.equal(r.answer.curves.length, 2, 'the frame and its hole');
+    assert.equal(r.drawn.curves.filter((c) => c.hole).length, 1);
+    const picture = page.locator('#picture');
+    assert.equal(await picture.getAttribute('width'), '64');
+    assert.equal(await picture.getAttribute('height'), '48');
+    assert.match(await picture.getAttribute('href'), /^blob:/);
+    // The boundary lies on the frame's edges (pixels 12..51 x 8..39, hole 24..39 x 18..29).
+    const xs = r.drawn.curves.flatMap((c) => c.vertices.map((v) => v[0]));
+    assert.ok(Math.min(...xs) > 10 && Math.max(...xs) < 54, `x from ${Math.min(...xs)} to ${Math.max(...xs)}`);
+    assert.equal(await page.inputValue('#mode'), 'components');
+    assert.equal((await numbers(page)).points, String(r.answer.points.length));
+    assert.ok(await page.locator('#empty-state').isHidden());
+    await page.screenshot({ path: path.join(OUT, 'picture.png') });
+    await expectClean(page, seen);
+    await page.close();
+  });
+
+  test('errors from the server are shown in words, with their code', async () => {
+    const { page, seen } = await open();
+    await dropFile(page, { bytes: new TextEncoder().encode('this is not a picture'), name: 'fake.png', type: 'image/png' });
+    await until(() => page.locator('#message').isVisible(), 'a message for the broken picture');
+    const last = seen.exchanges.at(-1);
+    assert.equal(last.status, 400);
+    assert.equal(await page.locator('#message-code').textContent(), last.body.error.code);
+    assert.ok((await page.locator('#message-text').textContent()).includes(last.body.error.message));
+
+    // Three points on a line: the server's 422 collinear, in words.
+    await paste(page, '0 0\n1 1\n2 2\n');
+    await until(async () => (await page.locator('#message-code').textContent()) === 'collinear', 'collinear message');
+    assert.ok(await page.locator('#message').isVisible());
+    assert.equal(seen.exchanges.at(-1).status, 422);
+    assert.ok((await page.locator('#message-text').textContent()).includes(seen.exchanges.at(-1).body.error.message));
+    assert.equal(await page.locator('#layer-curves polygon').count(), 0);
+
+    // A point file the page cannot read names its line, before anything is sent.
+    const sent = seen.exchanges.length;
+    await paste(page, '1 2\n3 4\nfive six seven\n');
+    await until(async () => /line 3/.test(await page.locator('#message-text').textContent()), 'the bad line named');
+    assert.equal(seen.exchanges.length, sent);
+    await page.click('#message-close');
+    assert.ok(await page.locator('#message').isHidden());
+    await page.close();
+  });
+
+  test('a server with a token: 401 shows the token field, the token makes it work', async () => {
+    const guarded = await startDaemon({ args: ['--token', 'page-secret'] });
+    try {
+      const { page, seen } = await open(guarded.url);
+      await page.click('button[data-example="circle"]');
+      await until(() => page.locator('#token-section').isVisible(), 'the token field');
+      assert.equal(seen.exchanges.at(-1).status, 401);
+      assert.equal(await page.locator('#message-code').textContent(), 'unauthorized');
+      assert.match(await page.locator('#message-text').textContent(), /token/);
+      assert.ok(await page.locator('#token').evaluate((el) => el === document.activeElement), 'the token field has the focus');
+      await page.fill('#token', 'page-secret');
+      await page.press('#token', 'Enter');
+      const r = await expectDrawnAsAnswered(page, seen);
+      assert.equal(r.sent.length, 36);
+      assert.ok(await page.locator('#message').isHidden());
+      await page.close();
+    } finally {
+      await guarded.stop();
+    }
+  });
+
+  test('pasted and dropped point files, in both formats', async () => {
+    const { page, seen } = await open();
+    await paste(page, '# a square\nx y\n0 0\n10, 0\n10 10\n0 10\n5 -3\n');
+    let r = await expectDrawnAsAnswered(page, seen);
+    assert.deepEqual(r.sent, [[0, 0], [10, 0], [10, 10], [0, 10], [5, -3]]);
+    assert.equal(r.answer.curves[0].indices.length, 5);
+
+    const text = readFileSync(new URL('../data/example-star.txt', import.meta.url));
+    await dropFile(page, { bytes: text, name: 'example-star.txt', type: 'text/plain' });
+    r = await until(async () => {
+      const x = await expectDrawnAsAnswered(page, seen);
+      return x.sent.length === 20 ? x : false;
+    }, 'the dropped star file');
+    assert.equal(r.answer.curves[0].indices.length, 20);
+
+    const json = JSON.stringify({ x: [0, 4, 4, 0], y: [0, 0, 3, 3] });
+    await dropFile(page, { bytes: new TextEncoder().encode(json), name: 'box.json', type: 'application/json' });
+    r = await until(async () => {
+      const x = await expectDrawnAsAnswered(page, seen);
+      return x.sent.length === 4 ? x : false;
+    }, 'the dropped JSON file');
+    assert.deepEqual(r.sent, [[0, 0], [4, 0], [4, 3], [0, 3]]);
+    await expectClean(page, seen);
+    await page.close();
+  });
+
+  test('the keyboard alone adds and removes points', async () => {
+    const { page, seen } = await open();
+    await page.focus('#canvas');
+    await page.keyboard.press('Enter');
+    await page.keyboard.press('Shift+ArrowRight');
+    await page.keyboard.press('Shift+ArrowRight');
+    await page.keyboard.press('Enter');
+    await page.keyboard.press('Shift+ArrowDown');
+    await page.keyboard.press('Shift+ArrowDown');
+    await page.keyboard.press('Enter');
+    await page.keyboard.press('Shift+ArrowLeft');
+    await page.keyboard.press('Enter');
+    let r = await expectDrawnAsAnswered(page, seen);
+    assert.equal(r.sent.length, 4);
+    assert.equal(r.answer.curves[0].indices.length, 4);
+    await page.keyboard.press('Delete');
+    r = await until(async () => {
+      const x = await expectDrawnAsAnswered(page, seen);
+      return x.sent.length === 3 ? x : false;
+    }, 'Delete removes the point under the cross-hair');
+    await expectClean(page, seen);
+    await page.close();
+  });
+
+  test('downloads: JSON and GeoJSON of the answer, and an SVG picture', async () => {
+    const { page, seen } = await open();
+    await page.click('button[data-example="hole"]');
+    const r = await expectDrawnAsAnswered(page, seen);
+
+    const download = async (button) => {
+      const [file] = await Promise.all([page.waitForEvent('download'), page.click(button)]);
+      const where = path.join(OUT, file.suggestedFilename());
+      await file.saveAs(where);
+      return { name: file.suggestedFilename(), text: readFileSync(where, 'utf8') };
+    };
+
+    const json = await download('#download-json');
+    assert.equal(json.name, 'connect2d.json');
+    const doc = JSON.parse(json.text);
+    assert.deepEqual(doc.curves, r.answer.curves);
+    assert.deepEqual(doc.points, r.sent);
+
+    const geo = await download('#download-geojson');
+    assert.equal(geo.name, 'connect2d.geojson');
+    const fc = JSON.parse(geo.text);
+    assert.equal(fc.type, 'FeatureCollection');
+    // The same document the server gives for format=geojson.
+    const answer = await fetch(`${daemon.url}/v1/reconstruct?format=geojson`, {
+      method: 'POST',
+      headers: { 'Content-Type': 'application/json' },
+      body: JSON.stringify({ points: r.sent, options: { mode: 'components' } }),
+    });
+    assert.equal(answer.status, 200);
+    assert.deepEqual(fc, await answer.json());
+    assert.ok(fc.features.some((f) => f.geometry.type === 'Polygon'));
+
+    const svg = await download('#download-svg');
+    assert.equal(svg.name, 'connect2d.svg');
+    assert.match(svg.text, /^<svg xmlns="http:\/\/www.w3.org\/2000\/svg"/);
+    assert.equal((svg.text.match(/<polygon /g) ?? []).length, 2);
+    assert.equal((svg.text.match(/<circle class="point"/g) ?? []).length, 72);
+    const valid = await page.evaluate((t) => !new DOMParser().parseFromString(t, 'image/svg+xml').querySelector('parsererror'), svg.text);
+    assert.ok(valid, 'the SVG parses');
+    await expectClean(page, seen);
+    await page.close();
+  });
+
+  test('screenshot of the page with an example and BC0', async () => {
+    const { page, seen } = await open();
+    await page.click('button[data-example="spiral"]');
+    await page.check('#show-stage-bc0');
+    await until(async () => (await page.locator('path.stage-bc0').count()) === 1, 'BC0 drawn');
+    await expectDrawnAsAnswered(page, seen);
+    const file = path.join(OUT, 'page.png');
+    await page.screenshot({ path: file, fullPage: true });
+    assert.ok(readFileSync(file).length > 10000);
+    console.log(`screenshot: ${file}`);
+    await page.close();
+  });
+});
