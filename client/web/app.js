@@ -238,6 +238,8 @@ function render() {
         width: state.picture.width || 1,
         height: state.picture.height || 1,
         preserveAspectRatio: 'none',
+        // Small pictures blown up: show their pixels, which is what was sampled.
+        class: unit < 1 / 3 ? 'pixelated' : '',
       }),
     );
   }

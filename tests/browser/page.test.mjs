@@ -400,8 +400,8 @@ describe('page', () => {
     const { page, seen } = await open();
     await dropFile(page, { bytes: new TextEncoder().encode('this is not a picture'), name: 'fake.png', type: 'image/png' });
     await until(() => page.locator('#message').isVisible(), 'a message for the broken picture');
-    const last = seen.exchanges.at(-1);
-    assert.equal(last.status, 400);
+    // The page may show the message before this side has read the answer's body.
+    const last = await until(() => seen.exchanges.find((e) => e.status === 400), 'the 400 answer');
     assert.equal(await page.locator('#message-code').textContent(), last.body.error.code);
     assert.ok((await page.locator('#message-text').textContent()).includes(last.body.error.message));
 
@@ -409,15 +409,17 @@ describe('page', () => {
     await paste(page, '0 0\n1 1\n2 2\n');
     await until(async () => (await page.locator('#message-code').textContent()) === 'collinear', 'collinear message');
     assert.ok(await page.locator('#message').isVisible());
-    assert.equal(seen.exchanges.at(-1).status, 422);
-    assert.ok((await page.locator('#message-text').textContent()).includes(seen.exchanges.at(-1).body.error.message));
+    const collinear = await until(() => seen.exchanges.find((e) => e.status === 422), 'the 422 answer');
+    assert.equal(collinear.body.error.code, 'collinear');
+    assert.ok((await page.locator('#message-text').textContent()).includes(collinear.body.error.message));
     assert.equal(await page.locator('#layer-curves polygon').count(), 0);
 
     // A point file the page cannot read names its line, before anything is sent.
-    const sent = seen.exchanges.length;
+    const requests = [];
+    page.on('request', (r) => requests.push(r.url()));
     await paste(page, '1 2\n3 4\nfive six seven\n');
     await until(async () => /line 3/.test(await page.locator('#message-text').textContent()), 'the bad line named');
-    assert.equal(seen.exchanges.length, sent);
+    assert.deepEqual(requests, [], 'nothing is sent for a file that cannot be read');
     await page.click('#message-close');
     assert.ok(await page.locator('#message').isHidden());
     await page.close();
@@ -429,7 +431,7 @@ describe('page', () => {
       const { page, seen } = await open(guarded.url);
       await page.click('button[data-example="circle"]');
       await until(() => page.locator('#token-section').isVisible(), 'the token field');
-      assert.equal(seen.exchanges.at(-1).status, 401);
+      await until(() => seen.exchanges.some((e) => e.status === 401), 'the 401 answer');
       assert.equal(await page.locator('#message-code').textContent(), 'unauthorized');
       assert.match(await page.locator('#message-text').textContent(), /token/);
       assert.ok(await page.locator('#token').evaluate((el) => el === document.activeElement), 'the token field has the focus');
