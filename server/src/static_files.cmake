@@ -63,7 +63,7 @@ macro(add_file source)
 endmacro()
 
 foreach(rel IN LISTS web_files)
-  if(rel MATCHES "(^|/)\\.")  # editor and system files (.DS_Store, .swp)
+  if(rel MATCHES "(^|/)[.#]" OR rel MATCHES "[~#]$")  # editor and system files (.DS_Store, .x.swp, x~, #x#)
     continue()
   endif()
   if(rel MATCHES "[^A-Za-z0-9_./-]")

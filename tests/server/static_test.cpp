@@ -46,7 +46,10 @@ std::string content_type_for(const fs::path& path) {
 std::vector<SourceFile> expected_files() {
   std::vector<SourceFile> files;
   for (const auto& entry : fs::recursive_directory_iterator(source_dir / "client/web")) {
-    if (!entry.is_regular_file() || entry.path().filename().string().front() == '.') continue;
+    // Editor and system files are left out, as static_files.cmake does.
+    const std::string name = entry.path().filename().string();
+    if (!entry.is_regular_file() || name.front() == '.' || name.front() == '#' || name.back() == '~' || name.back() == '#')
+      continue;
     const std::string rel = fs::relative(entry.path(), source_dir / "client/web").generic_string();
     files.push_back({"/" + rel, entry.path(), content_type_for(entry.path())});
   }
