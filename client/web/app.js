@@ -485,12 +485,11 @@ function loadImage(file) {
   setPoints([], { flipY: false, fit: false, picture });
 }
 
-function loadText(text, source) {
+function loadText(text) {
   try {
     const points = parsePoints(text);
     if (points.length === 0) throw new PointFileError('no points in it');
     setPoints(points);
-    showMessage(`${points.length} points from ${source}.`, null, 'info');
   } catch (error) {
     showError(error);
   }
@@ -498,7 +497,7 @@ function loadText(text, source) {
 
 async function loadFile(file) {
   if (isImage(file)) loadImage(file);
-  else loadText(await file.text(), file.name || 'the file');
+  else loadText(await file.text());
 }
 
 ui.fileInput.addEventListener('change', () => {
@@ -522,7 +521,7 @@ dropZone.addEventListener('drop', (event) => {
     return;
   }
   const text = event.dataTransfer?.getData('text/plain');
-  if (text) loadText(text, 'the dropped text');
+  if (text) loadText(text);
 });
 
 document.addEventListener('paste', (event) => {
@@ -537,13 +536,13 @@ document.addEventListener('paste', (event) => {
   const text = event.clipboardData?.getData('text/plain');
   if (text) {
     event.preventDefault();
-    loadText(text, 'the clipboard');
+    loadText(text);
   }
 });
 
 $('points-form').addEventListener('submit', (event) => {
   event.preventDefault();
-  loadText(ui.pointsText.value, 'the text box');
+  loadText(ui.pointsText.value);
 });
 
 $('copy-points').addEventListener('click', () => {
