@@ -1,0 +1,36 @@
+# Checks of the deployment files (docker/, docker/k8s/, cmake/install.cmake): they parse and agree
+# with each other and with the daemon; the installed programs and the runtime package list; nginx
+# accepts docker/nginx.conf; and three daemons behind that nginx answer every request correctly while
+# one of them is killed and restarted.
+find_package(yaml-cpp REQUIRED)
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(HTTPLIB REQUIRED IMPORTED_TARGET cpp-httplib)
+find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc videoio)
+
+add_library(connect2d_deploy_support STATIC deploy_support.cpp dockerfile.cpp nginx_config.cpp)
+target_include_directories(connect2d_deploy_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(connect2d_deploy_support PUBLIC yaml-cpp nlohmann_json::nlohmann_json GTest::gtest
+                      PRIVATE connect2d::warnings)
+target_compile_definitions(connect2d_deploy_support PUBLIC
+  CONNECT2D_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+  CONNECT2D_SERVER_BINARY="$<TARGET_FILE:connect2d-server>"
+  CONNECT2D_VERSION="${PROJECT_VERSION}")
+
+# The files themselves, nginx, and the scale-out run (the daemons from the build tree).
+add_executable(connect2d_deploy_tests dockerfile_test.cpp manifests_test.cpp nginx_test.cpp scale_out_test.cpp)
+target_link_libraries(connect2d_deploy_tests PRIVATE connect2d_deploy_support connect2d::test_support connect2d::io
+                      PkgConfig::HTTPLIB connect2d::warnings GTest::gtest_main)
+add_dependencies(connect2d_deploy_tests connect2d-server)
+gtest_discover_tests(connect2d_deploy_tests TEST_PREFIX "deploy." DISCOVERY_MODE PRE_TEST
+                     PROPERTIES LABELS deploy TIMEOUT 300)
+
+# The programs as the image gets them: installed with scripts/install.sh into a scratch prefix.
+add_executable(connect2d_deploy_install_tests install_test.cpp)
+target_link_libraries(connect2d_deploy_install_tests PRIVATE connect2d_deploy_support connect2d::test_support
+                      connect2d::warnings opencv_core opencv_imgproc opencv_videoio GTest::gtest_main)
+target_compile_definitions(connect2d_deploy_install_tests PRIVATE
+  CONNECT2D_BUILD_DIR="${CMAKE_BINARY_DIR}"
+  CONNECT2D_SANITIZED=$<IF:$<BOOL:${CONNECT2D_SANITIZE}>,1,0>)
+add_dependencies(connect2d_deploy_install_tests connect2d-server connect2d)
+gtest_discover_tests(connect2d_deploy_install_tests TEST_PREFIX "deploy." DISCOVERY_MODE PRE_TEST
+                     PROPERTIES LABELS deploy TIMEOUT 300)

@@ -1,0 +1,388 @@
+// The programs as the image gets them, installed by scripts/install.sh (as the Dockerfile does)
+// into a scratch prefix: what is installed, that docker/runtime-packages.txt covers every library
+// they load, that the daemon runs with the environment the Dockerfile, compose and Kubernetes give
+// it, that the image's health check command tells a live daemon from a dead one, and that the
+// video Job's parts cover a video's frames exactly once.
+#include <algorithm>
+#include <cstdlib>
+#include <deque>
+#include <map>
+#include <memory>
+#include <regex>
+#include <set>
+#include <sstream>
+
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+#include <opencv2/imgproc.hpp>
+#include <opencv2/videoio.hpp>
+
+#include "connect2d/testing/daemon.hpp"
+#include "dockerfile.hpp"
+
+namespace connect2d::deploy_test {
+namespace {
+
+using connect2d::testing::Daemon;
+
+class Installed : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    prefix_ = std::make_unique<ScratchDir>("prefix");
+    const Outcome install = run({source_path("scripts/install.sh").string(), prefix_->path().string(), CONNECT2D_BUILD_DIR});
+    install_log_ = install.out + install.err;
+    installed_ = install.status == 0;
+  }
+  static void TearDownTestSuite() { prefix_.reset(); }
+  void SetUp() override { ASSERT_TRUE(installed_) << "scripts/install.sh failed:\n" << install_log_; }
+
+  static fs::path prefix() { return prefix_->path(); }
+  static std::string bin(const std::string& program) { return (prefix() / "bin" / program).string(); }
+
+  static std::unique_ptr<ScratchDir> prefix_;
+  static bool installed_;
+  static std::string install_log_;
+};
+
+std::unique_ptr<ScratchDir> Installed::prefix_;
+bool Installed::installed_ = false;
+std::string Installed::install_log_;
+
+std::vector<std::string> lines_of(const std::string& text) {
+  std::vector<std::string> lines;
+  std::istringstream in(text);
+  for (std::string line; std::getline(in, line);)
+    if (!line.empty()) lines.push_back(line);
+  return lines;
+}
+
+std::map<std::string, std::string> image_environment() {
+  std::map<std::string, std::string> env;
+  for (const auto& [name, value] : Dockerfile::environment(load_dockerfile().stages.back())) env[name] = value;
+  return env;
+}
+
+std::vector<std::string> assignments(const std::map<std::string, std::string>& env) {
+  std::vector<std::string> out;
+  for (const auto& [name, value] : env) out.push_back(name + "=" + value);
+  return out;
+}
+
+TEST_F(Installed, ProgramsAndDocumentationOnlyWithoutBuildTreePaths) {
+  for (const char* program : {"connect2d-server", "connect2d"}) {
+    ASSERT_TRUE(fs::exists(bin(program))) << program;
+    const Outcome version = run({bin(program), "--version"});
+    EXPECT_EQ(version.status, 0) << program;
+    EXPECT_NE(version.out.find(CONNECT2D_VERSION), std::string::npos) << version.out;
+    // Nothing may point into the build tree: the image has none.
+    const Outcome dynamic = run({"readelf", "-d", bin(program)});
+    ASSERT_EQ(dynamic.status, 0) << dynamic.err;
+    EXPECT_EQ(dynamic.out.find("RPATH"), std::string::npos) << dynamic.out;
+    EXPECT_EQ(dynamic.out.find("RUNPATH"), std::string::npos) << dynamic.out;
+  }
+  EXPECT_TRUE(fs::exists(prefix() / "share/doc/connect2d/README.md"));
+  EXPECT_TRUE(fs::exists(prefix() / "share/doc/connect2d/algorithm.md"));
+  for (const auto& entry : fs::recursive_directory_iterator(prefix())) {
+    if (!entry.is_regular_file()) continue;
+    const std::string relative = fs::relative(entry.path(), prefix()).string();
+    EXPECT_TRUE(relative.rfind("bin/", 0) == 0 || relative.rfind("share/doc/connect2d/", 0) == 0) << relative;
+  }
+}
+
+// ---- runtime packages
+
+bool sanitizer_runtime(const std::string& library) {
+  return CONNECT2D_SANITIZED && (library.rfind("libasan.so", 0) == 0 || library.rfind("libubsan.so", 0) == 0 ||
+                                 library.rfind("libtsan.so", 0) == 0);
+}
+
+// The paths under which dpkg may know a library: Debian 12 merges /lib into /usr/lib, so a file
+// the loader finds in /lib may be registered under /usr/lib, and a symlink under its own name.
+std::vector<std::string> dpkg_candidates(const std::string& path) {
+  std::vector<std::string> out;
+  auto add = [&](const std::string& p) {
+    out.push_back(p);
+    if (p.rfind("/usr/", 0) == 0) out.push_back(p.substr(4));
+    else out.push_back("/usr" + p);
+  };
+  add(path);
+  std::error_code ec;
+  const fs::path real = fs::canonical(path, ec);
+  if (!ec && real.string() != path) add(real.string());
+  return out;
+}
+
+// Library name -> resolved path, for every library `binary` loads (directly or not).
+std::map<std::string, std::string> loaded_libraries(const std::string& binary) {
+  const Outcome ldd = run({"ldd", binary});
+  EXPECT_EQ(ldd.status, 0) << ldd.err;
+  EXPECT_EQ(ldd.out.find("not found"), std::string::npos) << ldd.out;
+  std::map<std::string, std::string> libraries;
+  const std::regex arrow(R"(^\s*(\S+) => (/\S+))");
+  const std::regex loader(R"(^\s*(/\S+) \()");
+  for (const std::string& line : lines_of(ldd.out)) {
+    std::smatch m;
+    if (std::regex_search(line, m, arrow)) libraries[m[1]] = m[2];
+    else if (std::regex_search(line, m, loader)) libraries[fs::path(m[1].str()).filename().string()] = m[1];
+  }
+  return libraries;
+}
+
+std::set<std::string> needed_libraries(const std::string& binary) {
+  const Outcome dynamic = run({"readelf", "-d", binary});
+  EXPECT_EQ(dynamic.status, 0) << dynamic.err;
+  std::set<std::string> needed;
+  const std::regex entry(R"(\(NEEDED\).*\[(.+)\])");
+  for (const std::string& line : lines_of(dynamic.out)) {
+    std::smatch m;
+    if (std::regex_search(line, m, entry)) needed.insert(m[1]);
+  }
+  return needed;
+}
+
+// Path -> package, for all the paths at once (one dpkg call).
+std::map<std::string, std::string> owners(const std::vector<std::string>& paths) {
+  std::vector<std::string> argv = {"dpkg", "-S"};
+  argv.insert(argv.end(), paths.begin(), paths.end());
+  const Outcome s = run(argv);  // non-zero as soon as one candidate is unknown, which is expected
+  std::map<std::string, std::string> owner;
+  for (const std::string& line : lines_of(s.out)) {
+    const auto sep = line.find(": /");
+    if (sep == std::string::npos) continue;
+    std::string package = line.substr(0, sep);
+    package = package.substr(0, package.find(':'));  // "libc6:amd64" -> "libc6"
+    if (package.find(',') != std::string::npos) continue;  // a directory shared by packages
+    owner[line.substr(sep + 2)] = package;
+  }
+  return owner;
+}
+
+// Every installed package the given ones depend on, recursively (Depends and Pre-Depends, every
+// alternative that is installed, virtual packages through their installed providers).
+std::set<std::string> dependency_closure(const std::set<std::string>& roots) {
+  const Outcome q = run({"dpkg-query", "-W", "-f", "${Package}\t${Depends}, ${Pre-Depends}\t${Provides}\n"});
+  EXPECT_EQ(q.status, 0) << q.err;
+  std::map<std::string, std::vector<std::string>> depends;
+  std::map<std::string, std::vector<std::string>> providers;
+  const std::regex name(R"(^\s*([a-z0-9][a-z0-9+.-]*))");
+  auto names = [&](const std::string& field, char separator) {
+    std::vector<std::string> out;
+    std::istringstream parts(field);
+    for (std::string part; std::getline(parts, part, separator);) {
+      std::istringstream alternatives(part);
+      for (std::string alternative; std::getline(alternatives, alternative, '|');) {
+        std::smatch m;
+        if (std::regex_search(alternative, m, name)) out.push_back(m[1]);
+      }
+    }
+    return out;
+  };
+  for (const std::string& line : lines_of(q.out)) {
+    const auto tab1 = line.find('\t');
+    const auto tab2 = line.find('\t', tab1 + 1);
+    const std::string package = line.substr(0, tab1);
+    depends[package] = names(line.substr(tab1 + 1, tab2 - tab1 - 1), ',');
+    for (const std::string& virtual_name : names(line.substr(tab2 + 1), ',')) providers[virtual_name].push_back(package);
+  }
+  std::set<std::string> closure;
+  std::deque<std::string> queue(roots.begin(), roots.end());
+  while (!queue.empty()) {
+    const std::string p = queue.front();
+    queue.pop_front();
+    if (!closure.insert(p).second) continue;
+    for (const std::string& d : depends[p]) {
+      if (depends.count(d)) queue.push_back(d);
+      for (const std::string& provider : providers[d]) queue.push_back(provider);
+    }
+  }
+  return closure;
+}
+
+TEST_F(Installed, RuntimePackageListCoversEveryLibraryTheProgramsLoad) {
+  std::set<std::string> listed;
+  for (const std::string& line : lines_of(slurp(source_path("docker/runtime-packages.txt")))) {
+    if (line[0] == '#') continue;
+    EXPECT_EQ(line.find_first_of(" \t"), std::string::npos) << "one package a line: '" << line << "'";
+    EXPECT_FALSE(line.size() > 4 && line.compare(line.size() - 4, 4, "-dev") == 0) << line << " is a -dev package";
+    EXPECT_TRUE(listed.insert(line).second) << line << " is listed twice";
+  }
+  ASSERT_FALSE(listed.empty());
+
+  // Each binary's direct dependencies: the package of every one is listed.
+  std::map<std::string, std::string> library_paths;  // every library loaded, directly or not
+  std::set<std::string> needed;
+  for (const char* program : {"connect2d-server", "connect2d"}) {
+    const auto loaded = loaded_libraries(bin(program));
+    library_paths.insert(loaded.begin(), loaded.end());
+    for (const std::string& n : needed_libraries(bin(program))) needed.insert(n);
+  }
+  ASSERT_FALSE(needed.empty());
+  std::vector<std::string> candidates;
+  for (const auto& [library, path] : library_paths)
+    for (const std::string& c : dpkg_candidates(path)) candidates.push_back(c);
+  const auto owner = owners(candidates);
+  auto package_of = [&](const std::string& library) -> std::string {
+    const auto it = library_paths.find(library);
+    if (it == library_paths.end()) return {};
+    for (const std::string& c : dpkg_candidates(it->second))
+      if (owner.count(c)) return owner.at(c);
+    return {};
+  };
+
+  std::set<std::string> used;
+  for (const std::string& library : needed) {
+    if (sanitizer_runtime(library)) continue;
+    const std::string package = package_of(library);
+    ASSERT_FALSE(package.empty()) << library << " (" << library_paths[library] << ") belongs to no Debian package";
+    EXPECT_TRUE(listed.count(package)) << library << " comes from " << package
+                                       << ", which docker/runtime-packages.txt does not list";
+    used.insert(package);
+  }
+  // Nothing listed that the programs do not load themselves (apt brings the rest).
+  for (const std::string& p : listed) EXPECT_TRUE(used.count(p)) << p << " provides none of the libraries the programs need";
+
+  // Everything loaded indirectly comes with the listed packages' dependencies.
+  const std::set<std::string> closure = dependency_closure(listed);
+  for (const auto& [library, path] : library_paths) {
+    if (sanitizer_runtime(library)) continue;
+    const std::string package = package_of(library);
+    ASSERT_FALSE(package.empty()) << library << " (" << path << ") belongs to no Debian package";
+    EXPECT_TRUE(closure.count(package)) << library << " comes from " << package
+                                        << ", which no listed package depends on";
+  }
+  std::cout << "runtime packages: " << listed.size() << " listed, covering " << needed.size()
+            << " direct and " << library_paths.size() << " loaded libraries (" << closure.size()
+            << " packages with their dependencies)" << std::endl;
+}
+
+// ---- environment and health check
+
+TEST_F(Installed, DaemonRunsWithTheEnvironmentOfTheImageComposeAndKubernetes) {
+  // The image's environment (the Daemon helper's --host/--port flags win over HOST and PORT).
+  auto env = image_environment();
+  ASSERT_EQ(env["CONNECT2D_LOG_FORMAT"], "json");
+  {
+    Daemon d(bin("connect2d-server"), {}, assignments(env));
+    const auto lines = lines_of(d.log());
+    ASSERT_FALSE(lines.empty());
+    for (const std::string& line : lines) EXPECT_TRUE(nlohmann::json::accept(line)) << "not a JSON log line: " << line;
+    EXPECT_EQ(d.terminate(), 0) << d.log();
+  }
+  // compose.yaml's additions, then the Deployment's literal values (valueFrom entries resolve to
+  // numbers in a cluster; CONNECT2D_THREADS comes from the CPU limit).
+  for (const auto& kv : load_yaml(source_path("docker/compose.yaml")).at(0)["services"]["connect2d"]["environment"])
+    env[kv.first.as<std::string>()] = kv.second.as<std::string>();
+  {
+    Daemon d(bin("connect2d-server"), {}, assignments(env));
+    EXPECT_EQ(d.terminate(), 0) << d.log();
+  }
+  auto k8s_env = image_environment();
+  for (const YAML::Node& doc : load_yaml(source_path("docker/k8s/deployment.yaml")))
+    for (const YAML::Node& e : doc["spec"]["template"]["spec"]["containers"][0]["env"])
+      if (e["value"]) k8s_env[e["name"].as<std::string>()] = e["value"].as<std::string>();
+  k8s_env["CONNECT2D_THREADS"] = "2";
+  {
+    Daemon d(bin("connect2d-server"), {}, assignments(k8s_env));
+    EXPECT_EQ(d.terminate(), 0) << d.log();
+  }
+  // The daemon does check what it reads: a value it cannot use stops it (exit status 2).
+  auto bad = env;
+  bad["CONNECT2D_DRAIN_TIMEOUT"] = "soon";
+  EXPECT_THROW(Daemon(bin("connect2d-server"), {}, assignments(bad)), std::runtime_error);
+}
+
+TEST_F(Installed, HealthCheckCommandPassesOnlyWhileTheDaemonServes) {
+  const Healthcheck h = parse_healthcheck(load_dockerfile().stages.back().last("HEALTHCHECK"));
+  ASSERT_FALSE(h.command.empty());
+  Daemon d(bin("connect2d-server"), {}, assignments(image_environment()));
+  // The image's command, on this daemon's port; the program from the prefix (on PATH in the image).
+  std::vector<std::string> command = h.command;
+  command[0] = bin(command[0]);
+  const std::string from = ":" + image_environment()["CONNECT2D_PORT"];
+  bool replaced = false;
+  for (std::string& word : command) {
+    const auto at = word.find("http://127.0.0.1" + from);
+    if (at != std::string::npos) {
+      word = "http://127.0.0.1:" + std::to_string(d.port());
+      replaced = true;
+    }
+  }
+  ASSERT_TRUE(replaced);
+  const Outcome live = run(command);
+  EXPECT_EQ(live.status, 0) << live.out << live.err;
+  d.kill();
+  const Outcome dead = run(command);
+  EXPECT_NE(dead.status, 0) << dead.out << dead.err;
+  EXPECT_NE(dead.status, 2) << "usage error: " << dead.err;
+}
+
+// ---- the video Job
+
+// A short video: a bright disc moving over a dark, slightly textured background.
+void write_video(const std::string& path, int frames) {
+  cv::VideoWriter writer(path, cv::VideoWriter::fourcc('M', 'J', 'P', 'G'), 25, {96, 72}, true);
+  ASSERT_TRUE(writer.isOpened()) << "OpenCV cannot write " << path;
+  for (int i = 0; i < frames; ++i) {
+    cv::Mat frame(72, 96, CV_8UC3, cv::Scalar(30, 35, 40));
+    for (int y = 0; y < 72; y += 8) cv::line(frame, {0, y}, {95, y}, cv::Scalar(38, 42, 48));
+    cv::circle(frame, {20 + 2 * i, 36}, 12, cv::Scalar(220, 230, 240), cv::FILLED, cv::LINE_AA);
+    writer.write(frame);
+  }
+}
+
+std::vector<long long> frames_of(const std::string& ndjson) {
+  std::vector<long long> frames;
+  for (const std::string& line : lines_of(ndjson)) {
+    const auto j = nlohmann::json::parse(line);
+    EXPECT_TRUE(j.contains("curves")) << line;
+    frames.push_back(j.at("frame").get<long long>());
+  }
+  return frames;
+}
+
+TEST_F(Installed, VideoJobPartsCoverEveryFrameOnceInOrder) {
+  YAML::Node container;
+  int completions = 0;
+  for (const YAML::Node& doc : load_yaml(source_path("docker/k8s/video-job.yaml"))) {
+    container = doc["spec"]["template"]["spec"]["containers"][0];
+    completions = doc["spec"]["completions"].as<int>();
+  }
+  const auto command = container["command"].as<std::vector<std::string>>();
+  ASSERT_EQ(command.size(), 2u);
+  const std::string script = container["args"][0].as<std::string>();
+
+  ScratchDir dir("video-job");
+  const int frames = 23;
+  const std::string video = (dir / "video.avi").string();
+  write_video(video, frames);
+  // A video with fewer frames than parts too: some pods then have nothing to do.
+  for (const int total : {frames, 3}) {
+    SCOPED_TRACE("TOTAL_FRAMES=" + std::to_string(total));
+    const fs::path out = dir / ("parts-" + std::to_string(total));
+    fs::create_directories(out);
+    for (int index = 0; index < completions; ++index) {
+      const char* path = std::getenv("PATH");
+      const Outcome pod = run({command[0], command[1], script},
+                              {"JOB_COMPLETION_INDEX=" + std::to_string(index), "VIDEO=" + video,
+                               "TOTAL_FRAMES=" + std::to_string(total), "PARTS=" + std::to_string(completions),
+                               "OUT_DIR=" + out.string(), "THREADS=1",
+                               "PATH=" + (prefix() / "bin").string() + ":" + (path ? path : "/usr/bin:/bin")});
+      ASSERT_EQ(pod.status, 0) << "index " << index << ": " << pod.err;
+    }
+    std::vector<fs::path> parts;
+    for (const auto& entry : fs::directory_iterator(out)) parts.push_back(entry.path());
+    std::sort(parts.begin(), parts.end());
+    ASSERT_EQ(parts.size(), static_cast<std::size_t>(completions));  // no .partial left behind
+    std::vector<long long> got;
+    for (const fs::path& p : parts) {
+      EXPECT_EQ(p.extension(), ".ndjson") << p;
+      for (long long f : frames_of(slurp(p))) got.push_back(f);
+    }
+    std::vector<long long> want(static_cast<std::size_t>(total));
+    for (int f = 0; f < total; ++f) want[static_cast<std::size_t>(f)] = f;
+    EXPECT_EQ(got, want);
+  }
+}
+
+}  // namespace
+}  // namespace connect2d::deploy_test
