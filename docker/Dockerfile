@@ -9,9 +9,11 @@
 
 FROM debian:12 AS build
 WORKDIR /src
+# The packages first, in their own layer: it is rebuilt only when the package list changes.
+COPY scripts/setup.sh scripts/setup.sh
+RUN scripts/setup.sh
 COPY . .
-RUN scripts/setup.sh \
- && scripts/build.sh release \
+RUN scripts/build.sh release \
  && scripts/install.sh /opt/connect2d build/release
 
 FROM debian:12-slim AS runtime
@@ -36,6 +38,7 @@ ENV CONNECT2D_HOST=0.0.0.0 \
     CONNECT2D_LOG_FORMAT=json \
     CONNECT2D_DRAIN_TIMEOUT=10
 EXPOSE 8080
+# On the port set above: a container run with another CONNECT2D_PORT needs its own --health-cmd.
 HEALTHCHECK --interval=10s --timeout=3s --start-period=5s --retries=3 \
   CMD ["connect2d", "health", "--server", "http://127.0.0.1:8080", "--timeout", "2"]
 # The daemon stops taking new work on SIGTERM, finishes what is in flight, then exits 0.
