@@ -17,8 +17,9 @@ namespace {
 
 constexpr std::size_t read_buffer_size = 16 * 1024;
 
+// Rounded up, so that a poll() that times out has reached the deadline.
 int millis_until(Clock::time_point deadline) {
-  const auto left = std::chrono::duration_cast<std::chrono::milliseconds>(deadline - Clock::now()).count();
+  const auto left = std::chrono::ceil<std::chrono::milliseconds>(deadline - Clock::now()).count();
   if (left <= 0) return 0;
   return left > 1000000 ? 1000000 : static_cast<int>(left);
 }
@@ -63,14 +64,21 @@ bool SocketStream::wait(short events, Clock::time_point deadline) const {
   for (;;) {
     const int r = ::poll(&p, 1, millis_until(deadline));
     if (r > 0) return true;
-    if (r == 0) return false;
-    if (errno != EINTR) return false;
+    if (r == 0 && Clock::now() >= deadline) return false;
+    if (r < 0 && errno != EINTR) return false;
   }
 }
 
 bool SocketStream::is_readable() const {
   if (has_buffered()) return true;
-  return wait(POLLIN, in_body_ ? Clock::now() + read_timeout_ : head_deadline_);
+  const auto deadline = in_body_ ? Clock::now() + read_timeout_ : head_deadline_;
+  if (wait(POLLIN, deadline)) return true;
+  if (Clock::now() >= deadline) timed_out_ = true;
+  return false;
+}
+
+bool SocketStream::head_too_large() const {
+  return !in_body_ && (head_over_budget_ || std::max(longest_line_, head_line_) > CPPHTTPLIB_HEADER_MAX_LENGTH);
 }
 
 bool SocketStream::readable_now() const {
@@ -88,6 +96,10 @@ void SocketStream::begin_request(std::size_t head_limit) {
   limit_ = head_limit;
   in_body_ = false;
   head_deadline_ = Clock::now() + read_timeout_;
+  timed_out_ = false;
+  head_over_budget_ = false;
+  head_line_ = 0;
+  longest_line_ = 0;
 }
 
 void SocketStream::allow_body(std::uint64_t body_bytes) {
@@ -99,8 +111,26 @@ void SocketStream::allow_body(std::uint64_t body_bytes) {
 }
 
 ssize_t SocketStream::read(char* ptr, size_t size) {
+  const ssize_t n = read_within_budget(ptr, size);
+  if (!in_body_ && n > 0) {
+    for (ssize_t i = 0; i < n; ++i) {
+      if (ptr[i] == '\n') {
+        longest_line_ = std::max(longest_line_, head_line_);
+        head_line_ = 0;
+      } else {
+        ++head_line_;
+      }
+    }
+  }
+  return n;
+}
+
+ssize_t SocketStream::read_within_budget(char* ptr, size_t size) {
   if (size == 0) return 0;
-  if (delivered_ >= limit_) return -1;  // over this request's budget: as if the connection broke
+  if (delivered_ >= limit_) {  // over this request's budget: as if the connection broke
+    if (!in_body_) head_over_budget_ = true;
+    return -1;
+  }
   size = static_cast<size_t>(std::min<std::uint64_t>(size, limit_ - delivered_));
   if (pos_ == len_) {
     if (!is_readable()) return -1;

@@ -54,12 +54,18 @@ class SocketStream final : public httplib::Stream {
   bool has_buffered() const { return pos_ < len_; }
   // Something to read now (buffered, on the socket, or the peer closed).
   bool readable_now() const;
+  // Why the current request could not be read, for the answer (408 and 431 rather than a bare
+  // 400): a read waited past its deadline, or the head went over its budget or had a line longer
+  // than cpp-httplib takes (CPPHTTPLIB_HEADER_MAX_LENGTH).
+  bool timed_out() const { return timed_out_; }
+  bool head_too_large() const;
   void shutdown_write();
   void close();
   bool is_open() const { return fd_ >= 0; }
 
  private:
   bool wait(short events, Clock::time_point deadline) const;
+  ssize_t read_within_budget(char* ptr, size_t size);
 
   int fd_;
   std::chrono::milliseconds read_timeout_;
@@ -72,6 +78,10 @@ class SocketStream final : public httplib::Stream {
   std::uint64_t head_bytes_ = 0;
   bool in_body_ = false;
   Clock::time_point head_deadline_{};
+  mutable bool timed_out_ = false;
+  bool head_over_budget_ = false;
+  std::size_t head_line_ = 0;      // length of the head line being delivered
+  std::size_t longest_line_ = 0;   // longest head line delivered in this request
 };
 
 // One client connection and what the server knows about its current request.

@@ -120,6 +120,9 @@ ErrorResponse map_status(int status) noexcept {
       return map_exception(std::make_exception_ptr(ApiError(400, "bad_request", "malformed HTTP request")));
     case 404:
       return map_exception(std::make_exception_ptr(ApiError(404, "not_found", "no such endpoint")));
+    case 408:
+      return map_exception(std::make_exception_ptr(
+          ApiError(408, "request_timeout", "the request did not arrive within the server's read timeout")));
     case 413:
       return map_exception(std::make_exception_ptr(ApiError(413, "body_too_large", "request body too large")));
     case 414:
@@ -127,6 +130,9 @@ ErrorResponse map_status(int status) noexcept {
     case 415:
       return map_exception(
           std::make_exception_ptr(ApiError(415, "unsupported_media_type", "unsupported media type")));
+    case 431:
+      return map_exception(std::make_exception_ptr(ApiError(
+          431, "headers_too_large", "the request line and headers are too large")));
     case 416:
       return map_exception(
           std::make_exception_ptr(ApiError(416, "range_not_satisfiable", "malformed Range header")));

@@ -45,7 +45,8 @@ struct ErrorResponse {
 ErrorResponse map_exception(const std::exception_ptr& error) noexcept;
 
 // For statuses that cpp-httplib sets by itself before a handler runs (malformed request line 400,
-// URI too long 414, bad Range 416, ...).
+// URI too long 414, bad Range 416, ...), and for the 408 and 431 the server puts in place of
+// cpp-httplib's 400 when the request timed out or its head was too large.
 ErrorResponse map_status(int status) noexcept;
 
 // Seconds a client should wait before retrying a 503.

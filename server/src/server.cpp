@@ -821,12 +821,19 @@ int Server::start() {
     // Refuse before the client sends the body, with the same checks as the gate.
     return s.gate(req, res) == HandlerResponse::Handled ? res.status : 100;
   });
-  s.http.set_error_handler(httplib::Server::HandlerWithResponse([&s](const Request&, Response& res) {
+  s.http.set_error_handler(httplib::Server::HandlerWithResponse([&s](const Request& req, Response& res) {
     if (!res.body.empty()) return HandlerResponse::Unhandled;  // already one of ours
     // cpp-httplib's own refusals (malformed request line or headers, URI too long) leave the
-    // connection in an unknown state: close it.
-    if (t_connection) t_connection->close_after = true;
-    res.set_header("Connection", "close");
+    // connection in an unknown state: close it, after taking in what the client still sends, so
+    // that the close does not reset the connection under the answer.
+    if (t_connection) {
+      t_connection->close_after = t_connection->linger = true;
+      // cpp-httplib says 400 for a head or body that did not arrive in time, and for a head over
+      // its limits.
+      if (res.status == 400 && t_connection->stream.timed_out()) res.status = 408;
+      if (res.status == 400 && t_connection->stream.head_too_large()) res.status = 431;
+    }
+    if (lower(req.get_header_value("Connection")) != "close") res.set_header("Connection", "close");
     s.write_error(res, map_status(res.status));
     return HandlerResponse::Handled;
   }));
