@@ -84,8 +84,12 @@ bool SocketStream::head_too_large() const {
 bool SocketStream::readable_now() const {
   if (has_buffered()) return true;
   if (fd_ < 0) return false;
-  pollfd p{fd_, POLLIN, 0};
-  return ::poll(&p, 1, 0) > 0;
+  char byte;
+  for (;;) {
+    const ssize_t n = ::recv(fd_, &byte, 1, MSG_PEEK | MSG_DONTWAIT);
+    if (n < 0 && errno == EINTR) continue;
+    return n > 0;
+  }
 }
 
 bool SocketStream::is_writable() const { return wait(POLLOUT, Clock::now() + write_timeout_); }
@@ -289,6 +293,15 @@ bool Poller::discard_input(Entry& entry) {
   }
 }
 
+bool Poller::peer_closed(int fd) {
+  char byte;
+  for (;;) {
+    const ssize_t n = ::recv(fd, &byte, 1, MSG_PEEK | MSG_DONTWAIT);
+    if (n < 0 && errno == EINTR) continue;
+    return n == 0 || (n < 0 && errno != EAGAIN && errno != EWOULDBLOCK);
+  }
+}
+
 void Poller::dispatch(Entry entry, bool expired) {
   switch (entry.purpose) {
     case Purpose::idle:
@@ -325,6 +338,9 @@ void Poller::run() {
         auto it = entries_.find(fd);
         if (it == entries_.end()) continue;
         Entry& entry = it->second;
+        // A client that closed without sending anything (typically between keep-alive requests)
+        // needs neither a worker nor a 503: it would take a queue slot from a real request.
+        if (entry.purpose != Purpose::linger && peer_closed(fd)) entry.purpose = Purpose::linger;
         if (entry.purpose == Purpose::linger) {
           if (discard_input(entry) && Clock::now() < entry.deadline) {
             epoll_event ev{};

@@ -52,7 +52,9 @@ class SocketStream final : public httplib::Stream {
   std::uint64_t body_bytes_read() const { return in_body_ ? delivered_ - head_bytes_ : 0; }
   // Bytes received but not yet handed to cpp-httplib (a pipelined request).
   bool has_buffered() const { return pos_ < len_; }
-  // Something to read now (buffered, on the socket, or the peer closed).
+  // Bytes of a request to read now, buffered or on the socket. False when the peer has closed:
+  // such a connection is left to the Poller, which closes it, rather than given a worker (or a
+  // place in the queue, or a 503) for a request that will never come.
   bool readable_now() const;
   // Why the current request could not be read, for the answer (408 and 431 rather than a bare
   // 400): a read waited past its deadline, or the head went over its budget or had a line longer
@@ -135,6 +137,8 @@ class Poller {
   void dispatch(Entry entry, bool expired);
   // Reads and discards what is there; false when the connection should close now.
   static bool discard_input(Entry& entry);
+  // The peer closed (or reset) the connection and sent nothing more.
+  static bool peer_closed(int fd);
 
   Callback on_ready_;
   Callback on_reject_;
