@@ -38,14 +38,16 @@ mkdirSync(OUT, { recursive: true });
 
 // Waits for the page's asynchronous work (debounce, request, drawing): long enough on a loaded
 // shared machine, and only ever a limit, never a measurement.
-const SETTLE_MS = 20000;
+const SETTLE_MS = 30000;
+// A sanitizer build of the daemon on a busy machine can take a while to start.
+const START_TIMEOUT_MS = 60000;
 
 let daemon;
 let context;
 let profile;
 
 before(async () => {
-  daemon = await startDaemon();
+  daemon = await startDaemon({ startTimeoutMs: START_TIMEOUT_MS });
   profile = mkdtempSync(path.join(tmpdir(), 'connect2d-chromium-'));
   context = await chromium.launchPersistentContext(profile, {
     executablePath: CHROMIUM,
@@ -84,15 +86,20 @@ async function open(url = daemon.url) {
     if (m.type() === 'error') seen.errors.push(m.text());
   });
   page.on('pageerror', (e) => seen.errors.push(e.message));
+  // Exchanges are kept in the order of their requests, whatever order their bodies are read in:
+  // the page draws the answer to its latest request, and an earlier one may finish later.
+  const order = new Map();
   page.on('request', (r) => {
     if (!r.url().startsWith(url) && !/^(data|blob):/.test(r.url())) seen.foreign.push(r.url());
+    order.set(r, order.size);
   });
   page.on('response', async (r) => {
     if (!new URL(r.url()).pathname.startsWith('/v1/reconstruct')) return;
     try {
       const body = await r.json();
       const request = r.request().postData() && !r.url().includes('/image') ? r.request().postDataJSON() : null;
-      seen.exchanges.push({ status: r.status(), url: r.url(), request, body });
+      seen.exchanges.push({ seq: order.get(r.request()), status: r.status(), url: r.url(), request, body });
+      seen.exchanges.sort((a, b) => a.seq - b.seq);
     } catch {
       // aborted by the page (a newer change replaced it): no body
     }
@@ -426,7 +433,7 @@ describe('page', () => {
   });
 
   test('a server with a token: 401 shows the token field, the token makes it work', async () => {
-    const guarded = await startDaemon({ args: ['--token', 'page-secret'] });
+    const guarded = await startDaemon({ args: ['--token', 'page-secret'], startTimeoutMs: START_TIMEOUT_MS });
     try {
       const { page, seen } = await open(guarded.url);
       await page.click('button[data-example="circle"]');
