@@ -24,13 +24,15 @@ add_dependencies(connect2d_deploy_tests connect2d-server)
 gtest_discover_tests(connect2d_deploy_tests TEST_PREFIX "deploy." DISCOVERY_MODE PRE_TEST
                      PROPERTIES LABELS deploy TIMEOUT 300)
 
-# The programs as the image gets them: installed with scripts/install.sh into a scratch prefix.
+# The programs as the image gets them: installed with scripts/install.sh into a scratch prefix. The
+# runtime package list is checked only in builds made like the image's (release preset, no
+# sanitizers): other builds link other libraries.
 add_executable(connect2d_deploy_install_tests install_test.cpp)
 target_link_libraries(connect2d_deploy_install_tests PRIVATE connect2d_deploy_support connect2d::test_support
                       connect2d::warnings opencv_core opencv_imgproc opencv_videoio GTest::gtest_main)
 target_compile_definitions(connect2d_deploy_install_tests PRIVATE
   CONNECT2D_BUILD_DIR="${CMAKE_BINARY_DIR}"
-  CONNECT2D_SANITIZED=$<IF:$<BOOL:${CONNECT2D_SANITIZE}>,1,0>)
+  CONNECT2D_BUILT_AS_IMAGE=$<AND:$<CONFIG:Release>,$<NOT:$<BOOL:${CONNECT2D_SANITIZE}>>>)
 add_dependencies(connect2d_deploy_install_tests connect2d-server connect2d)
 gtest_discover_tests(connect2d_deploy_install_tests TEST_PREFIX "deploy." DISCOVERY_MODE PRE_TEST
                      PROPERTIES LABELS deploy TIMEOUT 300)

@@ -91,11 +91,6 @@ TEST_F(Installed, ProgramsAndDocumentationOnlyWithoutBuildTreePaths) {
 
 // ---- runtime packages
 
-bool sanitizer_runtime(const std::string& library) {
-  return CONNECT2D_SANITIZED && (library.rfind("libasan.so", 0) == 0 || library.rfind("libubsan.so", 0) == 0 ||
-                                 library.rfind("libtsan.so", 0) == 0);
-}
-
 // The paths under which dpkg may know a library: Debian 12 merges /lib into /usr/lib, so a file
 // the loader finds in /lib may be registered under /usr/lib, and a symlink under its own name.
 std::vector<std::string> dpkg_candidates(const std::string& path) {
@@ -199,6 +194,10 @@ std::set<std::string> dependency_closure(const std::set<std::string>& roots) {
 }
 
 TEST_F(Installed, RuntimePackageListCoversEveryLibraryTheProgramsLoad) {
+  if (!CONNECT2D_BUILT_AS_IMAGE) {
+    GTEST_SKIP() << "the image is built with the release preset; this build (other type or sanitizers) "
+                    "links other libraries";
+  }
   std::set<std::string> listed;
   for (const std::string& line : lines_of(slurp(source_path("docker/runtime-packages.txt")))) {
     if (line[0] == '#') continue;
@@ -231,7 +230,6 @@ TEST_F(Installed, RuntimePackageListCoversEveryLibraryTheProgramsLoad) {
 
   std::set<std::string> used;
   for (const std::string& library : needed) {
-    if (sanitizer_runtime(library)) continue;
     const std::string package = package_of(library);
     ASSERT_FALSE(package.empty()) << library << " (" << library_paths[library] << ") belongs to no Debian package";
     EXPECT_TRUE(listed.count(package)) << library << " comes from " << package
@@ -244,7 +242,6 @@ TEST_F(Installed, RuntimePackageListCoversEveryLibraryTheProgramsLoad) {
   // Everything loaded indirectly comes with the listed packages' dependencies.
   const std::set<std::string> closure = dependency_closure(listed);
   for (const auto& [library, path] : library_paths) {
-    if (sanitizer_runtime(library)) continue;
     const std::string package = package_of(library);
     ASSERT_FALSE(package.empty()) << library << " (" << path << ") belongs to no Debian package";
     EXPECT_TRUE(closure.count(package)) << library << " comes from " << package
