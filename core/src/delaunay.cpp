@@ -104,6 +104,14 @@ bool run_engine(DelaunayEngine engine, const std::vector<Point>& points, const P
   for (auto h : result.triangulation.twin) hull += h == Triangulation::none;
   result.hull_vertices = hull;
   result.duplicates = prep.duplicates;
+  if (!merged.empty()) {
+    // An exact duplicate may point at a point that the engine then merged into another: point it
+    // at the one kept, so that every pair names a point on the triangulation.
+    std::vector<Index> kept(points.size());
+    std::iota(kept.begin(), kept.end(), Index{0});
+    for (const auto& [dropped, into] : merged) kept[dropped] = into;
+    for (auto& d : result.duplicates) d.second = kept[d.second];
+  }
   result.duplicates.insert(result.duplicates.end(), merged.begin(), merged.end());
   std::sort(result.duplicates.begin(), result.duplicates.end());
   return true;

@@ -14,27 +14,33 @@ struct Segment {
   std::size_t curve;
 };
 
-double signed_area(const std::vector<Point>& pts, const Curve& c) {
-  // Relative to the first vertex, so that large offsets do not cancel the area away.
-  double area = 0;
+// +1 counter-clockwise, -1 clockwise (0 for fewer than 3 vertices or a spike), exactly: the turn
+// at the lowest-leftmost vertex, which is convex on a simple curve. A signed area in doubles is
+// not enough: with coordinates many orders of magnitude apart (DBL_MAX next to 17 becomes 1 next
+// to 2^-1020 after rescaling) its terms cancel to 0 and a correct curve read as clockwise.
+int orientation(const std::vector<Point>& pts, const Curve& c) {
   const std::size_t n = c.indices.size();
-  const Point& o = pts[c.indices[0]];
-  for (std::size_t i = 1; i + 1 < n; ++i) {
+  if (n < 3) return 0;
+  std::size_t low = 0;
+  for (std::size_t i = 1; i < n; ++i) {
     const Point& p = pts[c.indices[i]];
-    const Point& q = pts[c.indices[i + 1]];
-    area += (p.x - o.x) * (q.y - o.y) - (q.x - o.x) * (p.y - o.y);
+    const Point& q = pts[c.indices[low]];
+    if (p.x < q.x || (p.x == q.x && p.y < q.y)) low = i;
   }
-  return 0.5 * area;
+  return orient2d(pts[c.indices[(low + n - 1) % n]], pts[c.indices[low]], pts[c.indices[(low + 1) % n]]);
 }
 
-// Even-odd test of p against a closed curve.
+// Even-odd test of p against a closed curve. Whether p lies left of the crossing is decided by
+// orient2d rather than by computing the crossing, for the same reason as orientation().
 bool contains(const std::vector<Point>& pts, const Curve& c, const Point& p) {
   bool in = false;
   const std::size_t n = c.indices.size();
   for (std::size_t i = 0, j = n - 1; i < n; j = i++) {
     const Point& a = pts[c.indices[i]];
     const Point& b = pts[c.indices[j]];
-    if ((a.y > p.y) != (b.y > p.y) && p.x < (b.x - a.x) * (p.y - a.y) / (b.y - a.y) + a.x) in = !in;
+    if ((a.y > p.y) == (b.y > p.y)) continue;
+    const int side = orient2d(a, b, p);
+    if (b.y > a.y ? side > 0 : side < 0) in = !in;
   }
   return in;
 }
@@ -172,8 +178,7 @@ InvariantReport check_invariants(const std::vector<Point>& input, const Result& 
       for (std::size_t o = 0; o < curves; ++o) {
         if (o != c && contains(points, result.curves[o], probe)) ++depth;
       }
-      const double area = signed_area(points, curve);
-      const bool ccw = area > 0;
+      const bool ccw = orientation(points, curve) > 0;
       if (ccw != (depth % 2 == 0)) {
         fail("curve " + std::to_string(c) + (depth % 2 == 0 ? " should run counter-clockwise" : " should run clockwise"));
       }

@@ -174,3 +174,38 @@ TEST(Degenerate, HugeAndTinyMagnitudes) {
     EXPECT_NEAR(r.stats.boundary_length / scale, 20 * 2 * std::sin(std::acos(-1.0) / 20), 1e-9) << scale;
   }
 }
+
+// Found by the reconstruct fuzz target: after rescaling by 2^-1024 the first point is about 1 and
+// the others below 2^-1019, so a signed area in doubles cancels to 0 and the checker called this
+// counter-clockwise triangle clockwise. The checker now decides orientation exactly.
+TEST(Degenerate, HugeNextToSmallCoordinatesPassTheChecker) {
+  const double huge = std::numeric_limits<double>::max();
+  const std::vector<Point> pts = {{huge, -huge}, {17, 1.0 / 256}, {0, 0}};
+  for (DelaunayEngine engine : {DelaunayEngine::automatic, DelaunayEngine::cgal}) {
+    Options o;
+    o.delaunay = engine;
+    const Result r = reconstruct(pts, o);
+    ASSERT_EQ(r.curves.size(), 1u);
+    EXPECT_EQ(r.curves[0].indices, (std::vector<Index>{0, 1, 2}));
+    const auto report = check_invariants(pts, r);
+    EXPECT_TRUE(report.ok()) << report.summary();
+  }
+  // The same triangle listed clockwise must still be reported.
+  Result reversed = reconstruct(pts, Options{});
+  reversed.curves[0].indices = {0, 2, 1};
+  EXPECT_FALSE(check_invariants(pts, reversed).ok());
+}
+
+// Found by the reconstruct fuzz target: point 4 duplicates point 1 exactly, and subdiv2d's grid
+// then merges point 1 into point 0. The pair for point 4 named point 1, a dropped point; it must
+// name the point that was kept.
+TEST(Degenerate, DuplicateOfAMergedPointNamesTheKeptPoint) {
+  const std::vector<Point> pts = {{0, 0}, {1e-12, 0}, {1, 0}, {0, 1}, {1e-12, 0}, {1, 1}};
+  Options o;
+  o.delaunay = DelaunayEngine::subdiv2d;
+  const Result r = reconstruct(pts, o);
+  const std::vector<std::pair<Index, Index>> expected = {{1, 0}, {4, 0}};
+  EXPECT_EQ(r.duplicates, expected);
+  const auto report = check_invariants(pts, r);
+  EXPECT_TRUE(report.ok()) << report.summary();
+}
