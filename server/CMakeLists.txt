@@ -44,3 +44,4 @@ add_custom_command(
 
 add_executable(connect2d-server src/main.cpp)
 target_link_libraries(connect2d-server PRIVATE connect2d::server connect2d::warnings)
+target_compile_definitions(connect2d-server PRIVATE CONNECT2D_VERSION="${PROJECT_VERSION}")
