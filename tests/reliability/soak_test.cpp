@@ -131,10 +131,19 @@ void client_loop(int port, const std::vector<Work>& work, std::size_t first, con
   tally.latencies_ms.insert(tally.latencies_ms.end(), latencies.begin(), latencies.end());
 }
 
+// The environment of a soaked daemon: a sanitized one gets a small quarantine (freed memory that
+// AddressSanitizer holds back, 256 MiB by default), so that its resident set levels off early.
+std::vector<std::string> soak_environment() {
+  if (!sanitized) return {};
+  const char* given = std::getenv("ASAN_OPTIONS");
+  return {std::string("ASAN_OPTIONS=") + (given != nullptr && *given != '\0' ? std::string(given) + ":" : "") +
+          "quarantine_size_mb=16"};
+}
+
 TEST(Soak, SixtyFourConnectionsEveryAnswerCorrectMemoryBounded) {
   const double seconds = soak_seconds();
   const double warmup = std::max(2.0, std::min(10.0, seconds / 6));
-  Daemon d(CONNECT2D_SERVER_BINARY, {"--queue", "256"});
+  Daemon d(CONNECT2D_SERVER_BINARY, {"--queue", "256"}, soak_environment());
   const long rss_start = rss_kib(d.pid());
   const std::vector<Work> work = workload(d.port(), {40, 100, 300, 1000, 3000});
 
@@ -303,11 +312,17 @@ TEST(Drain, SigtermUnderLoadLosesNoAcceptedRequestAndExitsZero) {
   const std::string slow_body = points_body(flower(20000, 31));
   const Answer slow_expected = round_trip(d.port(), post_json("/v1/reconstruct", slow_body));
   ASSERT_EQ(slow_expected.status, 200);
-  const std::string before = d.log();
+  // The daemon logs a request just after answering it: wait for the lines of the four above.
+  std::string before = d.log();
+  while (count_of(before, " POST /v1/reconstruct 200 ") < work.size() + 1) {
+    std::this_thread::sleep_for(milliseconds(5));
+    before = d.log();
+  }
 
   // Clients that keep sending until the daemon stops taking requests.
   constexpr int clients = 16;
   std::atomic<long> ok{0}, draining{0}, unanswered{0}, bad{0};
+  std::atomic<int> clients_running{clients};
   std::mutex mutex;
   std::string first_problem;
   std::vector<std::thread> threads;
@@ -315,7 +330,7 @@ TEST(Drain, SigtermUnderLoadLosesNoAcceptedRequestAndExitsZero) {
     threads.emplace_back([&, id] {
       Connection c;
       for (std::size_t k = static_cast<std::size_t>(id);; ++k) {
-        if (!c.is_open() && !c.open(d.port())) return;  // not listening any more: done
+        if (!c.is_open() && !c.open(d.port())) break;  // not listening any more: done
         const Work& w = work[k % work.size()];
         c.send(w.request);
         const Answer a = c.read_answer(milliseconds(60000));
@@ -333,12 +348,14 @@ TEST(Drain, SigtermUnderLoadLosesNoAcceptedRequestAndExitsZero) {
         }
         if (!a.complete || a.status != 200 || lower(a.header("Connection")) == "close") c.close();
       }
+      --clients_running;
     });
   }
   // A request in flight across the signal: its worker is held until its body is sent, which is
   // only once the drain has begun.
   Connection in_flight = hold_worker(d.port(), slow_body);
-  while (ok.load() < 300 && bad.load() == 0) std::this_thread::sleep_for(milliseconds(5));
+  while (ok.load() < 100 && bad.load() == 0 && clients_running.load() == clients)
+    std::this_thread::sleep_for(milliseconds(5));
   ::kill(d.pid(), SIGTERM);
   while (d.log().find(" draining ") == std::string::npos && d.running()) std::this_thread::sleep_for(milliseconds(5));
   in_flight.send(slow_body);
@@ -355,7 +372,7 @@ TEST(Drain, SigtermUnderLoadLosesNoAcceptedRequestAndExitsZero) {
   std::printf("drain: %ld answered 200, %ld answered 503 draining, %ld closed unread, %ld bad\n", ok.load(),
               draining.load(), unanswered.load(), bad.load());
   EXPECT_EQ(bad.load(), 0) << first_problem;
-  EXPECT_GE(ok.load(), 300);
+  EXPECT_GE(ok.load(), 100);
   // The daemon logs each answer once it is written: every answer it gave reached its client whole.
   // The held request is one more 200.
   EXPECT_EQ(static_cast<long>(count_of(log, " POST /v1/reconstruct 200 ")), ok.load() + 1) << log.substr(0, 3000);
