@@ -359,7 +359,13 @@ TEST(Drain, RequestsInFlightFinishAndNewOnesAreRefused) {
   cfg.threads = 1;
   cfg.queue = 8;
   Running s(cfg);
+  // Large enough to keep the one worker busy while the probes arrive; ThreadSanitizer makes the
+  // reconstruction ten times slower, so a smaller one does there.
+#if defined(__SANITIZE_THREAD__)
+  const std::string slow_body = points_body(flower(30000));
+#else
   const std::string slow_body = points_body(flower(150000));
+#endif
   auto slow = std::async(std::launch::async, [&] {
     auto c = s.client();
     return post_json(c, "/v1/reconstruct", slow_body);
@@ -395,7 +401,13 @@ TEST(Overload, FullQueueIsAnswered503AtOnce) {
   cfg.threads = 1;
   cfg.queue = 1;
   Running s(cfg);
+  // Large enough to keep the one worker busy while the probes arrive; ThreadSanitizer makes the
+  // reconstruction ten times slower, so a smaller one does there.
+#if defined(__SANITIZE_THREAD__)
+  const std::string slow_body = points_body(flower(30000));
+#else
   const std::string slow_body = points_body(flower(150000));
+#endif
   auto slow = std::async(std::launch::async, [&] {
     auto c = s.client();
     return post_json(c, "/v1/reconstruct", slow_body);
@@ -403,10 +415,10 @@ TEST(Overload, FullQueueIsAnswered503AtOnce) {
   for (int i = 0; i < 2000 && s.server().in_flight() < 1; ++i) std::this_thread::sleep_for(std::chrono::milliseconds(5));
   ASSERT_GE(s.server().in_flight(), 1);
   std::vector<std::future<std::pair<int, std::string>>> probes;
-  const auto t0 = std::chrono::steady_clock::now();
   for (int i = 0; i < 6; ++i) {
     probes.push_back(std::async(std::launch::async, [&] {
-      const std::string raw = raw_exchange(s.port(), "GET /healthz HTTP/1.1\r\nHost: x\r\n\r\n", std::chrono::seconds(30));
+      // The queued probe is answered only after the slow request: a generous bound, not a timing.
+      const std::string raw = raw_exchange(s.port(), "GET /healthz HTTP/1.1\r\nHost: x\r\n\r\n", std::chrono::seconds(240));
       return std::make_pair(status_of(raw), raw);
     }));
   }
@@ -426,7 +438,6 @@ TEST(Overload, FullQueueIsAnswered503AtOnce) {
   auto done = slow.get();
   ASSERT_TRUE(done);
   EXPECT_EQ(done->status, 200);
-  (void)t0;
   auto c = s.client();
   auto m = c.Get("/metrics");
   ASSERT_TRUE(m);

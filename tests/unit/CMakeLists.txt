@@ -8,4 +8,4 @@ add_executable(connect2d_unit_tests
   degenerate_test.cpp
 )
 target_link_libraries(connect2d_unit_tests PRIVATE connect2d::core connect2d::warnings GTest::gtest_main)
-gtest_discover_tests(connect2d_unit_tests DISCOVERY_MODE PRE_TEST)
+gtest_discover_tests(connect2d_unit_tests TEST_PREFIX "unit." DISCOVERY_MODE PRE_TEST PROPERTIES LABELS unit)
