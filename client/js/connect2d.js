@@ -402,11 +402,14 @@ async function call(settings, request) {
     ? new Connect2DError(`no answer from ${url} within ${settings.timeoutMs} ms`, { code: TIMEOUT, cause })
     : new Connect2DError('the request was aborted', { code: ABORTED, cause: user_signal?.reason ?? cause });
 
+  // Called as a plain function: browsers refuse window.fetch called as a method of another
+  // object ("Illegal invocation").
+  const send = settings.fetch;
   try {
     for (let attempt = 0; ; ++attempt) {
       let failure;
       try {
-        const res = await settings.fetch(url, {
+        const res = await send(url, {
           method: request.method,
           headers,
           body: request.body,

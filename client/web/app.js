@@ -72,14 +72,11 @@ let timer = 0;
 let generation = 0;  // bumps with every change: answers to older states are dropped
 
 function makeClient() {
-  // fetch is passed wrapped: a browser's fetch called as a method of another object throws
-  // "Illegal invocation".
   return createClient({
     baseUrl: '',
     token: state.token || undefined,
     timeoutMs: 60000,
     retries: 2,
-    fetch: (input, init) => fetch(input, init),
   });
 }
 

@@ -171,6 +171,20 @@ test('the request: path, body for each point form, options, format and token', a
   assert.deepEqual(JSON.parse(fourth.init.body), { x: [0, 1, 1, 0], y: [0, 0, 1, 1] });
 });
 
+test('fetch is called as a plain function, as browsers require of window.fetch', async () => {
+  // A browser's fetch throws "Illegal invocation" when called with another object as `this`.
+  let receivers = 0;
+  const strictFetch = function (url, init) {
+    if (this !== undefined && this !== globalThis) throw new TypeError('Illegal invocation');
+    receivers += 1;
+    return recordingFetch().fetch(url, init);
+  };
+  const client = createClient({ baseUrl: 'http://example.invalid', fetch: strictFetch, retries: 0 });
+  await client.reconstruct(square);
+  await client.health();
+  assert.equal(receivers, 2);
+});
+
 test('the standalone functions take the client settings from the options', async () => {
   const { calls, fetch } = recordingFetch();
   await reconstruct(square, { baseUrl: 'http://a.invalid', token: 't', fetch, mode: 'single', retries: 0, timeoutMs: 1000 });
