@@ -230,10 +230,8 @@ int run_image(const std::vector<std::string>& argv) {
   serialized += '\n';
 
   if (auto svg_path = args.value("svg")) {
-    // The caption shows the total time; without times it shows 0 in both modes, so that equal
-    // inputs give equal pictures too.
-    if (!with_times) r.result.stats.times = {};
     io::SvgOptions svg;
+    svg.show_time = with_times;
     svg.title = source;
     svg.y_down = true;
     svg.draw_stages = false;

@@ -115,10 +115,8 @@ int run_reconstruct(const std::vector<std::string>& argv) {
   serialized += '\n';
 
   if (auto svg_path = args.value("svg")) {
-    // The caption shows the total time; without times it shows 0 in both modes, so that equal
-    // inputs give equal pictures too.
-    if (!with_times) result.stats.times = {};
     io::SvgOptions svg;
+    svg.show_time = with_times;
     svg.draw_stages = options.stages;
     svg.title = source;
     write_output(*svg_path, io::to_svg(points, result, svg));

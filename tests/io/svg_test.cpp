@@ -52,6 +52,19 @@ TEST(Svg, BasicStructure) {
   EXPECT_EQ(svg.substr(svg.size() - 7), "</svg>\n");
 }
 
+TEST(Svg, CaptionTimeOnlyWhenAskedFor) {
+  const std::vector<Point> points = unit_square();
+  Result r = reconstruct(points);
+  r.stats.times.total_ms = 12.5;
+  EXPECT_NE(to_svg(points, r).find(" ms</text>"), std::string::npos);
+  SvgOptions untimed;
+  untimed.show_time = false;
+  const std::string a = to_svg(points, r, untimed);
+  EXPECT_EQ(a.find(" ms</text>"), std::string::npos);
+  r.stats.times.total_ms = 99.0;
+  EXPECT_EQ(to_svg(points, r, untimed), a);
+}
+
 TEST(Svg, OnePathPerCurve) {
   std::vector<Point> points = ring(10, 40);
   for (const Point& p : ring(5, 24, 0.1)) points.push_back(p);

@@ -411,8 +411,8 @@ std::string to_svg(const std::vector<Point>& points, const Result& result, const
              (result.curves.size() == 1 ? " curve" : " curves");
   if (!result.uncovered.empty())
     caption += " \u00b7 " + with_thousands(result.uncovered.size()) + " uncovered";
-  caption += " \u00b7 engine " + std::string(to_string(result.stats.engine)) + " \u00b7 " +
-             format_ms(result.stats.times.total_ms);
+  caption += " \u00b7 engine " + std::string(to_string(result.stats.engine));
+  if (options.show_time) caption += " \u00b7 " + format_ms(result.stats.times.total_ms);
   out += "<text id=\"caption\" x=\"10\"";
   put_attr(out, "y", height - kCaptionBand / 2 + kFont * 0.35);
   out += " font-size=\"";

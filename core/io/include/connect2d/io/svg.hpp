@@ -18,6 +18,8 @@ struct SvgOptions {
   bool draw_stages = true;
   // Shown at the start of the caption, e.g. the input file name.
   std::string title;
+  // End the caption with the total time; off, equal inputs give byte-identical pictures.
+  bool show_time = true;
   // Map y downwards, as image coordinates do (x right, y down), instead of upwards.
   bool y_down = false;
   // A picture beneath the drawing, such as the image the points were sampled from: an href (a URL
