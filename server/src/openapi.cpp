@@ -201,6 +201,8 @@ constexpr const char* document = R"json(
       "BadRequest": {"description": "Malformed JSON, wrong types (details name the field or index), bad parameters, an image that is not one, truncated or blank (parse_error, invalid_option, invalid_parameter, not_an_image, truncated, empty, missing_field, bad_request)", "content": {"application/json": {"schema": {"$ref": "#/components/schemas/Error"}}}},
       "Unauthorized": {"description": "Missing or wrong bearer token (unauthorized)", "content": {"application/json": {"schema": {"$ref": "#/components/schemas/Error"}}}},
       "NotFound": {"description": "No such path (not_found)", "content": {"application/json": {"schema": {"$ref": "#/components/schemas/Error"}}}},
+      "RequestTimeout": {"description": "The request line and headers, or a read of the body, took longer than --read-timeout (request_timeout)", "content": {"application/json": {"schema": {"$ref": "#/components/schemas/Error"}}}},
+      "HeadersTooLarge": {"description": "Request head over 64 KiB, or a header line over 8 KiB (headers_too_large)", "content": {"application/json": {"schema": {"$ref": "#/components/schemas/Error"}}}},
       "MethodNotAllowed": {"description": "Method not allowed; the Allow header lists the allowed ones (method_not_allowed)", "content": {"application/json": {"schema": {"$ref": "#/components/schemas/Error"}}}},
       "LengthRequired": {"description": "POST without Content-Length, or with Transfer-Encoding (length_required)", "content": {"application/json": {"schema": {"$ref": "#/components/schemas/Error"}}}},
       "TooLarge": {"description": "Body, point count or image too large (body_too_large, too_many_points, too_large)", "content": {"application/json": {"schema": {"$ref": "#/components/schemas/Error"}}}},
@@ -218,9 +220,14 @@ nlohmann::json openapi_document(const Config& config, const char* version) {
   nlohmann::json doc = nlohmann::json::parse(document);
   doc["info"]["version"] = version;
   doc["servers"] = {{{"url", "http://" + config.host + ":" + std::to_string(config.port)}}};
-  // 404 applies to any path; it is listed once per operation for generated clients.
+  // 404, 408 and 431 can answer any request; they are listed once per operation for generated
+  // clients.
   for (auto& [path, item] : doc["paths"].items()) {
-    for (auto& [method, op] : item.items()) op["responses"]["404"] = {{"$ref", "#/components/responses/NotFound"}};
+    for (auto& [method, op] : item.items()) {
+      op["responses"]["404"] = {{"$ref", "#/components/responses/NotFound"}};
+      op["responses"]["408"] = {{"$ref", "#/components/responses/RequestTimeout"}};
+      op["responses"]["431"] = {{"$ref", "#/components/responses/HeadersTooLarge"}};
+    }
   }
   return doc;
 }

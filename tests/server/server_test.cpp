@@ -139,6 +139,15 @@ TEST(Endpoints, OpenApiDescribesExactlyTheRegisteredRoutes) {
       for (char& ch : m) ch = static_cast<char>(std::toupper(static_cast<unsigned char>(ch)));
       documented.insert({m, path});
       EXPECT_TRUE(op.contains("responses")) << path;
+      // Answers that any request can get, from the connection layer.
+      for (const char* code : {"404", "408", "431"}) EXPECT_TRUE(op["responses"].contains(code)) << path << " lacks " << code;
+      for (const auto& [code, response] : op["responses"].items()) {
+        if (!response.contains("$ref")) continue;
+        const std::string ref = response["$ref"];
+        const std::string prefix = "#/components/responses/";
+        ASSERT_EQ(ref.rfind(prefix, 0), 0u) << ref;
+        EXPECT_TRUE(doc["components"]["responses"].contains(ref.substr(prefix.size()))) << path << " " << code << " " << ref;
+      }
       if (method == "post") {
         for (const char* code : {"400", "411", "413", "415", "422", "503"})
           EXPECT_TRUE(op["responses"].contains(code)) << path << " lacks " << code;
