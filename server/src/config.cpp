@@ -132,6 +132,16 @@ const std::vector<Setting>& settings() {
        [](Config& c, const std::string& v, const std::string& w) {
          c.drain_timeout = parse_seconds(v, w, true);
        }},
+      {"page", "CONNECT2D_PAGE", "on|off", "on", "serve the web page at / and the JavaScript client at /js/connect2d.js",
+       [](Config& c, const std::string& v, const std::string& w) {
+         if (v == "on") {
+           c.page = true;
+         } else if (v == "off") {
+           c.page = false;
+         } else {
+           bad(w, v, "on or off");
+         }
+       }},
   };
   return table;
 }

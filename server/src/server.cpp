@@ -531,7 +531,7 @@ void ServerState::check_body_headers(const Request& req, const Route& route) {
 HandlerResponse ServerState::gate(const Request& req, Response& res) {
   Connection* c = t_connection;
   const Route* route = find_route(req.path);
-  const StaticFile* page_file = route ? nullptr : find_static_file(req.path);
+  const StaticFile* page_file = route || !config.page ? nullptr : find_static_file(req.path);
   if (c) {
     if (!c->counted) {
       c->counted = true;

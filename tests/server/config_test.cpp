@@ -60,11 +60,19 @@ TEST(Config, BadValuesNameTheSetting) {
   }
 }
 
+TEST(Config, PageOnOrOff) {
+  EXPECT_TRUE(parse({}).config.page);
+  EXPECT_FALSE(parse({"--page", "off"}).config.page);
+  EXPECT_FALSE(parse({}, {{"CONNECT2D_PAGE", "off"}}).config.page);
+  EXPECT_TRUE(parse({"--page=on"}, {{"CONNECT2D_PAGE", "off"}}).config.page);
+  EXPECT_THROW(parse({"--page", "no"}), ConfigError);
+}
+
 TEST(Config, HelpListsEveryFlagWithItsVariable) {
   const std::string help = help_text();
   for (const char* flag : {"host", "port", "threads", "max-body-bytes", "max-points", "max-image-pixels", "read-timeout",
                            "write-timeout", "keep-alive-max-count", "keep-alive-timeout", "queue", "token",
-                           "cors-origin", "log-format", "drain-timeout"}) {
+                           "cors-origin", "log-format", "drain-timeout", "page"}) {
     EXPECT_NE(help.find(std::string("--") + flag + " "), std::string::npos) << flag;
     std::string env = std::string("CONNECT2D_") + flag;
     for (char& ch : env) ch = ch == '-' ? '_' : static_cast<char>(std::toupper(static_cast<unsigned char>(ch)));

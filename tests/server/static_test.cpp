@@ -74,6 +74,22 @@ void expect_page_headers(const httplib::Response& r) {
   EXPECT_TRUE(std::regex_match(etag, std::regex("W/\"[0-9a-f]{20}\""))) << etag;
 }
 
+TEST(Page, OffMeansNotFound) {
+  Config cfg;
+  cfg.page = false;
+  Running s(cfg);
+  auto c = s.client();
+  for (const char* path : {"/", "/index.html", "/js/connect2d.js"}) {
+    auto r = c.Get(path);
+    ASSERT_TRUE(r) << path;
+    EXPECT_EQ(r->status, 404) << path;
+    EXPECT_EQ(json::parse(r->body)["error"]["code"], "not_found") << path;
+  }
+  auto api = c.Get("/healthz");
+  ASSERT_TRUE(api);
+  EXPECT_EQ(api->status, 200);
+}
+
 TEST(Page, IndexIsServedAtTheRoot) {
   Running s;
   auto c = s.client();

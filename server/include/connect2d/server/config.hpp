@@ -30,6 +30,7 @@ struct Config {
   std::vector<std::string> cors_origins;  // empty: no CORS headers; "*": any origin
   LogFormat log_format = LogFormat::text;
   std::chrono::milliseconds drain_timeout{10000};
+  bool page = true;  // serve the web page at / and the JavaScript client at /js/connect2d.js
   // Where request log lines go; defaults to standard error. Tests capture them here.
   std::function<void(const std::string& line)> log_sink;
 
