@@ -144,7 +144,11 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   try {
     const connect2d::Result result = connect2d::reconstruct(points, options);
     if (!finite) std::abort();
-    const bool exact = within_exact_range(points);
+    // An explicitly chosen subdiv2d triangulates on its float grid; where that grid cannot resolve
+    // a turn, the result is exact only at grid precision and says so (DelaunayResult's
+    // fallback_reason), so orientation findings are then expected.
+    const bool grid_only = result.stats.fallback_reason.find("exact only at its grid precision") != std::string::npos;
+    const bool exact = within_exact_range(points) && !grid_only;
     const connect2d::InvariantReport report = connect2d::check_invariants(points, result);
     for (const std::string& violation : report.violations) {
       const bool orientation = violation.find("intersect") != std::string::npos ||
