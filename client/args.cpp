@@ -141,4 +141,11 @@ std::string ArgParser::help() const {
   return out;
 }
 
+std::string sole_input(const ParsedArgs& args, const std::string& what, const std::string& missing_hint) {
+  if (args.positionals.empty()) throw UsageError("missing " + what + missing_hint);
+  if (args.positionals.size() > 1)
+    throw UsageError("expected one " + what + ", got " + std::to_string(args.positionals.size()));
+  return args.positionals.front();
+}
+
 }  // namespace connect2d::cli

@@ -57,4 +57,8 @@ class ArgParser {
   bool stop_at_positional_ = false;
 };
 
+// The input of a command that takes exactly one: its only positional argument. Throws UsageError
+// naming `what` ("input image") when there is none or more than one.
+std::string sole_input(const ParsedArgs& args, const std::string& what, const std::string& missing_hint = "");
+
 }  // namespace connect2d::cli

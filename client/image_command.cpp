@@ -196,12 +196,7 @@ int run_image(const std::vector<std::string>& argv) {
     print_help(parser);
     return exit_ok;
   }
-  if (args.positionals.size() != 1) {
-    throw UsageError(args.positionals.empty()
-                         ? "missing input image (FILE, or - for standard input)"
-                         : "expected one input image, got " + std::to_string(args.positionals.size()));
-  }
-  const std::string input = args.positionals.front();
+  const std::string input = sole_input(args, "input image", " (FILE, or - for standard input)");
   if (args.value("svg") == "-" && args.value("output").value_or("-") == "-") {
     throw UsageError("--svg - would mix the picture with the JSON on standard output; use --output FILE");
   }

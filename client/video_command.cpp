@@ -675,12 +675,7 @@ int run_video(const std::vector<std::string>& argv) {
     print_help(parser);
     return exit_ok;
   }
-  if (args.positionals.size() != 1) {
-    throw UsageError(args.positionals.empty()
-                         ? "missing input video"
-                         : "expected one input video, got " + std::to_string(args.positionals.size()));
-  }
-  const std::string input = args.positionals.front();
+  const std::string input = sole_input(args, "input video");
   const std::optional<std::string> out_path = args.value("out");
   if (!out_path) throw UsageError("--out FILE is required (- for standard output)");
 
