@@ -12,6 +12,7 @@ add_library(connect2d_core
   src/enclosing_boundary.cpp
   src/inflate.cpp
   src/sculpture.cpp
+  src/refine.cpp
   src/invariants.cpp
   src/reconstruct.cpp
 )

@@ -272,6 +272,163 @@ std::size_t prune_boundary_complex(const Triangulation& t, const std::vector<Poi
   return removed.size() - restored - exchanges;
 }
 
+std::size_t close_boundary_complex(const Triangulation& t, const std::vector<Point>& points, BoundaryComplex& bc) {
+  using HalfEdge = Triangulation::HalfEdge;
+  const std::size_t n = t.vertex_count();
+  const auto half_edges = static_cast<HalfEdge>(t.twin.size());
+  // The complex as outgoing half-edge lists per vertex (hull edges have no twin, so both
+  // directions are listed by their one half-edge).
+  std::vector<std::size_t> first(n + 1, 0);
+  auto each_edge = [&](auto&& f) {
+    for (HalfEdge h = 0; h < half_edges; ++h) {
+      const HalfEdge o = t.twin_of(h);
+      if (bc.has(h) && (o == Triangulation::none || h < o)) f(h);
+    }
+  };
+  each_edge([&](HalfEdge h) {
+    ++first[t.origin(h) + 1];
+    ++first[t.target(h) + 1];
+  });
+  for (std::size_t v = 0; v < n; ++v) first[v + 1] += first[v];
+  struct Arc {
+    Index to;
+    HalfEdge edge;  // the representative half-edge of the undirected edge
+  };
+  std::vector<Arc> arcs(first[n]);
+  {
+    std::vector<std::size_t> fill(first.begin(), first.end() - 1);
+    each_edge([&](HalfEdge h) {
+      arcs[fill[t.origin(h)]++] = {t.target(h), h};
+      arcs[fill[t.target(h)]++] = {t.origin(h), h};
+    });
+  }
+  // Bridges by an iterative depth-first search with low links.
+  constexpr std::uint32_t unseen = std::numeric_limits<std::uint32_t>::max();
+  std::vector<std::uint32_t> order(n, unseen), low(n, 0);
+  std::vector<std::uint8_t> bridge(static_cast<std::size_t>(half_edges), 0);
+  std::size_t bridges = 0;
+  struct Frame {
+    Index v;
+    HalfEdge via;
+    std::size_t next;
+  };
+  std::vector<Frame> stack;
+  std::uint32_t counter = 0;
+  for (Index root = 0; root < n; ++root) {
+    if (order[root] != unseen || first[root] == first[root + 1]) continue;
+    order[root] = low[root] = counter++;
+    stack.push_back({root, Triangulation::none, first[root]});
+    while (!stack.empty()) {
+      Frame& f = stack.back();
+      if (f.next < first[f.v + 1]) {
+        const Arc a = arcs[f.next++];
+        if (a.edge == f.via) continue;
+        if (order[a.to] == unseen) {
+          order[a.to] = low[a.to] = counter++;
+          stack.push_back({a.to, a.edge, first[a.to]});
+        } else {
+          low[f.v] = std::min(low[f.v], order[a.to]);
+        }
+        continue;
+      }
+      const Frame done = f;
+      stack.pop_back();
+      if (stack.empty()) break;
+      const Index parent = stack.back().v;
+      low[parent] = std::min(low[parent], low[done.v]);
+      if (low[done.v] > order[parent]) {
+        bridge[static_cast<std::size_t>(done.via)] = 1;
+        ++bridges;
+      }
+    }
+  }
+  if (bridges == 0) return 0;
+
+  // Blocks: vertices joined by complex edges that are not bridges. The bridges make them a forest.
+  std::vector<Index> block(n, std::numeric_limits<Index>::max());
+  Index blocks = 0;
+  std::vector<Index> todo;
+  for (Index root = 0; root < n; ++root) {
+    if (block[root] != std::numeric_limits<Index>::max() || first[root] == first[root + 1]) continue;
+    block[root] = blocks;
+    todo.push_back(root);
+    while (!todo.empty()) {
+      const Index v = todo.back();
+      todo.pop_back();
+      for (std::size_t i = first[v]; i < first[v + 1]; ++i) {
+        const Arc& a = arcs[i];
+        if (bridge[static_cast<std::size_t>(a.edge)] || block[a.to] != std::numeric_limits<Index>::max()) continue;
+        block[a.to] = blocks;
+        todo.push_back(a.to);
+      }
+    }
+    ++blocks;
+  }
+  // Root every tree of the forest; parent and depth per block.
+  std::vector<std::vector<Index>> tree(blocks);
+  for (HalfEdge h = 0; h < half_edges; ++h) {
+    if (!bridge[static_cast<std::size_t>(h)]) continue;
+    const Index a = block[t.origin(h)], b = block[t.target(h)];
+    tree[a].push_back(b);
+    tree[b].push_back(a);
+  }
+  std::vector<Index> parent(blocks, std::numeric_limits<Index>::max());
+  std::vector<std::uint32_t> depth(blocks, unseen);
+  for (Index r = 0; r < blocks; ++r) {
+    if (depth[r] != unseen) continue;
+    depth[r] = 0;
+    parent[r] = r;
+    todo.assign(1, r);
+    while (!todo.empty()) {
+      const Index b = todo.back();
+      todo.pop_back();
+      for (Index c : tree[b]) {
+        if (depth[c] != unseen) continue;
+        depth[c] = depth[b] + 1;
+        parent[c] = b;
+        todo.push_back(c);
+      }
+    }
+  }
+  // Kruskal over the forest: the shortest Delaunay edges between two blocks of one component are
+  // taken while they put bridges on a cycle. The blocks on the tree path between the two ends merge
+  // into the block nearest the root, so every bridge is covered once.
+  DisjointSets merged(blocks);
+  std::vector<Index> top(blocks);
+  std::iota(top.begin(), top.end(), Index{0});
+  std::vector<WeightedEdge> candidates;
+  for (HalfEdge h = 0; h < half_edges; ++h) {
+    const HalfEdge o = t.twin_of(h);
+    if (bc.has(h) || (o != Triangulation::none && o < h)) continue;
+    const Index a = t.origin(h), b = t.target(h);
+    if (block[a] == std::numeric_limits<Index>::max() || block[b] == std::numeric_limits<Index>::max()) continue;
+    if (block[a] == block[b] || bc.component[a] != bc.component[b]) continue;
+    candidates.push_back({distance(points[a], points[b]), h});
+  }
+  sort_by_length(candidates, t);
+  std::size_t added = 0;
+  std::size_t open = bridges;
+  for (const WeightedEdge& e : candidates) {
+    if (open == 0) break;
+    Index a = top[merged.find(block[t.origin(e.h)])], b = top[merged.find(block[t.target(e.h)])];
+    if (a == b) continue;
+    while (a != b) {
+      if (depth[a] < depth[b]) std::swap(a, b);
+      const Index up = top[merged.find(parent[a])];
+      merged.unite(a, up);
+      top[merged.find(up)] = up;
+      --open;
+      a = up;
+    }
+    bc.contains[static_cast<std::size_t>(e.h)] = 1;
+    const HalfEdge o = t.twin_of(e.h);
+    if (o != Triangulation::none) bc.contains[static_cast<std::size_t>(o)] = 1;
+    ++bc.edge_count;
+    ++added;
+  }
+  return added;
+}
+
 std::vector<Edge> edges_of(const Triangulation& t, const BoundaryComplex& bc) {
   std::vector<Edge> out;
   out.reserve(bc.edge_count);

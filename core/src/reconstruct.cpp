@@ -10,6 +10,7 @@
 #include "connect2d/enclosing_boundary.hpp"
 #include "connect2d/inflate.hpp"
 #include "connect2d/predicates.hpp"
+#include "connect2d/refine.hpp"
 #include "connect2d/sculpture.hpp"
 
 namespace connect2d {
@@ -59,6 +60,7 @@ Result reconstruct(const std::vector<Point>& input, const Options& options) {
 
   BoundaryComplex bc = boundary_complex(t, points, options.mode);
   if (options.prune) stats.pruned_edges = prune_boundary_complex(t, points, options.mode, bc);
+  if (options.repair) stats.closing_edges = close_boundary_complex(t, points, bc);
   stats.boundary_complex_edges = bc.edge_count;
   stats.boundary_complex_components = bc.component_count;
   stats.times.boundary_complex_ms = clock.lap_ms();
@@ -89,14 +91,22 @@ Result reconstruct(const std::vector<Point>& input, const Options& options) {
   for (Index v = 0; v < t.vertex_count(); ++v) {
     if (!on_curve[v] && t.vertex_edge[v] != Triangulation::none) result.uncovered.push_back(v);
   }
+  stats.times.sculpture_ms = clock.lap_ms();
+
+  if (options.repair && options.mode == Mode::single && result.curves.size() == 1) {
+    const RefineStats repaired = refine(t, points, result.curves[0], result.uncovered);
+    stats.repairs = repaired.repairs;
+    stats.inserted = repaired.inserted;
+  }
   for (const Curve& c : result.curves) {
     for (std::size_t i = 0; i < c.indices.size(); ++i) {
       stats.boundary_length += distance(points[c.indices[i]], points[c.indices[(i + 1) % c.indices.size()]]);
     }
   }
-  stats.times.sculpture_ms = clock.lap_ms();
+  stats.times.refine_ms = clock.lap_ms();
   const StageTimes& s = stats.times;
-  stats.times.total_ms = s.delaunay_ms + s.boundary_complex_ms + s.enclosing_boundary_ms + s.inflate_ms + s.sculpture_ms;
+  stats.times.total_ms =
+      s.delaunay_ms + s.boundary_complex_ms + s.enclosing_boundary_ms + s.inflate_ms + s.sculpture_ms + s.refine_ms;
   return result;
 }
 

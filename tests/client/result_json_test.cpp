@@ -104,6 +104,9 @@ Result arbitrary_result(Rng& rng) {
   s.enclosing_triangles = rng.below(1000);
   s.inflated_triangles = rng.below(100);
   s.sculptured_triangles = rng.below(1000);
+  s.closing_edges = rng.below(30);
+  s.repairs = rng.below(200);
+  s.inserted = rng.below(20);
   const double awkward[] = {0.1, 1.0 / 3, 1e-300, 5e-324, 1e300, 123456789.125, 0};
   s.boundary_length = rng.below(2) ? rng.uniform(0, 1e6) : awkward[rng.below(7)];
   s.engine = rng.below(2) ? DelaunayEngine::subdiv2d : DelaunayEngine::cgal;
@@ -113,6 +116,7 @@ Result arbitrary_result(Rng& rng) {
   s.times.enclosing_boundary_ms = awkward[rng.below(7)];
   s.times.inflate_ms = rng.uniform(0, 1);
   s.times.sculpture_ms = rng.uniform(0, 1);
+  s.times.refine_ms = rng.uniform(0, 1);
   s.times.total_ms = rng.uniform(0, 100);
   if (rng.below(2)) {
     Stages st;

@@ -35,6 +35,9 @@ inline void expect_same(const Result& a, const Result& b, bool with_times) {
   EXPECT_EQ(s.enclosing_triangles, t.enclosing_triangles);
   EXPECT_EQ(s.inflated_triangles, t.inflated_triangles);
   EXPECT_EQ(s.sculptured_triangles, t.sculptured_triangles);
+  EXPECT_EQ(s.closing_edges, t.closing_edges);
+  EXPECT_EQ(s.repairs, t.repairs);
+  EXPECT_EQ(s.inserted, t.inserted);
   EXPECT_EQ(s.boundary_length, t.boundary_length);  // exactly: doubles survive JSON unchanged
   EXPECT_EQ(s.engine, t.engine);
   EXPECT_EQ(s.fallback_reason, t.fallback_reason);
@@ -44,6 +47,7 @@ inline void expect_same(const Result& a, const Result& b, bool with_times) {
     EXPECT_EQ(s.times.enclosing_boundary_ms, t.times.enclosing_boundary_ms);
     EXPECT_EQ(s.times.inflate_ms, t.times.inflate_ms);
     EXPECT_EQ(s.times.sculpture_ms, t.times.sculpture_ms);
+    EXPECT_EQ(s.times.refine_ms, t.times.refine_ms);
     EXPECT_EQ(s.times.total_ms, t.times.total_ms);
   }
   ASSERT_EQ(a.stages.has_value(), b.stages.has_value());

@@ -46,7 +46,8 @@ TEST(ResultJson, Stats) {
   EXPECT_EQ(keys_of(s),
             (std::set<std::string>{"points", "distinct_points", "triangles", "hull_points",
                                    "boundary_complex_edges", "boundary_complex_components", "pruned_edges",
-                                   "enclosing_triangles", "inflated_triangles", "sculptured_triangles",
+                                   "closing_edges", "enclosing_triangles", "inflated_triangles",
+                                   "sculptured_triangles", "repairs", "inserted",
                                    "boundary_length", "engine", "times_ms"}));
   EXPECT_EQ(s["points"], 4);
   EXPECT_EQ(s["triangles"], 2);
@@ -54,7 +55,7 @@ TEST(ResultJson, Stats) {
   EXPECT_EQ(s["engine"], to_string(r.stats.engine));
   EXPECT_EQ(keys_of(s["times_ms"]),
             (std::set<std::string>{"delaunay", "boundary_complex", "enclosing_boundary", "inflate",
-                                   "sculpture", "total"}));
+                                   "sculpture", "repair", "total"}));
 }
 
 TEST(ResultJson, WithoutTimesEqualInputsGiveEqualBytes) {

@@ -1,5 +1,5 @@
 # Deterministic shape and sampling generators shared by the tests and the benchmark.
-add_library(connect2d_test_support STATIC src/shapes.cpp)
+add_library(connect2d_test_support STATIC src/shapes.cpp src/quality.cpp)
 add_library(connect2d::test_support ALIAS connect2d_test_support)
 target_include_directories(connect2d_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(connect2d_test_support PUBLIC connect2d::core PRIVATE connect2d::warnings)

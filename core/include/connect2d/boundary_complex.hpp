@@ -34,6 +34,15 @@ BoundaryComplex boundary_complex(const Triangulation& t, const std::vector<Point
 std::size_t prune_boundary_complex(const Triangulation& t, const std::vector<Point>& points, Mode mode,
                                    BoundaryComplex& bc);
 
+// Puts every edge of the complex on a cycle. A closed curve has no bridge (an edge whose removal
+// disconnects the graph), but the greedy order can leave one: where close samples form small
+// cycles, the points at a wide gap already have two edges each when the gap's edge comes up, and
+// the complex stays a chain of beads open at the gap, which lets the exterior reach the shape's
+// inside. The shortest Delaunay edges that put bridges on a cycle are added, each only while it
+// covers a bridge not yet covered, within one component. Returns the number of edges added.
+// O(n log n).
+std::size_t close_boundary_complex(const Triangulation& t, const std::vector<Point>& points, BoundaryComplex& bc);
+
 std::vector<Edge> edges_of(const Triangulation& t, const BoundaryComplex& bc);
 
 }  // namespace connect2d

@@ -24,6 +24,9 @@ struct Options {
   // Remove edges from BC0 that are redundant under its constraints (see prune_boundary_complex).
   // Off gives the paper's Algorithm 1 unchanged.
   bool prune = true;
+  // Repair the sculptured boundary toward B_min: insert the points sculpturing left interior and
+  // apply shortening edge exchanges (see refine.hpp). Off gives the paper's B_out unchanged.
+  bool repair = true;
   // With DelaunayEngine::automatic, inputs larger than this use CGAL directly (see DelaunayOptions).
   std::size_t cgal_above = 5000;
   // Seeds the insertion order of the subdiv2d engine. Results do not depend on it for inputs in
@@ -37,6 +40,7 @@ struct StageTimes {
   double enclosing_boundary_ms = 0;
   double inflate_ms = 0;
   double sculpture_ms = 0;
+  double refine_ms = 0;  // the repair stage (refine.hpp)
   double total_ms = 0;
 };
 
@@ -48,9 +52,12 @@ struct Stats {
   std::size_t boundary_complex_edges = 0;
   std::size_t boundary_complex_components = 0;
   std::size_t pruned_edges = 0;  // removed from BC0 by pruning
+  std::size_t closing_edges = 0;  // added to BC0 so that every edge lies on a cycle
   std::size_t enclosing_triangles = 0;  // triangles inside B_e before inflating
   std::size_t inflated_triangles = 0;   // triangles added by inflating (and hole filling)
   std::size_t sculptured_triangles = 0;
+  std::size_t repairs = 0;   // edge exchanges that shortened the sculptured boundary (see refine.hpp)
+  std::size_t inserted = 0;  // points sculpturing left interior that the repair put on the curve
   double boundary_length = 0;
   DelaunayEngine engine = DelaunayEngine::subdiv2d;  // the engine that produced the triangulation
   // Why `auto` did not use subdiv2d; or, when subdiv2d ran, why its result holds only at its grid

@@ -22,6 +22,9 @@ nlohmann::json stats_json(const Stats& s, bool with_times) {
       {"enclosing_triangles", s.enclosing_triangles},
       {"inflated_triangles", s.inflated_triangles},
       {"sculptured_triangles", s.sculptured_triangles},
+      {"closing_edges", s.closing_edges},
+      {"repairs", s.repairs},
+      {"inserted", s.inserted},
       {"boundary_length", s.boundary_length},
       {"engine", to_string(s.engine)},
   };
@@ -33,6 +36,7 @@ nlohmann::json stats_json(const Stats& s, bool with_times) {
       {"enclosing_boundary", s.times.enclosing_boundary_ms},
       {"inflate", s.times.inflate_ms},
       {"sculpture", s.times.sculpture_ms},
+      {"repair", s.times.refine_ms},
       {"total", s.times.total_ms},
   };
   return out;

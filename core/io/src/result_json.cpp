@@ -128,6 +128,9 @@ Stats read_stats(const Reader& r, const json& v) {
   count_of("enclosing_triangles", s.enclosing_triangles);
   count_of("inflated_triangles", s.inflated_triangles);
   count_of("sculptured_triangles", s.sculptured_triangles);
+  count_of("closing_edges", s.closing_edges);
+  count_of("repairs", s.repairs);
+  count_of("inserted", s.inserted);
   if (const json* m = r.optional_member(v, "boundary_length")) s.boundary_length = r.number(*m, "stats.boundary_length");
   if (const json* m = r.optional_member(v, "engine")) {
     const std::string name = r.string(*m, "stats.engine");
@@ -146,6 +149,7 @@ Stats read_stats(const Reader& r, const json& v) {
     time_of("enclosing_boundary", s.times.enclosing_boundary_ms);
     time_of("inflate", s.times.inflate_ms);
     time_of("sculpture", s.times.sculpture_ms);
+    time_of("repair", s.times.refine_ms);
     time_of("total", s.times.total_ms);
   }
   return s;

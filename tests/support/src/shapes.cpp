@@ -399,6 +399,31 @@ Shape random_star(std::uint64_t seed, int spikes, double inner_min, double inner
   return Shape::polygon(std::move(v), "random_star");
 }
 
+Shape flower(int lobes, double amplitude) {
+  if (!(amplitude >= 0 && amplitude < 1)) throw std::invalid_argument("flower: amplitude outside [0, 1)");
+  return Shape::parametric(
+      [lobes, amplitude](double t) {
+        const double theta = kTwoPi * t;
+        const double r = 1 + amplitude * std::sin(lobes * theta);
+        return Point{r * std::cos(theta), r * std::sin(theta)};
+      },
+      "flower");
+}
+
+Shape spiral_band(double turns, double pitch, double width) {
+  if (!(width > 0 && width < pitch)) throw std::invalid_argument("spiral_band: width must be in (0, pitch)");
+  const int steps = static_cast<int>(std::ceil(turns * 96));
+  const double end = kTwoPi * turns;
+  auto at = [&](double theta, double offset) {
+    const double r = 0.25 + width / 2 + pitch * theta / kTwoPi + offset;
+    return Point{r * std::cos(theta), r * std::sin(theta)};
+  };
+  std::vector<Point> vertices;
+  for (int i = 0; i <= steps; ++i) vertices.push_back(at(end * i / steps, width / 2));
+  for (int i = steps; i >= 0; --i) vertices.push_back(at(end * i / steps, -width / 2));
+  return Shape::polygon(std::move(vertices), "spiral-band");
+}
+
 Shape random_polygon(std::uint64_t seed, int vertices, double r_min) {
   if (vertices < 3 || !(r_min > 0 && r_min <= 1)) {
     throw std::invalid_argument("random_polygon: need vertices >= 3 and 0 < r_min <= 1");
@@ -480,6 +505,14 @@ Sample sample_nonuniform(const Shape& shape, std::size_t n, double ratio, int pe
   for (std::size_t i = 0; i < n; ++i)
     targets[i] = cum.back() * static_cast<double>(i) / static_cast<double>(n);
   return sample_at(shape, invert_cumulative(cum, step, targets));
+}
+
+Sample sample_random(const Shape& shape, std::size_t n, std::uint64_t seed) {
+  Rng rng(seed);
+  std::vector<double> s(n);
+  for (double& v : s) v = rng.uniform() * shape.length();
+  std::sort(s.begin(), s.end());
+  return sample_at(shape, s);
 }
 
 Sample sample_jittered(const Shape& shape, std::size_t n, double jitter, std::uint64_t seed) {
@@ -633,6 +666,11 @@ void rotate(std::vector<Point>& points, double radians) {
   const double c = std::cos(radians);
   const double s = std::sin(radians);
   for (Point& p : points) p = {c * p.x - s * p.y, s * p.x + c * p.y};
+}
+
+void round_to_grid(std::vector<Point>& points, double step) {
+  if (!(step > 0)) throw std::invalid_argument("round_to_grid: step must be positive");
+  for (Point& p : points) p = {std::round(p.x / step) * step, std::round(p.y / step) * step};
 }
 
 Sample scale(Sample sample, double factor) {

@@ -17,10 +17,10 @@ namespace connect2d::io {
 // kept them, "stages": {"boundary_complex": [[a, b], ...], "enclosing_boundary": [...],
 // "inflated_boundary": [...]}. Indices refer to the input order. "stats" holds the counts of
 // connect2d::Stats under the same names (points, distinct_points, triangles, hull_points,
-// boundary_complex_edges, boundary_complex_components, pruned_edges, enclosing_triangles,
-// inflated_triangles, sculptured_triangles, boundary_length), "engine", "fallback_reason" (only
-// when there is one) and "times_ms": {"delaunay", "boundary_complex", "enclosing_boundary",
-// "inflate", "sculpture", "total"}. Keys come out in alphabetical order (nlohmann::json objects).
+// boundary_complex_edges, boundary_complex_components, pruned_edges, closing_edges,
+// enclosing_triangles, inflated_triangles, sculptured_triangles, repairs, inserted,
+// boundary_length), "engine", "fallback_reason" (only when there is one) and "times_ms":
+// {"delaunay", "boundary_complex", "enclosing_boundary", "inflate", "sculpture", "repair", "total"}. Keys come out in alphabetical order (nlohmann::json objects).
 // Without `with_times` "times_ms" is left out: what remains depends only on the points and the
 // options, so the same request gives byte-identical output on every run, machine and thread count.
 nlohmann::json to_json(const Result& result, bool with_stages, bool with_times = true);

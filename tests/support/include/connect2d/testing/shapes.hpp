@@ -114,6 +114,11 @@ Shape regular_star(int spikes, double outer, double inner);
 Shape random_star(std::uint64_t seed, int spikes, double inner_min = 0.3, double inner_max = 0.6);
 // Star-shaped simple polygon: `vertices` jittered angles with random radii in [r_min, 1].
 Shape random_polygon(std::uint64_t seed, int vertices, double r_min = 0.3);
+// r(theta) = 1 + amplitude sin(lobes theta): a flower with `lobes` petals (smooth).
+Shape flower(int lobes, double amplitude);
+// A band of the given width around the spiral r = 0.25 + pitch theta / 2 pi, `turns` turns long,
+// closed by straight caps: a narrow shape whose sides come back close to one another (polygon).
+Shape spiral_band(double turns, double pitch, double width);
 
 // --- Samplings (order = identity, counter-clockwise along the curve) ------------------------
 
@@ -127,6 +132,11 @@ Sample sample_nonuniform(const Shape& shape, std::size_t n, double ratio, int pe
 // n points at arc lengths (i + jitter * (u_i - 1/2)) * length / n, u_i uniform in [0, 1): for
 // jitter in [0, 1) the curve order is kept.
 Sample sample_jittered(const Shape& shape, std::size_t n, double jitter, std::uint64_t seed);
+
+// n points at independent uniformly random arc lengths, in curve order: the spacing varies as it
+// does when people click, scan or threshold along a curve (gaps from near zero to several times
+// the mean).
+Sample sample_random(const Shape& shape, std::size_t n, std::uint64_t seed);
 
 // --- Epsilon sampling (Theorem 2: eps < 0.5, local non-uniformity u < 1.609) ---------------
 
@@ -165,6 +175,9 @@ Sample rotate(Sample sample, double radians);
 void scale(std::vector<Point>& points, double factor);
 void translate(std::vector<Point>& points, Point offset);
 void rotate(std::vector<Point>& points, double radians);
+// Rounds every coordinate to the nearest multiple of `step` (> 0), as writing a fixed number of
+// decimals or snapping to pixels does. Points may coincide afterwards.
+void round_to_grid(std::vector<Point>& points, double step);
 
 // --- Unstructured workloads ----------------------------------------------------------------
 

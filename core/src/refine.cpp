@@ -1,0 +1,329 @@
+#include "connect2d/refine.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <deque>
+#include <limits>
+
+#include "connect2d/predicates.hpp"
+
+namespace connect2d {
+namespace {
+
+constexpr Index no_vertex = std::numeric_limits<Index>::max();
+
+// The Delaunay graph as sorted neighbour lists, so that an edge test is a binary search even at a
+// vertex of very high degree.
+class Neighbours {
+ public:
+  explicit Neighbours(const Triangulation& t) : first_(t.vertex_count() + 1, 0) {
+    using HalfEdge = Triangulation::HalfEdge;
+    const auto half_edges = static_cast<HalfEdge>(t.twin.size());
+    auto each_edge = [&](auto&& f) {
+      for (HalfEdge h = 0; h < half_edges; ++h) {
+        const HalfEdge o = t.twin_of(h);
+        if (o == Triangulation::none || h < o) f(t.origin(h), t.target(h));
+      }
+    };
+    each_edge([&](Index a, Index b) {
+      ++first_[a + 1];
+      ++first_[b + 1];
+    });
+    for (std::size_t v = 0; v + 1 < first_.size(); ++v) first_[v + 1] += first_[v];
+    list_.resize(first_.back());
+    std::vector<std::size_t> fill(first_.begin(), first_.end() - 1);
+    each_edge([&](Index a, Index b) {
+      list_[fill[a]++] = b;
+      list_[fill[b]++] = a;
+    });
+    for (std::size_t v = 0; v + 1 < first_.size(); ++v) {
+      std::sort(list_.begin() + static_cast<std::ptrdiff_t>(first_[v]),
+                list_.begin() + static_cast<std::ptrdiff_t>(first_[v + 1]));
+    }
+  }
+  const Index* begin(Index v) const { return list_.data() + first_[v]; }
+  const Index* end(Index v) const { return list_.data() + first_[v + 1]; }
+  bool adjacent(Index a, Index b) const { return std::binary_search(begin(a), end(a), b); }
+
+ private:
+  std::vector<std::size_t> first_;
+  std::vector<Index> list_;
+};
+
+// The cyclic order as an array with positions; a path is reversed on its shorter side.
+class Tour {
+ public:
+  Tour(std::vector<Index> order, std::size_t vertices) : order_(std::move(order)), pos_(vertices, no_vertex) {
+    for (std::size_t i = 0; i < order_.size(); ++i) pos_[order_[i]] = static_cast<Index>(i);
+  }
+  std::size_t size() const { return order_.size(); }
+  bool contains(Index v) const { return pos_[v] != no_vertex; }
+  Index succ(Index v) const { return order_[pos_[v] + 1 == order_.size() ? 0 : pos_[v] + 1]; }
+  Index pred(Index v) const { return order_[pos_[v] == 0 ? order_.size() - 1 : pos_[v] - 1]; }
+  Index step(Index v, bool forward) const { return forward ? succ(v) : pred(v); }
+  const std::vector<Index>& order() const { return order_; }
+  std::size_t work() const { return work_; }
+
+  // Removes edges {x1, x2} and {y1, y2} and adds {x1, y1} and {x2, y2}. Both removed edges must run
+  // the same way along the tour (x2 follows x1 exactly when y2 follows y1), which keeps one cycle.
+  void exchange(Index x1, Index x2, Index y1, Index y2) {
+    if (succ(x1) == x2) {
+      reverse_path(x2, y1);
+    } else {
+      reverse_path(x1, y2);
+    }
+  }
+
+ private:
+  // Reverses the path from u forward to v, or, when that is the longer side, the rest of the cycle,
+  // which gives the same cycle traversed the other way.
+  void reverse_path(Index u, Index v) {
+    const std::size_t m = order_.size();
+    std::size_t i = pos_[u];
+    std::size_t len = (pos_[v] + m - i) % m + 1;
+    if (2 * len > m) {
+      i = pos_[v] + 1 == m ? 0 : pos_[v] + 1;
+      len = m - len;
+    }
+    work_ += len;
+    for (std::size_t k = 0; k < len / 2; ++k) {
+      const std::size_t l = (i + k) % m, r = (i + len - 1 - k) % m;
+      std::swap(order_[l], order_[r]);
+      pos_[order_[l]] = static_cast<Index>(l);
+      pos_[order_[r]] = static_cast<Index>(r);
+    }
+  }
+
+  std::vector<Index> order_;
+  std::vector<Index> pos_;
+  std::size_t work_ = 0;
+};
+
+class Repair {
+ public:
+  Repair(const Triangulation& t, const std::vector<Point>& points)
+      : points_(points), graph_(t), vertices_(t.vertex_count()) {}
+
+  double d(Index a, Index b) const { return distance(points_[a], points_[b]); }
+
+  // Puts interior points on the cycle given by next/prev (no_vertex for points off it) between two
+  // consecutive boundary points that are both Delaunay neighbours, where the boundary grows least.
+  // A point whose neighbours are all interior may become insertable once one of them is inserted.
+  std::size_t insert(std::vector<Index>& next, std::vector<Index>& prev, std::vector<Index>& uncovered) const {
+    std::deque<Index> work(uncovered.begin(), uncovered.end());
+    std::vector<std::uint8_t> waiting(vertices_, 0);
+    for (Index v : uncovered) waiting[v] = 1;
+    std::size_t inserted = 0, stalled = 0;
+    while (!work.empty() && stalled <= work.size()) {
+      const Index p = work.front();
+      work.pop_front();
+      waiting[p] = 0;
+      Index best_x = no_vertex, best_y = no_vertex;
+      double best = std::numeric_limits<double>::infinity();
+      for (const Index* it = graph_.begin(p); it != graph_.end(p); ++it) {
+        const Index x = *it;
+        if (next[x] == no_vertex) continue;
+        const Index y = next[x];
+        if (!graph_.adjacent(p, y)) continue;
+        const double cost = d(x, p) + d(p, y) - d(x, y);
+        if (cost < best) {
+          best = cost;
+          best_x = x;
+          best_y = y;
+        }
+      }
+      if (best_x == no_vertex) {
+        work.push_back(p);
+        waiting[p] = 1;
+        ++stalled;
+        continue;
+      }
+      stalled = 0;
+      next[best_x] = p;
+      prev[p] = best_x;
+      next[p] = best_y;
+      prev[best_y] = p;
+      ++inserted;
+    }
+    std::vector<Index> left;
+    for (Index v : uncovered) {
+      if (next[v] == no_vertex) left.push_back(v);
+    }
+    uncovered.swap(left);
+    return inserted;
+  }
+
+  // Edge exchanges that shorten the cycle, each vertex examined until none of its exchanges helps
+  // (first improvement, with a queue of vertices whose edges changed).
+  std::size_t improve(Tour& tour) const {
+    const std::size_t m = tour.size();
+    if (m < 8) return 0;
+    // A bound on the elements moved by path reversals keeps the repair O(n log n) on any input;
+    // boundaries that are nearly right use a tiny fraction of it.
+    const double log_m = std::log2(static_cast<double>(m));
+    const auto budget = static_cast<std::size_t>(32.0 * static_cast<double>(m) * log_m) + 100000;
+    std::deque<Index> queue(tour.order().begin(), tour.order().end());
+    std::sort(queue.begin(), queue.end());
+    std::vector<std::uint8_t> queued(vertices_, 0);
+    for (Index v : queue) queued[v] = 1;
+    auto wake = [&](Index v) {
+      if (!queued[v]) {
+        queued[v] = 1;
+        queue.push_back(v);
+      }
+    };
+    std::size_t applied = 0;
+    while (!queue.empty() && tour.work() < budget) {
+      const Index a = queue.front();
+      queue.pop_front();
+      queued[a] = 0;
+      std::vector<Index> touched;
+      if (!improve_at(tour, a, touched)) continue;
+      ++applied;
+      for (Index v : touched) wake(v);
+      wake(a);
+    }
+    return applied;
+  }
+
+ private:
+  static bool better(double gain, double scale) { return gain > 1e-12 * scale; }
+
+  bool improve_at(Tour& tour, Index a, std::vector<Index>& touched) const {
+    for (bool forward : {true, false}) {
+      if (two_opt(tour, a, forward, touched)) return true;
+    }
+    for (std::size_t k = 1; k <= 3; ++k) {
+      for (bool forward : {true, false}) {
+        if (move_segment(tour, a, k, forward, touched)) return true;
+      }
+    }
+    return false;
+  }
+
+  // Removes {a, b} and {c, e} (b and e the neighbours of a and c on the same side) for {a, c} and {b, e}.
+  bool two_opt(Tour& tour, Index a, bool forward, std::vector<Index>& touched) const {
+    const Index b = tour.step(a, forward);
+    const Index back = tour.step(a, !forward);
+    const double ab = d(a, b);
+    for (const Index* it = graph_.begin(a); it != graph_.end(a); ++it) {
+      const Index c = *it;
+      if (c == b || c == back || !tour.contains(c)) continue;
+      const double ac = d(a, c);
+      if (ac >= ab) continue;
+      const Index e = tour.step(c, forward);
+      if (e == a || e == b || !graph_.adjacent(b, e)) continue;
+      const double ce = d(c, e);
+      const double gain = ab + ce - ac - d(b, e);
+      if (!better(gain, ab + ce)) continue;
+      tour.exchange(a, b, c, e);
+      touched = {a, b, c, e};
+      return true;
+    }
+    return false;
+  }
+
+  // Moves the k points from a onwards (in direction `forward`) between two consecutive points c, c2
+  // elsewhere, with a joined to c, when the cycle gets shorter.
+  bool move_segment(Tour& tour, Index a, std::size_t k, bool forward, std::vector<Index>& touched) const {
+    if (tour.size() < k + 5) return false;
+    Index seg[3] = {a, no_vertex, no_vertex};
+    for (std::size_t i = 1; i < k; ++i) seg[i] = tour.step(seg[i - 1], forward);
+    const Index z = seg[k - 1];
+    const Index p = tour.step(a, !forward), q = tour.step(z, forward);
+    const double removed = d(p, a) + d(z, q);
+    const double shortcut = d(p, q);
+    const double saved = removed - shortcut;
+    if (!(saved > 0)) return false;
+    auto in_segment = [&](Index v) {
+      for (std::size_t i = 0; i < k; ++i) {
+        if (seg[i] == v) return true;
+      }
+      return v == p || v == q;
+    };
+    bool pq_checked = false;
+    for (const Index* it = graph_.begin(a); it != graph_.end(a); ++it) {
+      const Index c = *it;
+      if (in_segment(c) || !tour.contains(c)) continue;
+      const double ac = d(a, c);
+      if (ac >= saved) continue;
+      for (bool side : {true, false}) {
+        const Index c2 = tour.step(c, side);
+        if (in_segment(c2) || !graph_.adjacent(z, c2)) continue;
+        const double cc2 = d(c, c2);
+        const double gain = saved + cc2 - ac - d(z, c2);
+        if (!better(gain, removed + cc2)) continue;
+        if (!pq_checked) {
+          if (!graph_.adjacent(p, q)) return false;
+          pq_checked = true;
+        }
+        // In the tour's own direction: P, S1..SK, Q and C, C2' consecutive.
+        const Index P = forward ? p : q, Q = forward ? q : p;
+        const Index S1 = forward ? a : z, SK = forward ? z : a;
+        const bool c_first = tour.succ(c) == c2;
+        const Index C = c_first ? c : c2, C2 = c_first ? c2 : c;
+        const Index joined_to_C = c_first ? a : z;
+        tour.exchange(P, S1, C, C2);  // P-C and S1-C2
+        tour.exchange(P, C, Q, SK);   // P-Q and C-SK: the segment now lies reversed between C and C2
+        if (joined_to_C == S1) tour.exchange(C, SK, S1, C2);
+        touched = {a, z, p, q, c, c2};
+        return true;
+      }
+    }
+    return false;
+  }
+
+  const std::vector<Point>& points_;
+  Neighbours graph_;
+  std::size_t vertices_;
+};
+
+// The curve counter-clockwise from its lowest index. The lexicographically smallest vertex of a
+// simple polygon is a strictly convex corner, so one exact orientation test there decides.
+Curve oriented(const std::vector<Index>& order, const std::vector<Point>& points) {
+  const std::size_t m = order.size();
+  std::size_t low = 0, extreme = 0;
+  for (std::size_t i = 1; i < m; ++i) {
+    if (order[i] < order[low]) low = i;
+    const Point& p = points[order[i]];
+    const Point& e = points[order[extreme]];
+    if (p.x < e.x || (p.x == e.x && p.y < e.y)) extreme = i;
+  }
+  const bool ccw = orient2d(points[order[(extreme + m - 1) % m]], points[order[extreme]],
+                            points[order[(extreme + 1) % m]]) > 0;
+  Curve curve;
+  curve.indices.reserve(m);
+  for (std::size_t i = 0; i < m; ++i) curve.indices.push_back(order[ccw ? (low + i) % m : (low + m - i) % m]);
+  return curve;
+}
+
+}  // namespace
+
+RefineStats refine(const Triangulation& t, const std::vector<Point>& points, Curve& curve,
+                   std::vector<Index>& uncovered) {
+  RefineStats stats;
+  if (curve.indices.size() < 3) return stats;
+  const Repair repair(t, points);
+  const std::size_t n = t.vertex_count();
+  std::vector<Index> next(n, no_vertex), prev(n, no_vertex);
+  const std::size_t m = curve.indices.size();
+  for (std::size_t i = 0; i < m; ++i) {
+    const Index a = curve.indices[i], b = curve.indices[(i + 1) % m];
+    next[a] = b;
+    prev[b] = a;
+  }
+  if (!uncovered.empty()) stats.inserted = repair.insert(next, prev, uncovered);
+  std::vector<Index> order;
+  order.reserve(m + stats.inserted);
+  Index v = curve.indices[0];
+  do {
+    order.push_back(v);
+    v = next[v];
+  } while (v != curve.indices[0]);
+  Tour tour(std::move(order), n);
+  stats.repairs = repair.improve(tour);
+  if (stats.repairs > 0 || stats.inserted > 0) curve = oriented(tour.order(), points);
+  return stats;
+}
+
+}  // namespace connect2d
