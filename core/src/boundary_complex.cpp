@@ -272,7 +272,8 @@ std::size_t prune_boundary_complex(const Triangulation& t, const std::vector<Poi
   return removed.size() - restored - exchanges;
 }
 
-std::size_t close_boundary_complex(const Triangulation& t, const std::vector<Point>& points, BoundaryComplex& bc) {
+std::size_t close_boundary_complex(const Triangulation& t, const std::vector<Point>& points, BoundaryComplex& bc,
+                                  bool ends_first) {
   using HalfEdge = Triangulation::HalfEdge;
   const std::size_t n = t.vertex_count();
   const auto half_edges = static_cast<HalfEdge>(t.twin.size());
@@ -392,10 +393,10 @@ std::size_t close_boundary_complex(const Triangulation& t, const std::vector<Poi
   }
   // Kruskal over the forest: the shortest Delaunay edges between two blocks of one component are
   // taken while they put bridges on a cycle. The blocks on the tree path between the two ends merge
-  // into the block nearest the root, so every bridge is covered once.
-  DisjointSets merged(blocks);
-  std::vector<Index> top(blocks);
-  std::iota(top.begin(), top.end(), Index{0});
+  // into the block nearest the root, so every bridge is covered once. With `ends_first`, a first
+  // pass takes only edges between two leaves of the forest (the ends of chains).
+  std::vector<std::uint32_t> tree_degree(blocks);
+  for (Index b = 0; b < blocks; ++b) tree_degree[b] = static_cast<std::uint32_t>(tree[b].size());
   std::vector<WeightedEdge> candidates;
   for (HalfEdge h = 0; h < half_edges; ++h) {
     const HalfEdge o = t.twin_of(h);
@@ -406,25 +407,36 @@ std::size_t close_boundary_complex(const Triangulation& t, const std::vector<Poi
     candidates.push_back({distance(points[a], points[b]), h});
   }
   sort_by_length(candidates, t);
+  DisjointSets merged(blocks);
+  std::vector<Index> top(blocks);
+  std::iota(top.begin(), top.end(), Index{0});
   std::size_t added = 0;
   std::size_t open = bridges;
-  for (const WeightedEdge& e : candidates) {
-    if (open == 0) break;
-    Index a = top[merged.find(block[t.origin(e.h)])], b = top[merged.find(block[t.target(e.h)])];
-    if (a == b) continue;
-    while (a != b) {
-      if (depth[a] < depth[b]) std::swap(a, b);
-      const Index up = top[merged.find(parent[a])];
-      merged.unite(a, up);
-      top[merged.find(up)] = up;
-      --open;
-      a = up;
+  for (const bool leaves_only : {true, false}) {
+    if (leaves_only && !ends_first) continue;
+    for (const WeightedEdge& e : candidates) {
+      if (open == 0) break;
+      Index a = top[merged.find(block[t.origin(e.h)])], b = top[merged.find(block[t.target(e.h)])];
+      if (a == b || (leaves_only && (tree_degree[a] > 1 || tree_degree[b] > 1))) continue;
+      std::uint32_t degree = 0, path = 0;
+      degree += tree_degree[a] + tree_degree[b];
+      while (a != b) {
+        if (depth[a] < depth[b]) std::swap(a, b);
+        const Index up = top[merged.find(parent[a])];
+        if (up != b) degree += tree_degree[up];
+        merged.unite(a, up);
+        top[merged.find(up)] = up;
+        ++path;
+        a = up;
+      }
+      tree_degree[a] = degree - 2 * path;
+      open -= path;
+      bc.contains[static_cast<std::size_t>(e.h)] = 1;
+      const HalfEdge o = t.twin_of(e.h);
+      if (o != Triangulation::none) bc.contains[static_cast<std::size_t>(o)] = 1;
+      ++bc.edge_count;
+      ++added;
     }
-    bc.contains[static_cast<std::size_t>(e.h)] = 1;
-    const HalfEdge o = t.twin_of(e.h);
-    if (o != Triangulation::none) bc.contains[static_cast<std::size_t>(o)] = 1;
-    ++bc.edge_count;
-    ++added;
   }
   return added;
 }

@@ -29,6 +29,56 @@ class Stopwatch {
   std::chrono::steady_clock::time_point last_ = std::chrono::steady_clock::now();
 };
 
+// Stages 3 to 6 on a given BC0: enclosing boundary, inflating, sculpturing, repair. Fills the
+// curves, uncovered points, their stats and stages of `result`; times are added to its stats.
+void run_stages(const Triangulation& t, const std::vector<Point>& points, const Options& options,
+                const BoundaryComplex& bc, Result& result, Stopwatch& clock) {
+  Stats& stats = result.stats;
+  stats.boundary_complex_edges = bc.edge_count;
+  stats.boundary_complex_components = bc.component_count;
+  Boundary boundary(t, points, enclosing_boundary(t, bc, options.mode), &bc);
+  stats.enclosing_triangles = boundary.inside_count();
+  if (options.stages) {
+    result.stages.emplace();
+    result.stages->boundary_complex = edges_of(t, bc);
+    result.stages->enclosing_boundary = boundary.edges();
+  }
+  stats.times.enclosing_boundary_ms += clock.lap_ms();
+
+  stats.inflated_triangles = inflate(boundary);
+  boundary.forget_complex();
+  if (options.mode == Mode::single) stats.inflated_triangles += fill_holes(boundary);
+  if (options.stages) result.stages->inflated_boundary = boundary.edges();
+  stats.times.inflate_ms += clock.lap_ms();
+
+  stats.sculptured_triangles = sculpture(boundary);
+  result.curves = boundary.loops();
+  // Every triangulated point not on a curve is reported: normally the interior points sculpturing
+  // could not reach, but whatever the cause, no point is dropped silently.
+  std::vector<std::uint8_t> on_curve(t.vertex_count(), 0);
+  for (const Curve& c : result.curves) {
+    for (Index v : c.indices) on_curve[v] = 1;
+  }
+  result.uncovered.clear();
+  for (Index v = 0; v < t.vertex_count(); ++v) {
+    if (!on_curve[v] && t.vertex_edge[v] != Triangulation::none) result.uncovered.push_back(v);
+  }
+  stats.times.sculpture_ms += clock.lap_ms();
+
+  if (options.repair && options.mode == Mode::single && result.curves.size() == 1) {
+    const RefineStats repaired = refine(t, points, result.curves[0], result.uncovered);
+    stats.repairs = repaired.repairs;
+    stats.inserted = repaired.inserted;
+  }
+  stats.boundary_length = 0;
+  for (const Curve& c : result.curves) {
+    for (std::size_t i = 0; i < c.indices.size(); ++i) {
+      stats.boundary_length += distance(points[c.indices[i]], points[c.indices[(i + 1) % c.indices.size()]]);
+    }
+  }
+  stats.times.refine_ms += clock.lap_ms();
+}
+
 }  // namespace
 
 Result reconstruct(const std::vector<Point>& input, const Options& options) {
@@ -60,50 +110,34 @@ Result reconstruct(const std::vector<Point>& input, const Options& options) {
 
   BoundaryComplex bc = boundary_complex(t, points, options.mode);
   if (options.prune) stats.pruned_edges = prune_boundary_complex(t, points, options.mode, bc);
-  if (options.repair) stats.closing_edges = close_boundary_complex(t, points, bc);
-  stats.boundary_complex_edges = bc.edge_count;
-  stats.boundary_complex_components = bc.component_count;
   stats.times.boundary_complex_ms = clock.lap_ms();
 
-  Boundary boundary(t, points, enclosing_boundary(t, bc, options.mode), &bc);
-  stats.enclosing_triangles = boundary.inside_count();
-  if (options.stages) {
-    result.stages.emplace();
-    result.stages->boundary_complex = edges_of(t, bc);
-    result.stages->enclosing_boundary = boundary.edges();
-  }
-  stats.times.enclosing_boundary_ms = clock.lap_ms();
-
-  stats.inflated_triangles = inflate(boundary);
-  boundary.forget_complex();
-  if (options.mode == Mode::single) stats.inflated_triangles += fill_holes(boundary);
-  if (options.stages) result.stages->inflated_boundary = boundary.edges();
-  stats.times.inflate_ms = clock.lap_ms();
-
-  stats.sculptured_triangles = sculpture(boundary);
-  result.curves = boundary.loops();
-  // Every triangulated point not on a curve is reported: normally the interior points sculpturing
-  // could not reach, but whatever the cause, no point is dropped silently.
-  std::vector<std::uint8_t> on_curve(t.vertex_count(), 0);
-  for (const Curve& c : result.curves) {
-    for (Index v : c.indices) on_curve[v] = 1;
-  }
-  for (Index v = 0; v < t.vertex_count(); ++v) {
-    if (!on_curve[v] && t.vertex_edge[v] != Triangulation::none) result.uncovered.push_back(v);
-  }
-  stats.times.sculpture_ms = clock.lap_ms();
-
-  if (options.repair && options.mode == Mode::single && result.curves.size() == 1) {
-    const RefineStats repaired = refine(t, points, result.curves[0], result.uncovered);
-    stats.repairs = repaired.repairs;
-    stats.inserted = repaired.inserted;
-  }
-  for (const Curve& c : result.curves) {
-    for (std::size_t i = 0; i < c.indices.size(); ++i) {
-      stats.boundary_length += distance(points[c.indices[i]], points[c.indices[(i + 1) % c.indices.size()]]);
+  if (!options.repair) {
+    run_stages(t, points, options, bc, result, clock);
+  } else {
+    // Where BC0 has bridges there are two ways to close it (see close_boundary_complex): ends of
+    // chains first, which closes a chain open at a gap, or shortest edges first, which keeps
+    // small spurs local. Both run; the result with fewer uncovered points, then the shorter
+    // boundary, is kept.
+    BoundaryComplex local = bc;
+    const std::size_t added = close_boundary_complex(t, points, local, false);
+    stats.times.boundary_complex_ms += clock.lap_ms();
+    if (added == 0) {
+      run_stages(t, points, options, local, result, clock);
+    } else {
+      Result other = result;
+      other.stats.closing_edges = added;
+      run_stages(t, points, options, local, other, clock);
+      stats.closing_edges = close_boundary_complex(t, points, bc, true);
+      stats.times.boundary_complex_ms += clock.lap_ms();
+      run_stages(t, points, options, bc, result, clock);
+      if (std::make_pair(other.uncovered.size(), other.stats.boundary_length) <
+          std::make_pair(result.uncovered.size(), result.stats.boundary_length)) {
+        other.stats.times = result.stats.times;  // the time both took
+        result = std::move(other);
+      }
     }
   }
-  stats.times.refine_ms = clock.lap_ms();
   const StageTimes& s = stats.times;
   stats.times.total_ms =
       s.delaunay_ms + s.boundary_complex_ms + s.enclosing_boundary_ms + s.inflate_ms + s.sculpture_ms + s.refine_ms;

@@ -118,32 +118,14 @@ class Repair {
       const Index p = work.front();
       work.pop_front();
       waiting[p] = 0;
-      Index best_x = no_vertex, best_y = no_vertex;
-      double best = std::numeric_limits<double>::infinity();
-      for (const Index* it = graph_.begin(p); it != graph_.end(p); ++it) {
-        const Index x = *it;
-        if (next[x] == no_vertex) continue;
-        const Index y = next[x];
-        if (!graph_.adjacent(p, y)) continue;
-        const double cost = d(x, p) + d(p, y) - d(x, y);
-        if (cost < best) {
-          best = cost;
-          best_x = x;
-          best_y = y;
-        }
-      }
-      if (best_x == no_vertex) {
-        work.push_back(p);
-        waiting[p] = 1;
-        ++stalled;
+      if (insert_between(p, next, prev) || insert_in_place_of(p, next, prev)) {
+        stalled = 0;
+        ++inserted;
         continue;
       }
-      stalled = 0;
-      next[best_x] = p;
-      prev[p] = best_x;
-      next[p] = best_y;
-      prev[best_y] = p;
-      ++inserted;
+      work.push_back(p);
+      waiting[p] = 1;
+      ++stalled;
     }
     std::vector<Index> left;
     for (Index v : uncovered) {
@@ -151,6 +133,77 @@ class Repair {
     }
     uncovered.swap(left);
     return inserted;
+  }
+
+  // Inserts p between two consecutive boundary points that are both its Delaunay neighbours, where
+  // the boundary grows least. False when there are none.
+  bool insert_between(Index p, std::vector<Index>& next, std::vector<Index>& prev) const {
+    Index best_x = no_vertex;
+    double best = std::numeric_limits<double>::infinity();
+    for (const Index* it = graph_.begin(p); it != graph_.end(p); ++it) {
+      const Index x = *it;
+      if (next[x] == no_vertex || !graph_.adjacent(p, next[x])) continue;
+      const double cost = d(x, p) + d(p, next[x]) - d(x, next[x]);
+      if (cost < best) {
+        best = cost;
+        best_x = x;
+      }
+    }
+    if (best_x == no_vertex) return false;
+    link(best_x, p, next, prev);
+    return true;
+  }
+
+  // Sculpturing stops at a point none of whose Delaunay triangles has its far edge on the
+  // boundary, so no single insertion reaches it. One exchange often does: p takes the place of a
+  // boundary neighbour y (x, y, z becomes x, p, z), and y goes between two consecutive boundary
+  // points elsewhere that are both its neighbours. The cheapest such pair of moves is applied.
+  bool insert_in_place_of(Index p, std::vector<Index>& next, std::vector<Index>& prev) const {
+    double best = std::numeric_limits<double>::infinity();
+    Index best_y = no_vertex, best_a = no_vertex;
+    for (const Index* it = graph_.begin(p); it != graph_.end(p); ++it) {
+      const Index x = *it;
+      if (next[x] == no_vertex) continue;
+      for (const bool forward : {true, false}) {
+        const Index y = forward ? next[x] : prev[x];
+        const Index z = forward ? next[y] : prev[y];
+        if (z == x || !graph_.adjacent(p, z)) continue;
+        const double swap = d(x, p) + d(p, z) - d(x, y) - d(y, z);
+        // y goes between a and its successor on the cycle after the swap.
+        for (const Index* jt = graph_.begin(y); jt != graph_.end(y); ++jt) {
+          const Index a = *jt;
+          if (next[a] == no_vertex || a == y) continue;
+          // The successor of a once p has replaced y.
+          const Index b = a == prev[y] ? p : next[a];
+          if (!graph_.adjacent(y, b)) continue;
+          const double cost = swap + d(a, y) + d(y, b) - d(a, b);
+          if (cost < best) {
+            best = cost;
+            best_y = y;
+            best_a = a;
+          }
+        }
+      }
+    }
+    if (best_y == no_vertex) return false;
+    // Replace y by p, then link y after best_a.
+    const Index y = best_y;
+    const Index before = prev[y], after = next[y];
+    next[before] = p;
+    prev[p] = before;
+    next[p] = after;
+    prev[after] = p;
+    next[y] = prev[y] = no_vertex;
+    link(best_a, y, next, prev);
+    return true;
+  }
+
+  static void link(Index x, Index p, std::vector<Index>& next, std::vector<Index>& prev) {
+    const Index y = next[x];
+    next[x] = p;
+    prev[p] = x;
+    next[p] = y;
+    prev[y] = p;
   }
 
   // Edge exchanges that shorten the cycle, each vertex examined until none of its exchanges helps
@@ -305,24 +358,35 @@ RefineStats refine(const Triangulation& t, const std::vector<Point>& points, Cur
   if (curve.indices.size() < 3) return stats;
   const Repair repair(t, points);
   const std::size_t n = t.vertex_count();
-  std::vector<Index> next(n, no_vertex), prev(n, no_vertex);
-  const std::size_t m = curve.indices.size();
-  for (std::size_t i = 0; i < m; ++i) {
-    const Index a = curve.indices[i], b = curve.indices[(i + 1) % m];
-    next[a] = b;
-    prev[b] = a;
+  std::vector<Index> order = curve.indices;
+  // Insertions and exchanges alternate: an exchange can give a stuck point the consecutive
+  // neighbours it needs, and an insertion opens new exchanges.
+  for (int round = 0;; ++round) {
+    if (!uncovered.empty() && round < 4) {
+      std::vector<Index> next(n, no_vertex), prev(n, no_vertex);
+      const std::size_t m = order.size();
+      for (std::size_t i = 0; i < m; ++i) {
+        next[order[i]] = order[(i + 1) % m];
+        prev[order[(i + 1) % m]] = order[i];
+      }
+      const std::size_t inserted = repair.insert(next, prev, uncovered);
+      if (round > 0 && inserted == 0) break;
+      stats.inserted += inserted;
+      const Index start = order[0];
+      order.clear();
+      Index v = start;
+      do {
+        order.push_back(v);
+        v = next[v];
+      } while (v != start);
+    } else if (round > 0) {
+      break;
+    }
+    Tour tour(std::move(order), n);
+    stats.repairs += repair.improve(tour);
+    order = tour.order();
   }
-  if (!uncovered.empty()) stats.inserted = repair.insert(next, prev, uncovered);
-  std::vector<Index> order;
-  order.reserve(m + stats.inserted);
-  Index v = curve.indices[0];
-  do {
-    order.push_back(v);
-    v = next[v];
-  } while (v != curve.indices[0]);
-  Tour tour(std::move(order), n);
-  stats.repairs = repair.improve(tour);
-  if (stats.repairs > 0 || stats.inserted > 0) curve = oriented(tour.order(), points);
+  if (stats.repairs > 0 || stats.inserted > 0) curve = oriented(order, points);
   return stats;
 }
 

@@ -35,13 +35,17 @@ std::size_t prune_boundary_complex(const Triangulation& t, const std::vector<Poi
                                    BoundaryComplex& bc);
 
 // Puts every edge of the complex on a cycle. A closed curve has no bridge (an edge whose removal
-// disconnects the graph), but the greedy order can leave one: where close samples form small
-// cycles, the points at a wide gap already have two edges each when the gap's edge comes up, and
-// the complex stays a chain of beads open at the gap, which lets the exterior reach the shape's
-// inside. The shortest Delaunay edges that put bridges on a cycle are added, each only while it
-// covers a bridge not yet covered, within one component. Returns the number of edges added.
-// O(n log n).
-std::size_t close_boundary_complex(const Triangulation& t, const std::vector<Point>& points, BoundaryComplex& bc);
+// disconnects the graph), but the greedy order can leave bridges, in two typical ways. Where close
+// samples form small cycles, the points at a wide gap already have two edges each when the gap's
+// edge comes up, and the complex stays a chain of beads open at the gap, which lets the exterior
+// reach the inside of the shape; the gap's edge joins the two ends of the chain, leaves of the tree
+// that the bridges make of the complex's blocks. Elsewhere a small spur hangs off the curve by a
+// bridge and a short edge next to it closes it. Delaunay edges are added, shortest first, each only
+// while it puts a bridge not yet covered on a cycle, within one component; with `ends_first`, edges
+// between two leaves of that tree go first. Returns the number of edges added (0 exactly when the
+// complex has no bridge). O(n log n).
+std::size_t close_boundary_complex(const Triangulation& t, const std::vector<Point>& points, BoundaryComplex& bc,
+                                   bool ends_first);
 
 std::vector<Edge> edges_of(const Triangulation& t, const BoundaryComplex& bc);
 
