@@ -45,9 +45,23 @@ class Neighbours {
   const Index* end(Index v) const { return list_.data() + first_[v + 1]; }
   bool adjacent(Index a, Index b) const { return std::binary_search(begin(a), end(a), b); }
 
+  // Marks a Delaunay edge as crossed by an edge of the cycle that is not a Delaunay edge, so that
+  // no exchange takes it while that edge is there.
+  void block(Index a, Index b) {
+    if (blocked_.empty()) blocked_.assign(list_.size(), 0);
+    blocked_[slot(a, b)] = 1;
+    blocked_[slot(b, a)] = 1;
+  }
+  bool blocked(Index a, Index b) const { return !blocked_.empty() && blocked_[slot(a, b)] != 0; }
+  void unblock_all() { blocked_.clear(); }
+
  private:
+  std::size_t slot(Index a, Index b) const {
+    return static_cast<std::size_t>(std::lower_bound(begin(a), end(a), b) - list_.data());
+  }
   std::vector<std::size_t> first_;
   std::vector<Index> list_;
+  std::vector<std::uint8_t> blocked_;
 };
 
 // The cyclic order as an array with positions; a path is reversed on its shorter side.
@@ -102,7 +116,7 @@ class Tour {
 class Repair {
  public:
   Repair(const Triangulation& t, const std::vector<Point>& points)
-      : points_(points), graph_(t), vertices_(t.vertex_count()) {}
+      : t_(t), points_(points), graph_(t), vertices_(t.vertex_count()) {}
 
   double d(Index a, Index b) const { return distance(points_[a], points_[b]); }
 
@@ -118,7 +132,7 @@ class Repair {
       const Index p = work.front();
       work.pop_front();
       waiting[p] = 0;
-      if (insert_between(p, next, prev) || insert_in_place_of(p, next, prev)) {
+      if (insert_between(p, next, prev) || insert_in_place_of(p, next, prev) || insert_visible(p, next, prev)) {
         stalled = 0;
         ++inserted;
         continue;
@@ -143,6 +157,7 @@ class Repair {
     for (const Index* it = graph_.begin(p); it != graph_.end(p); ++it) {
       const Index x = *it;
       if (next[x] == no_vertex || !graph_.adjacent(p, next[x])) continue;
+      if (graph_.blocked(x, p) || graph_.blocked(p, next[x])) continue;
       const double cost = d(x, p) + d(p, next[x]) - d(x, next[x]);
       if (cost < best) {
         best = cost;
@@ -167,7 +182,7 @@ class Repair {
       for (const bool forward : {true, false}) {
         const Index y = forward ? next[x] : prev[x];
         const Index z = forward ? next[y] : prev[y];
-        if (z == x || !graph_.adjacent(p, z)) continue;
+        if (z == x || !graph_.adjacent(p, z) || graph_.blocked(x, p) || graph_.blocked(p, z)) continue;
         const double swap = d(x, p) + d(p, z) - d(x, y) - d(y, z);
         // y goes between a and its successor on the cycle after the swap.
         for (const Index* jt = graph_.begin(y); jt != graph_.end(y); ++jt) {
@@ -175,7 +190,7 @@ class Repair {
           if (next[a] == no_vertex || a == y) continue;
           // The successor of a once p has replaced y.
           const Index b = a == prev[y] ? p : next[a];
-          if (!graph_.adjacent(y, b)) continue;
+          if (!graph_.adjacent(y, b) || graph_.blocked(a, y) || graph_.blocked(y, b)) continue;
           const double cost = swap + d(a, y) + d(y, b) - d(a, b);
           if (cost < best) {
             best = cost;
@@ -198,6 +213,33 @@ class Repair {
     return true;
   }
 
+  // The last resort: p between a boundary neighbour x and the next point y on either side, with a
+  // straight edge from p to y that is not a Delaunay edge but crosses nothing.
+  bool insert_visible(Index p, std::vector<Index>& next, std::vector<Index>& prev) const {
+    auto on_cycle = [&](Index u, Index w) { return next[u] == w || prev[u] == w; };
+    double best = std::numeric_limits<double>::infinity();
+    Index best_x = no_vertex, best_y = no_vertex;
+    for (const Index* it = graph_.begin(p); it != graph_.end(p); ++it) {
+      const Index x = *it;
+      if (next[x] == no_vertex || graph_.blocked(x, p)) continue;
+      for (const Index y : {next[x], prev[x]}) {
+        const double cost = d(x, p) + d(p, y) - d(x, y);
+        if (cost >= best || graph_.adjacent(p, y) || !clear(p, y, on_cycle)) continue;
+        best = cost;
+        best_x = x;
+        best_y = y;
+      }
+    }
+    if (best_x == no_vertex) return false;
+    link(next[best_x] == best_y ? best_x : best_y, p, next, prev);
+    extra_.push_back({std::min(p, best_y), std::max(p, best_y)});
+    walk(p, best_y, [&](Index u, Index w) {
+      graph_.block(u, w);
+      return true;
+    });
+    return true;
+  }
+
   static void link(Index x, Index p, std::vector<Index>& next, std::vector<Index>& prev) {
     const Index y = next[x];
     next[x] = p;
@@ -211,6 +253,7 @@ class Repair {
   std::size_t improve(Tour& tour) const {
     const std::size_t m = tour.size();
     if (m < 8) return 0;
+    if (!extra_.empty()) block_crossed(tour);
     // A bound on the elements moved by path reversals keeps the repair O(n log n) on any input;
     // boundaries that are nearly right use a tiny fraction of it.
     const double log_m = std::log2(static_cast<double>(m));
@@ -269,6 +312,7 @@ class Repair {
       const double ce = d(c, e);
       const double gain = ab + ce - ac - d(b, e);
       if (!better(gain, ab + ce)) continue;
+      if (graph_.blocked(a, c) || graph_.blocked(b, e)) continue;
       tour.exchange(a, b, c, e);
       touched = {a, b, c, e};
       return true;
@@ -310,6 +354,7 @@ class Repair {
           if (!graph_.adjacent(p, q)) return false;
           pq_checked = true;
         }
+        if (graph_.blocked(p, q) || graph_.blocked(a, c) || graph_.blocked(z, c2)) continue;
         // In the tour's own direction: P, S1..SK, Q and C, C2' consecutive.
         const Index P = forward ? p : q, Q = forward ? q : p;
         const Index S1 = forward ? a : z, SK = forward ? z : a;
@@ -326,9 +371,77 @@ class Repair {
     return false;
   }
 
+  // Walks from p to y (not a Delaunay edge) through the triangles the segment crosses, calling
+  // visit(u, w) for each Delaunay edge it crosses properly; false when the segment passes through
+  // a point, when visit says stop, or after a few hundred triangles (which keeps each walk O(1)).
+  template <typename Visit>
+  bool walk(Index p, Index y, Visit&& visit) const {
+    using HalfEdge = Triangulation::HalfEdge;
+    const Point& a = points_[p];
+    const Point& b = points_[y];
+    // The triangle at p whose wedge holds the direction to y.
+    HalfEdge cross = Triangulation::none;
+    const HalfEdge first = t_.vertex_edge[p];
+    HalfEdge h = first;
+    do {
+      const Index u = t_.target(h), w = t_.origin(Triangulation::prev(h));
+      const int ou = orient2d(a, points_[u], b), ow = orient2d(a, points_[w], b);
+      if (ou == 0 && (points_[u].x - a.x) * (b.x - a.x) + (points_[u].y - a.y) * (b.y - a.y) > 0) return false;
+      if (ou > 0 && ow < 0) {
+        cross = Triangulation::next(h);  // u -> w, opposite p
+        break;
+      }
+      h = t_.next_around(h);
+    } while (h != Triangulation::none && h != first);
+    if (cross == Triangulation::none) return false;
+    for (int steps = 0; steps < 512; ++steps) {
+      const Index u = t_.origin(cross), w = t_.target(cross);
+      if (!visit(u, w)) return false;
+      const HalfEdge in = t_.twin_of(cross);  // w -> u in the next triangle
+      if (in == Triangulation::none) return false;
+      const Index z = t_.target(Triangulation::next(in));
+      if (z == y) return true;
+      const int sz = orient2d(a, b, points_[z]);
+      if (sz == 0) return false;
+      const int su = orient2d(a, b, points_[u]);
+      cross = sz == su ? Triangulation::prev(in) : Triangulation::next(in);
+    }
+    return false;
+  }
+
+  // Whether the segment from p to y crosses no edge of the cycle and passes through no point.
+  template <typename OnCycle>
+  bool clear(Index p, Index y, OnCycle&& on_cycle) const {
+    for (const Edge& e : extra_) {
+      if (!on_cycle(e.a, e.b) || e.a == p || e.b == p || e.a == y || e.b == y) continue;
+      if (segments_intersect(points_[p], points_[y], points_[e.a], points_[e.b])) return false;
+    }
+    return walk(p, y, [&](Index u, Index w) { return !on_cycle(u, w); });
+  }
+
+  // Marks the Delaunay edges crossed by the cycle's non-Delaunay edges, dropping those that
+  // exchanges have removed from the cycle.
+  void block_crossed(const Tour& tour) const {
+    graph_.unblock_all();
+    std::vector<Edge> kept;
+    for (const Edge& e : extra_) {
+      if (tour.succ(e.a) != e.b && tour.pred(e.a) != e.b) continue;
+      kept.push_back(e);
+      walk(e.a, e.b, [&](Index u, Index w) {
+        graph_.block(u, w);
+        return true;
+      });
+    }
+    extra_.swap(kept);
+  }
+
+  const Triangulation& t_;
   const std::vector<Point>& points_;
-  Neighbours graph_;
+  mutable Neighbours graph_;
   std::size_t vertices_;
+  // Edges of the cycle that are not Delaunay edges (from insertions that needed one); every later
+  // exchange is checked against them. Few or none.
+  mutable std::vector<Edge> extra_;
 };
 
 // The curve counter-clockwise from its lowest index. The lexicographically smallest vertex of a

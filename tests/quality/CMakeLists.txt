@@ -2,3 +2,11 @@ add_executable(connect2d_quality_tests quality_test.cpp)
 target_link_libraries(connect2d_quality_tests PRIVATE connect2d::core connect2d::warnings GTest::gtest_main)
 target_compile_definitions(connect2d_quality_tests PRIVATE CONNECT2D_SHARED_DATA="${CONNECT2D_SHARED_DATA}")
 gtest_discover_tests(connect2d_quality_tests TEST_PREFIX "quality." DISCOVERY_MODE PRE_TEST PROPERTIES LABELS quality)
+
+# Random and rounded samples of generated curves, scored against their true polygons.
+add_executable(connect2d_robustness_tests robustness_test.cpp)
+target_link_libraries(connect2d_robustness_tests PRIVATE connect2d::test_support connect2d::warnings GTest::gtest_main)
+if(CONNECT2D_SANITIZE)
+  target_compile_definitions(connect2d_robustness_tests PRIVATE CONNECT2D_SANITIZED=1)
+endif()
+gtest_discover_tests(connect2d_robustness_tests TEST_PREFIX "quality." DISCOVERY_MODE PRE_TEST PROPERTIES LABELS quality)

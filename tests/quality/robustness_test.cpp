@@ -1,0 +1,237 @@
+// Reconstruction of the samples people actually send: independent random positions along a curve
+// (gaps from near zero to several times the mean), optionally rounded to a grid as writing a few
+// decimals or snapping to pixels does. Seeded cases over four families of closed curves (smooth,
+// sharp-cornered, narrow, spiral), n from 50 to 20,000, scored against the true polygon through the
+// same points: area IoU, length ratio and faithful order. Where the samples are dense enough for a
+// person to see the curve (largest gap below half the smallest feature), the result must match:
+// IoU >= 0.99 and length ratio <= 1.02 in at least 99% of the cases. Prints the table.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <fstream>
+#include <functional>
+#include <map>
+#include <string>
+#include <tuple>
+
+#include "connect2d/invariants.hpp"
+#include "connect2d/reconstruct.hpp"
+#include "connect2d/testing/quality.hpp"
+#include "connect2d/testing/shapes.hpp"
+
+using namespace connect2d;
+namespace t = connect2d::testing;
+
+namespace {
+
+struct Family {
+  const char* name;
+  std::function<t::Shape(std::uint64_t seed, t::Rng& rng)> make;
+};
+
+const std::vector<Family>& families() {
+  static const std::vector<Family> all = {
+      {"smooth",
+       [](std::uint64_t seed, t::Rng& rng) {
+         switch (seed % 4) {
+           case 0: return t::blob(seed, 5, rng.uniform(0.1, 0.35));
+           case 1: return t::ellipse(1.0, rng.uniform(0.4, 1.0));
+           case 2: return t::flower(3 + static_cast<int>(rng.below(5)), rng.uniform(0.1, 0.25));
+           default: return t::superellipse(1.0, rng.uniform(0.5, 1.0), rng.uniform(2.5, 5.0));
+         }
+       }},
+      {"sharp",
+       [](std::uint64_t seed, t::Rng& rng) {
+         switch (seed % 3) {
+           case 0: return t::random_star(seed, 4 + static_cast<int>(rng.below(5)), 0.45, 0.7);
+           case 1: return t::random_polygon(seed, 6 + static_cast<int>(rng.below(10)), 0.45);
+           default: return t::regular_star(4 + static_cast<int>(rng.below(4)), 1.0, rng.uniform(0.5, 0.7));
+         }
+       }},
+      {"narrow",
+       [](std::uint64_t seed, t::Rng& rng) {
+         switch (seed % 3) {
+           case 0: return t::l_shape(2.0, 1.5, rng.uniform(0.15, 0.3));
+           case 1: return t::u_shape(2.0, 1.5, rng.uniform(0.15, 0.3));
+           default: return t::rectangle(2.0, rng.uniform(0.1, 0.25));
+         }
+       }},
+      {"spiral",
+       [](std::uint64_t, t::Rng& rng) {
+         const double pitch = rng.uniform(0.25, 0.4);
+         return t::spiral_band(rng.uniform(1.2, 2.5), pitch, pitch * rng.uniform(0.35, 0.6));
+       }},
+  };
+  return all;
+}
+
+struct PooledShape {
+  t::Shape shape;
+  double feature = 0;  // t::feature_size
+  double size = 0;     // bounding-box diagonal
+};
+
+double diagonal(const t::Shape& shape) {
+  double lo_x = INFINITY, lo_y = INFINITY, hi_x = -INFINITY, hi_y = -INFINITY;
+  for (int i = 0; i < 2048; ++i) {
+    const Point p = shape.at_length(shape.length() * i / 2048);
+    lo_x = std::min(lo_x, p.x);
+    lo_y = std::min(lo_y, p.y);
+    hi_x = std::max(hi_x, p.x);
+    hi_y = std::max(hi_y, p.y);
+  }
+  return std::hypot(hi_x - lo_x, hi_y - lo_y);
+}
+
+constexpr std::size_t kShapesPerFamily = 8;
+
+const std::vector<std::vector<PooledShape>>& pool() {
+  static const std::vector<std::vector<PooledShape>> shapes = [] {
+    std::vector<std::vector<PooledShape>> out;
+    for (const Family& f : families()) {
+      std::vector<PooledShape> list;
+      for (std::uint64_t k = 0; k < kShapesPerFamily; ++k) {
+        t::Rng rng(k * 1000003 + 11);
+        t::Shape shape = f.make(k, rng);
+        const double feature = t::feature_size(shape);
+        const double size = diagonal(shape);
+        list.push_back({std::move(shape), feature, size});
+      }
+      out.push_back(std::move(list));
+    }
+    return out;
+  }();
+  return shapes;
+}
+
+// Grid steps relative to the shape's size; 0 keeps full precision.
+const double kRounding[] = {0, 1e-6, 1e-4, 1e-3, 1.0 / 500};
+
+// Drops points that coincide after rounding (the first along the curve stays), so that the true
+// polygon visits each distinct point once.
+t::Sample distinct(const t::Sample& s) {
+  std::vector<Index> by_position(s.order);
+  std::stable_sort(by_position.begin(), by_position.end(), [&](Index a, Index b) {
+    const Point& p = s.points[a];
+    const Point& q = s.points[b];
+    return p.x != q.x ? p.x < q.x : p.y < q.y;
+  });
+  std::vector<std::uint8_t> keep(s.points.size(), 1);
+  for (std::size_t i = 1; i < by_position.size(); ++i) {
+    if (s.points[by_position[i]] == s.points[by_position[i - 1]]) keep[by_position[i]] = 0;
+  }
+  t::Sample out;
+  std::vector<Index> renumber(s.points.size(), 0);
+  for (std::size_t i = 0; i < s.points.size(); ++i) {
+    if (!keep[i]) continue;
+    renumber[i] = static_cast<Index>(out.points.size());
+    out.points.push_back(s.points[i]);
+  }
+  for (Index v : s.order) {
+    if (keep[v]) out.order.push_back(renumber[v]);
+  }
+  return out;
+}
+
+struct Case {
+  std::size_t family = 0, rounding = 0, n = 0;
+  bool dense = false;
+  double iou = 0, length = 0;
+  bool faithful = false;
+  std::size_t uncovered = 0;
+  std::uint64_t seed = 0;
+};
+
+Case run_case(std::uint64_t seed) {
+  t::Rng rng(seed * 0x9e3779b97f4a7c15ULL + 7);
+  Case c;
+  c.seed = seed;
+  c.family = static_cast<std::size_t>(seed % families().size());
+  const PooledShape& ps = pool()[c.family][(seed / families().size()) % kShapesPerFamily];
+  c.n = static_cast<std::size_t>(std::lround(50.0 * std::pow(400.0, rng.uniform())));
+  c.rounding = static_cast<std::size_t>(rng.below(std::size(kRounding)));
+  t::Sample s = t::sample_random(ps.shape, c.n, seed);
+  c.dense = t::largest_gap(s) < 0.5 * ps.feature;
+  // Place the shape as users' coordinates come: a few hundred units across, anywhere.
+  const double scale = 200.0 * std::pow(10.0, rng.uniform(-1, 1));
+  s = t::rotate(std::move(s), rng.uniform(0, 6.283185307179586));
+  s = t::scale(std::move(s), scale);
+  s = t::translate(std::move(s), {rng.uniform(-1000, 1000), rng.uniform(-1000, 1000)});
+  if (kRounding[c.rounding] > 0) t::round_to_grid(s.points, kRounding[c.rounding] * ps.size * scale);
+  s = distinct(t::shuffle(std::move(s), seed + 1));
+  const Result r = reconstruct(s.points);
+  const InvariantReport report = check_invariants(s.points, r);
+  EXPECT_TRUE(report.ok()) << "case " << seed << ": " << report.summary();
+  EXPECT_EQ(r.curves.size(), 1u) << "case " << seed;
+  c.iou = t::area_iou(s, r);
+  c.length = t::length_ratio(s, r);
+  c.faithful = t::faithful(s, r);
+  c.uncovered = r.uncovered.size();
+  // CONNECT2D_ROBUSTNESS_DUMP=DIR writes the points of every failing case to DIR/case-SEED.txt.
+  if (const char* dir = std::getenv("CONNECT2D_ROBUSTNESS_DUMP");
+      dir != nullptr && ((c.dense && !(c.iou >= 0.99 && c.length <= 1.02)) || !report.ok())) {
+    std::ofstream out(std::string(dir) + "/case-" + std::to_string(seed) + ".txt");
+    out.precision(17);
+    for (const Point& p : s.points) out << p.x << ' ' << p.y << '\n';
+  }
+  return c;
+}
+
+bool good(const Case& c) { return c.iou >= 0.99 && c.length <= 1.02; }
+
+double percent(std::size_t part, std::size_t whole) {
+  return 100.0 * static_cast<double>(part) / static_cast<double>(std::max<std::size_t>(whole, 1));
+}
+
+}  // namespace
+
+TEST(Robustness, RandomAndRoundedSamplesOfFourFamilies) {
+#ifdef CONNECT2D_SANITIZED
+  const std::uint64_t cases = 240;  // the same cases, fewer of them: sanitizers slow this down ~10x
+#else
+  const std::uint64_t cases = 2400;
+#endif
+  std::vector<Case> all;
+  for (std::uint64_t seed = 0; seed < cases; ++seed) all.push_back(run_case(seed));
+
+  // family, density, rounding -> cases
+  std::map<std::tuple<std::size_t, bool, std::size_t>, std::vector<const Case*>> table;
+  for (const Case& c : all) table[{c.family, c.dense, c.rounding}].push_back(&c);
+  std::printf("\n| family | density | grid / size | cases | IoU >= 0.99 and length <= 1.02 | faithful | mean IoU | worst IoU | uncovered |\n");
+  std::printf("|---|---|---:|---:|---:|---:|---:|---:|---:|\n");
+  for (const auto& [key, list] : table) {
+    const auto& [family, dense, rounding] = key;
+    std::size_t ok = 0, faithful = 0, uncovered = 0;
+    double sum = 0, worst = 1;
+    for (const Case* c : list) {
+      ok += good(*c);
+      faithful += c->faithful;
+      uncovered += c->uncovered;
+      sum += c->iou;
+      worst = std::min(worst, c->iou);
+    }
+    std::printf("| %s | %s | %g | %zu | %.1f%% | %.1f%% | %.4f | %.4f | %zu |\n", families()[family].name,
+                dense ? "dense" : "sparse", kRounding[rounding], list.size(), percent(ok, list.size()),
+                percent(faithful, list.size()), sum / static_cast<double>(list.size()), worst, uncovered);
+  }
+  std::size_t dense = 0, dense_ok = 0, uncovered = 0;
+  for (const Case& c : all) {
+    uncovered += c.uncovered;
+    if (!c.dense) continue;
+    ++dense;
+    dense_ok += good(c);
+    if (!good(c)) {
+      std::printf("dense case %llu (%s, n %zu, grid %g): IoU %.4f, length ratio %.4f\n",
+                  static_cast<unsigned long long>(c.seed), families()[c.family].name, c.n, kRounding[c.rounding],
+                  c.iou, c.length);
+    }
+  }
+  std::printf("\ndense: %zu of %zu cases right (%.2f%%); %zu cases in all, %zu points uncovered\n", dense_ok, dense,
+              percent(dense_ok, dense), all.size(), uncovered);
+  ASSERT_GT(dense, all.size() / 4) << "too few dense cases for the measure to mean anything";
+  EXPECT_GE(static_cast<double>(dense_ok), 0.99 * static_cast<double>(dense));
+  EXPECT_EQ(uncovered, 0u);
+}
