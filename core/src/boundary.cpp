@@ -1,6 +1,7 @@
 #include "connect2d/boundary.hpp"
 
 #include <algorithm>
+#include <array>
 
 #include "connect2d/predicates.hpp"
 
@@ -58,13 +59,16 @@ double Boundary::edge_length(HalfEdge h) const {
 }
 
 double Boundary::delta_length(std::uint32_t tri) const {
-  double delta = 0;
+  std::array<double, 3> terms{};
   for (HalfEdge k = 0; k < 3; ++k) {
     const HalfEdge h = 3 * static_cast<HalfEdge>(tri) + k;
     const double len = edge_length(h);
-    delta += on_boundary(h) ? -len : len;
+    terms[static_cast<std::size_t>(k)] = on_boundary(h) ? -len : len;
   }
-  return delta;
+  // Summed in an order that does not depend on which corner the engine listed first, so that equal
+  // triangulations give bit-identical keys.
+  std::sort(terms.begin(), terms.end());
+  return (terms[0] + terms[1]) + terms[2];
 }
 
 void Boundary::toggle(std::uint32_t tri, bool add) {

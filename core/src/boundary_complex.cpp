@@ -37,6 +37,12 @@ class DisjointSets {
   std::vector<Index> size_;
 };
 
+// An undirected edge by its vertex indices, for ties that must not depend on an engine's numbering.
+std::pair<Index, Index> edge_key(const Triangulation& t, Triangulation::HalfEdge h) {
+  const Index a = t.origin(h), b = t.target(h);
+  return {std::min(a, b), std::max(a, b)};
+}
+
 struct WeightedEdge {
   double length;
   Triangulation::HalfEdge h;
@@ -178,11 +184,15 @@ std::size_t prune_boundary_complex(const Triangulation& t, const std::vector<Poi
   auto removable_at = [&](Index v, Index other, Index shared_far) {
     HalfEdge best = Triangulation::none;
     double best_len = -1;
+    Index best_far = 0;
     auto consider = [&](HalfEdge g, Index far) {
       const std::uint32_t needed = far == shared_far ? 4 : 3;
-      if (bc.has(g) && far != other && degree[far] >= needed && len(g) > best_len) {
+      if (!bc.has(g) || far == other || degree[far] < needed) return;
+      const double l = len(g);
+      if (l > best_len || (l == best_len && far < best_far)) {  // ties by index, not fan order
         best = g;
-        best_len = len(g);
+        best_len = l;
+        best_far = far;
       }
     };
     const HalfEdge first = t.vertex_edge[v];
@@ -227,8 +237,8 @@ std::size_t prune_boundary_complex(const Triangulation& t, const std::vector<Poi
     const Exchange x = evaluate(h);
     if (x.gain > 1e-12 * len(h)) candidates.push_back({x.gain, h});
   }
-  std::sort(candidates.begin(), candidates.end(), [](const WeightedEdge& l, const WeightedEdge& r) {
-    return l.length != r.length ? l.length > r.length : l.h < r.h;
+  std::sort(candidates.begin(), candidates.end(), [&t](const WeightedEdge& l, const WeightedEdge& r) {
+    return l.length != r.length ? l.length > r.length : edge_key(t, l.h) < edge_key(t, r.h);
   });
   std::size_t exchanges = 0;
   for (const WeightedEdge& c : candidates) {
@@ -245,8 +255,8 @@ std::size_t prune_boundary_complex(const Triangulation& t, const std::vector<Poi
     }
     ++exchanges;
   }
-  std::sort(removed.begin(), removed.end(), [](const WeightedEdge& l, const WeightedEdge& r) {
-    return l.length > r.length;
+  std::sort(removed.begin(), removed.end(), [&t](const WeightedEdge& l, const WeightedEdge& r) {
+    return l.length != r.length ? l.length > r.length : edge_key(t, l.h) < edge_key(t, r.h);
   });
 
   std::size_t restored = 0;

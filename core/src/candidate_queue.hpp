@@ -2,15 +2,22 @@
 // lazy invalidation: each triangle carries a stamp, and entries with an old stamp are skipped.
 #pragma once
 
+#include <algorithm>
+#include <array>
 #include <cstdint>
 #include <queue>
 #include <vector>
+
+#include "connect2d/triangulation.hpp"
 
 namespace connect2d::detail {
 
 class CandidateQueue {
  public:
-  explicit CandidateQueue(std::size_t triangles) : stamp_(triangles, 0), queued_(triangles, 0) {}
+  // Equal keys are ordered by the triangles' vertex indices, not by their numbering, so that every
+  // engine that produces the same triangulation gets the same order.
+  explicit CandidateQueue(const Triangulation& t)
+      : heap_(Later{&t}), stamp_(t.triangle_count(), 0), queued_(t.triangle_count(), 0) {}
 
   // Queues `tri` unless it already has a current entry (whose key is then still right, because
   // every change of a key goes through invalidate()).
@@ -22,7 +29,7 @@ class CandidateQueue {
   }
   // Entries pushed for `tri` before this call will be skipped.
   void invalidate(std::uint32_t tri) { ++stamp_[tri]; }
-  // Pops the smallest current entry; ties go to the lower triangle index. False when empty.
+  // Pops the smallest current entry; ties go to the triangle with the lower sorted vertices.
   bool pop(std::uint32_t& tri) {
     while (!heap_.empty()) {
       const Entry e = heap_.top();
@@ -41,11 +48,20 @@ class CandidateQueue {
     double delta;
     std::uint32_t tri;
     std::uint32_t stamp;
-    bool operator<(const Entry& o) const {  // std::priority_queue keeps the largest on top
-      return delta != o.delta ? delta > o.delta : tri > o.tri;
+  };
+  struct Later {  // std::priority_queue keeps the largest on top: "larger" is popped later
+    const Triangulation* t;
+    static std::array<Index, 3> sorted(std::array<Index, 3> v) {
+      std::sort(v.begin(), v.end());
+      return v;
+    }
+    bool operator()(const Entry& a, const Entry& b) const {
+      if (a.delta != b.delta) return a.delta > b.delta;
+      if (a.tri == b.tri) return false;
+      return sorted(t->triangles[a.tri]) > sorted(t->triangles[b.tri]);
     }
   };
-  std::priority_queue<Entry> heap_;
+  std::priority_queue<Entry, std::vector<Entry>, Later> heap_;
   std::vector<std::uint32_t> stamp_;
   std::vector<std::uint32_t> queued_;  // stamp + 1 of the entry in the heap, if any
 };

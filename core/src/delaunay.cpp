@@ -57,6 +57,79 @@ Prepared prepare(const std::vector<Point>& points) {
   return out;
 }
 
+// Brings a valid triangulation to the one Delaunay triangulation of `points` that every engine
+// agrees on, by Lawson flips with exact incircle tests. Where four points are cocircular, either
+// diagonal is Delaunay; the one kept is the one not incident to the lowest index of the four. That
+// rule is what lifting each point by a tiny amount decreasing with its index (a symbolic
+// perturbation) gives, so the flips end at a unique triangulation whatever the engine produced:
+// CGAL and Subdiv2D break such ties differently, and Subdiv2D's float grid can also miss the
+// Delaunay diagonal of nearly cocircular points. Returns the number of flips.
+std::size_t canonical_delaunay(Triangulation& t, const std::vector<Point>& points) {
+  using HalfEdge = Triangulation::HalfEdge;
+  // Degree-four terms of the incircle test must neither overflow nor underflow.
+  double lo_x = INFINITY, lo_y = INFINITY, hi_x = -INFINITY, hi_y = -INFINITY, largest = 0;
+  for (const auto& tri : t.triangles) {
+    for (Index v : tri) {
+      lo_x = std::min(lo_x, points[v].x);
+      hi_x = std::max(hi_x, points[v].x);
+      lo_y = std::min(lo_y, points[v].y);
+      hi_y = std::max(hi_y, points[v].y);
+      largest = std::max({largest, std::fabs(points[v].x), std::fabs(points[v].y)});
+    }
+  }
+  if (!(largest <= 0x1p200) || !(std::max(hi_x - lo_x, hi_y - lo_y) >= 0x1p-200)) return 0;
+  const auto half_edges = static_cast<HalfEdge>(t.twin.size());
+  std::vector<HalfEdge> stack;
+  stack.reserve(t.twin.size() / 2);
+  for (HalfEdge h = 0; h < half_edges; ++h) {
+    if (t.twin_of(h) > h) stack.push_back(h);
+  }
+  // Edge (a, b) with c and d opposite: flip when d is inside the circle of (a, b, c), or on it and
+  // the lowest index of the four is a or b.
+  auto illegal = [&](HalfEdge h) {
+    const HalfEdge o = t.twin_of(h);
+    if (o == Triangulation::none) return false;
+    const Index a = t.origin(h), b = t.target(h);
+    const Index c = t.origin(Triangulation::prev(h)), d = t.origin(Triangulation::prev(o));
+    const int in = incircle(points[a], points[b], points[c], points[d]);
+    if (in != 0) return in > 0;
+    return std::min(a, b) < std::min(c, d);
+  };
+  auto set_twin = [&](HalfEdge h, HalfEdge o) {
+    t.twin[static_cast<std::size_t>(h)] = o;
+    if (o != Triangulation::none) t.twin[static_cast<std::size_t>(o)] = h;
+  };
+  std::size_t flips = 0;
+  // Every flip lowers the perturbed lifted surface, so the loop ends; the bound only guards
+  // against an inconsistent predicate.
+  const std::size_t limit = 16 * t.twin.size() + 1024;
+  while (!stack.empty() && flips < limit) {
+    const HalfEdge h = stack.back();
+    stack.pop_back();
+    if (!illegal(h)) continue;
+    const HalfEdge o = t.twin_of(h);
+    const std::uint32_t t1 = Triangulation::triangle_of(h), t2 = Triangulation::triangle_of(o);
+    const Index a = t.origin(h), b = t.target(h);
+    const Index c = t.origin(Triangulation::prev(h)), d = t.origin(Triangulation::prev(o));
+    // Outer neighbours: b->c and c->a of t1, a->d and d->b of t2.
+    const HalfEdge bc = t.twin_of(Triangulation::next(h)), ca = t.twin_of(Triangulation::prev(h));
+    const HalfEdge ad = t.twin_of(Triangulation::next(o)), db = t.twin_of(Triangulation::prev(o));
+    // t1 becomes (d, b, c), t2 becomes (c, a, d); both stay counter-clockwise.
+    t.triangles[t1] = {d, b, c};
+    t.triangles[t2] = {c, a, d};
+    const auto e1 = static_cast<HalfEdge>(3 * t1), e2 = static_cast<HalfEdge>(3 * t2);
+    set_twin(e1, db);      // d -> b
+    set_twin(e1 + 1, bc);  // b -> c
+    set_twin(e1 + 2, e2 + 2);  // c -> d with d -> c
+    set_twin(e2, ca);      // c -> a
+    set_twin(e2 + 1, ad);  // a -> d
+    ++flips;
+    for (HalfEdge g : {e1, e1 + 1, e2, e2 + 1}) stack.push_back(g);
+  }
+  if (flips > 0) t.index_vertices(t.vertex_count());
+  return flips;
+}
+
 // With `strict`, a triangulation valid only at the engine's precision counts as a failure.
 bool run_engine(DelaunayEngine engine, const std::vector<Point>& points, const Prepared& prep,
                 const DelaunayOptions& options, bool strict, DelaunayResult& result, std::string& failure) {
@@ -100,6 +173,7 @@ bool run_engine(DelaunayEngine engine, const std::vector<Point>& points, const P
       if (strict) return false;
     }
   }
+  if (result.exact_geometry) result.flips = canonical_delaunay(result.triangulation, points);
   std::size_t hull = 0;
   for (auto h : result.triangulation.twin) hull += h == Triangulation::none;
   result.hull_vertices = hull;

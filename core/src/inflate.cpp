@@ -21,7 +21,7 @@ bool touches_non_conforming(const Boundary& b, std::uint32_t tri) {
 
 std::size_t inflate(Boundary& boundary) {
   const Triangulation& t = boundary.triangulation();
-  detail::CandidateQueue queue(t.triangle_count());
+  detail::CandidateQueue queue(t);
   auto delta = [&](std::uint32_t tri) { return [&boundary, tri] { return boundary.delta_length(tri); }; };
   auto offer = [&](std::uint32_t tri) {
     if (!boundary.inside(tri) && touches_non_conforming(boundary, tri)) queue.offer(tri, delta(tri));

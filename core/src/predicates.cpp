@@ -57,7 +57,92 @@ int exact_orient2d(const Point& a, const Point& b, const Point& c) {
   return 0;
 }
 
+// Arbitrary-precision values as nonoverlapping expansions (Shewchuk), components in increasing
+// magnitude. Only the few operations the exact incircle needs, without the speed tricks: the fast
+// filter in incircle() decides nearly every call.
+using Expansion = std::vector<double>;
+
+Expansion difference(double a, double b) {
+  double s, e;
+  two_sum(a, -b, s, e);
+  return {e, s};
+}
+
+Expansion sum(const Expansion& e, const Expansion& f) {
+  Expansion out(e);
+  out.resize(e.size() + f.size());
+  int n = static_cast<int>(e.size());
+  for (double c : f) n = grow_expansion(out.data(), n, c);
+  // Drop zero components so that products stay small.
+  out.erase(std::remove(out.begin(), out.end(), 0.0), out.end());
+  return out;
+}
+
+Expansion scale(const Expansion& e, double b) {
+  Expansion out;
+  for (double c : e) {
+    double p, err;
+    two_product(c, b, p, err);
+    out = sum(out, {err, p});
+  }
+  return out;
+}
+
+Expansion product(const Expansion& e, const Expansion& f) {
+  Expansion out;
+  for (double c : f) out = sum(out, scale(e, c));
+  return out;
+}
+
+Expansion negated(Expansion e) {
+  for (double& c : e) c = -c;
+  return e;
+}
+
+int sign_of(const Expansion& e) {
+  for (auto it = e.rbegin(); it != e.rend(); ++it) {
+    if (*it > 0) return 1;
+    if (*it < 0) return -1;
+  }
+  return 0;
+}
+
+int exact_incircle(const Point& a, const Point& b, const Point& c, const Point& d) {
+  const Expansion adx = difference(a.x, d.x), ady = difference(a.y, d.y);
+  const Expansion bdx = difference(b.x, d.x), bdy = difference(b.y, d.y);
+  const Expansion cdx = difference(c.x, d.x), cdy = difference(c.y, d.y);
+  const Expansion alift = sum(product(adx, adx), product(ady, ady));
+  const Expansion blift = sum(product(bdx, bdx), product(bdy, bdy));
+  const Expansion clift = sum(product(cdx, cdx), product(cdy, cdy));
+  const Expansion bc = sum(product(bdx, cdy), negated(product(bdy, cdx)));
+  const Expansion ca = sum(product(cdx, ady), negated(product(cdy, adx)));
+  const Expansion ab = sum(product(adx, bdy), negated(product(ady, bdx)));
+  return sign_of(sum(sum(product(alift, bc), product(blift, ca)), product(clift, ab)));
+}
+
 }  // namespace
+
+int incircle(const Point& a, const Point& b, const Point& c, const Point& d) {
+  const double adx = a.x - d.x, ady = a.y - d.y;
+  const double bdx = b.x - d.x, bdy = b.y - d.y;
+  const double cdx = c.x - d.x, cdy = c.y - d.y;
+  const double bdxcdy = bdx * cdy, cdxbdy = cdx * bdy;
+  const double cdxady = cdx * ady, adxcdy = adx * cdy;
+  const double adxbdy = adx * bdy, bdxady = bdx * ady;
+  const double alift = adx * adx + ady * ady;
+  const double blift = bdx * bdx + bdy * bdy;
+  const double clift = cdx * cdx + cdy * cdy;
+  const double det = alift * (bdxcdy - cdxbdy) + blift * (cdxady - adxcdy) + clift * (adxbdy - bdxady);
+  const double permanent = (std::fabs(bdxcdy) + std::fabs(cdxbdy)) * alift +
+                           (std::fabs(cdxady) + std::fabs(adxcdy)) * blift +
+                           (std::fabs(adxbdy) + std::fabs(bdxady)) * clift;
+  // Shewchuk's bound for the first stage: (10 + 96 eps) eps permanent.
+  constexpr double eps = std::numeric_limits<double>::epsilon() * 0.5;
+  constexpr double bound = (10.0 + 96.0 * eps) * eps;
+  if (det > bound * permanent) return 1;
+  if (-det > bound * permanent) return -1;
+  return exact_incircle(a, b, c, d);
+}
 
 int orient2d(const Point& a, const Point& b, const Point& c) {
   const double detleft = (a.x - c.x) * (b.y - c.y);

@@ -106,6 +106,7 @@ Result reconstruct(const std::vector<Point>& input, const Options& options) {
   stats.distinct_points = points.size() - result.duplicates.size();
   stats.triangles = t.triangle_count();
   stats.hull_points = dg.hull_vertices;
+  stats.delaunay_flips = dg.flips;
   stats.times.delaunay_ms = clock.lap_ms();
 
   BoundaryComplex bc = boundary_complex(t, points, options.mode);

@@ -29,7 +29,7 @@ bool is_candidate(const Boundary& b, std::uint32_t tri) {
 
 std::size_t sculpture(Boundary& boundary) {
   const Triangulation& t = boundary.triangulation();
-  detail::CandidateQueue queue(t.triangle_count());
+  detail::CandidateQueue queue(t);
   auto offer = [&](std::uint32_t tri) {
     if (is_candidate(boundary, tri)) queue.offer(tri, [&] { return boundary.delta_length(tri); });
   };

@@ -98,6 +98,7 @@ Result arbitrary_result(Rng& rng) {
   s.distinct_points = n - r.duplicates.size();
   s.triangles = rng.below(1000);
   s.hull_points = rng.below(100);
+  s.delaunay_flips = rng.below(100);
   s.boundary_complex_edges = rng.below(1000);
   s.boundary_complex_components = rng.below(10);
   s.pruned_edges = rng.below(50);

@@ -29,6 +29,7 @@ inline void expect_same(const Result& a, const Result& b, bool with_times) {
   EXPECT_EQ(s.distinct_points, t.distinct_points);
   EXPECT_EQ(s.triangles, t.triangles);
   EXPECT_EQ(s.hull_points, t.hull_points);
+  EXPECT_EQ(s.delaunay_flips, t.delaunay_flips);
   EXPECT_EQ(s.boundary_complex_edges, t.boundary_complex_edges);
   EXPECT_EQ(s.boundary_complex_components, t.boundary_complex_components);
   EXPECT_EQ(s.pruned_edges, t.pruned_edges);

@@ -44,7 +44,7 @@ TEST(ResultJson, Stats) {
   const Result r = reconstruct(unit_square());
   const nlohmann::json s = to_json(r, false)["stats"];
   EXPECT_EQ(keys_of(s),
-            (std::set<std::string>{"points", "distinct_points", "triangles", "hull_points",
+            (std::set<std::string>{"points", "distinct_points", "triangles", "hull_points", "delaunay_flips",
                                    "boundary_complex_edges", "boundary_complex_components", "pruned_edges",
                                    "closing_edges", "enclosing_triangles", "inflated_triangles",
                                    "sculptured_triangles", "repairs", "inserted",

@@ -14,6 +14,7 @@
 #include "connect2d/delaunay.hpp"
 #include "connect2d/invariants.hpp"
 #include "connect2d/reconstruct.hpp"
+#include "connect2d/testing/quality.hpp"
 
 namespace fs = std::filesystem;
 using namespace connect2d;
@@ -71,9 +72,29 @@ struct Score {
   std::string name;
   std::size_t points = 0;
   bool exact = false;
-  double recall = 0, precision = 0;
+  bool faithful = false;
+  double recall = 0, precision = 0, iou = 0;
   std::size_t uncovered = 0;
 };
+
+// The ground truth as one cycle in curve order (the sets are single closed curves).
+std::vector<Index> truth_cycle(const EdgeSet& truth, std::size_t n) {
+  std::vector<std::vector<Index>> adjacent(n);
+  for (const auto& [a, b] : truth) {
+    adjacent[a].push_back(b);
+    adjacent[b].push_back(a);
+  }
+  std::vector<Index> cycle;
+  if (truth.empty()) return cycle;
+  Index previous = truth.begin()->first, v = previous;
+  do {
+    cycle.push_back(v);
+    const Index next = adjacent[v][0] != previous || cycle.size() == 1 ? adjacent[v][0] : adjacent[v][1];
+    previous = v;
+    v = next;
+  } while (v != cycle.front() && cycle.size() <= n);
+  return cycle;
+}
 
 Score score(const std::string& name, const std::vector<Point>& pts, const EdgeSet& truth, const Result& r) {
   const EdgeSet got = curve_edges(r);
@@ -86,6 +107,9 @@ Score score(const std::string& name, const std::vector<Point>& pts, const EdgeSe
   s.recall = truth.empty() ? 0 : double(common) / double(truth.size());
   s.precision = got.empty() ? 0 : double(common) / double(got.size());
   s.uncovered = r.uncovered.size();
+  connect2d::testing::Sample sample{pts, truth_cycle(truth, pts.size())};
+  s.faithful = connect2d::testing::faithful(sample, r);
+  s.iou = connect2d::testing::area_iou(sample, r);
   return s;
 }
 
@@ -111,14 +135,20 @@ void run_sets(DelaunayEngine engine, std::size_t minimum_exact) {
     EXPECT_TRUE(report.ok()) << xy.filename() << ":\n" << report.summary();
     scores.push_back(score(xy.stem().string(), pts, truth, r));
   }
-  std::size_t exact = 0;
-  std::printf("\n| set | points | exact | recall | precision | uncovered |\n|---|---:|:---:|---:|---:|---:|\n");
+  std::size_t exact = 0, faithful = 0, clean = 0, clean_exact = 0;
+  std::printf("\n| set | points | exact | faithful | area IoU | recall | precision | uncovered |\n"
+              "|---|---:|:---:|:---:|---:|---:|---:|---:|\n");
   for (const Score& s : scores) {
     exact += s.exact;
-    std::printf("| %s | %zu | %s | %.3f | %.3f | %zu |\n", s.name.c_str(), s.points, s.exact ? "yes" : "no",
-                s.recall, s.precision, s.uncovered);
+    faithful += s.faithful;
+    const bool noisy = s.name.find("_n") != std::string::npos;
+    clean += !noisy;
+    clean_exact += !noisy && s.exact;
+    std::printf("| %s | %zu | %s | %s | %.4f | %.3f | %.3f | %zu |\n", s.name.c_str(), s.points, s.exact ? "yes" : "no",
+                s.faithful ? "yes" : "no", s.iou, s.recall, s.precision, s.uncovered);
   }
-  std::printf("\n%s: %zu of %zu sets exact\n", to_string(engine), exact, scores.size());
+  std::printf("\n%s: %zu of %zu sets exact (%zu of %zu noise-free), %zu faithful\n", to_string(engine), exact,
+              scores.size(), clean_exact, clean, faithful);
   EXPECT_GE(exact, minimum_exact);
 }
 

@@ -17,6 +17,7 @@
 #include <string>
 #include <tuple>
 
+#include "connect2d/delaunay.hpp"
 #include "connect2d/invariants.hpp"
 #include "connect2d/reconstruct.hpp"
 #include "connect2d/testing/quality.hpp"
@@ -143,6 +144,7 @@ struct Case {
   bool faithful = false;
   std::size_t uncovered = 0;
   std::uint64_t seed = 0;
+  int engines = -1;  // compared: 1 when subdiv2d and cgal agree, 0 when not; -1 not compared
 };
 
 Case run_case(std::uint64_t seed) {
@@ -170,6 +172,21 @@ Case run_case(std::uint64_t seed) {
   c.length = t::length_ratio(s, r);
   c.faithful = t::faithful(s, r);
   c.uncovered = r.uncovered.size();
+  // Every eighth case also runs both engines explicitly: where Subdiv2D's grid is exact, the curve
+  // must be the same.
+  if (seed % 8 == 0 && engine_available(DelaunayEngine::cgal)) {
+    Options a, b;
+    a.delaunay = DelaunayEngine::subdiv2d;
+    b.delaunay = DelaunayEngine::cgal;
+    const Result ra = reconstruct(s.points, a);
+    if (ra.stats.fallback_reason.empty()) {
+      const Result rb = reconstruct(s.points, b);
+      bool same = ra.curves.size() == rb.curves.size();
+      for (std::size_t i = 0; same && i < ra.curves.size(); ++i) same = ra.curves[i].indices == rb.curves[i].indices;
+      c.engines = same ? 1 : 0;
+      EXPECT_EQ(c.engines, 1) << "case " << seed << ": the engines disagree";
+    }
+  }
   // CONNECT2D_ROBUSTNESS_DUMP=DIR writes the points of every failing case to DIR/case-SEED.txt.
   if (const char* dir = std::getenv("CONNECT2D_ROBUSTNESS_DUMP");
       dir != nullptr && ((c.dense && !(c.iou >= 0.99 && c.length <= 1.02)) || !report.ok())) {
@@ -217,9 +234,11 @@ TEST(Robustness, RandomAndRoundedSamplesOfFourFamilies) {
                 dense ? "dense" : "sparse", kRounding[rounding], list.size(), percent(ok, list.size()),
                 percent(faithful, list.size()), sum / static_cast<double>(list.size()), worst, uncovered);
   }
-  std::size_t dense = 0, dense_ok = 0, uncovered = 0;
+  std::size_t dense = 0, dense_ok = 0, uncovered = 0, compared = 0, agreed = 0;
   for (const Case& c : all) {
     uncovered += c.uncovered;
+    compared += c.engines >= 0;
+    agreed += c.engines == 1;
     if (!c.dense) continue;
     ++dense;
     dense_ok += good(c);
@@ -231,6 +250,7 @@ TEST(Robustness, RandomAndRoundedSamplesOfFourFamilies) {
   }
   std::printf("\ndense: %zu of %zu cases right (%.2f%%); %zu cases in all, %zu points uncovered\n", dense_ok, dense,
               percent(dense_ok, dense), all.size(), uncovered);
+  std::printf("engines: subdiv2d and cgal give the same curve in %zu of %zu cases compared\n", agreed, compared);
   ASSERT_GT(dense, all.size() / 4) << "too few dense cases for the measure to mean anything";
   EXPECT_GE(static_cast<double>(dense_ok), 0.99 * static_cast<double>(dense));
   EXPECT_EQ(uncovered, 0u);

@@ -6,6 +6,7 @@ add_executable(connect2d_unit_tests
   stages_test.cpp
   reconstruct_test.cpp
   degenerate_test.cpp
+  repair_test.cpp
 )
-target_link_libraries(connect2d_unit_tests PRIVATE connect2d::core connect2d::warnings GTest::gtest_main)
+target_link_libraries(connect2d_unit_tests PRIVATE connect2d::test_support connect2d::warnings GTest::gtest_main)
 gtest_discover_tests(connect2d_unit_tests TEST_PREFIX "unit." DISCOVERY_MODE PRE_TEST PROPERTIES LABELS unit)

@@ -48,3 +48,26 @@ TEST(SegmentsIntersect, Cases) {
   EXPECT_TRUE(segments_intersect({0, 0}, {2, 0}, {1, 0}, {3, 0}));   // collinear overlap
   EXPECT_FALSE(segments_intersect({0, 0}, {1, 0}, {2, 0}, {3, 0}));  // collinear, disjoint
 }
+
+TEST(Incircle, BasicSigns) {
+  const Point a{1, 0}, b{0, 1}, c{-1, 0};
+  EXPECT_EQ(incircle(a, b, c, {0, 0}), 1);
+  EXPECT_EQ(incircle(a, b, c, {3, 3}), -1);
+  EXPECT_EQ(incircle(a, b, c, {0, -1}), 0);
+  EXPECT_EQ(incircle(c, b, a, {0, 0}), -1);  // clockwise triangles flip the sign
+}
+
+// Cocircular points far from the origin, where the filter cannot decide: the exact stage must
+// give 0 on the circle and the right sign one ulp off it.
+TEST(Incircle, ExactOnAndNextToTheCircle) {
+  const double o = 1e6;
+  const Point a{o + 3, o + 4}, b{o - 4, o + 3}, c{o - 3, o - 4};
+  const Point on{o + 4, o - 3};
+  EXPECT_EQ(incircle(a, b, c, on), 0);
+  EXPECT_EQ(incircle(a, b, c, {std::nextafter(on.x, o), on.y}), 1);
+  EXPECT_EQ(incircle(a, b, c, {std::nextafter(on.x, 2 * o), on.y}), -1);
+  EXPECT_EQ(incircle({0, 0}, {1, 0}, {1, 1}, {0, 1}), 0);
+  // The corners of a rectangle are cocircular whatever their binary rounding.
+  EXPECT_EQ(incircle({0.1, 0.1}, {0.3, 0.1}, {0.3, 0.3}, {0.1, 0.3}), 0);
+  EXPECT_EQ(incircle({0.1, 0.1}, {0.3, 0.1}, {0.3, 0.3}, {0.1, std::nextafter(0.3, 1.0)}), -1);
+}

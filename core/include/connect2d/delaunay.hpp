@@ -34,6 +34,10 @@ struct DelaunayResult {
   // with some triangles flatter than a grid cell inverted in the original coordinates.
   bool exact_geometry = true;
   std::size_t hull_vertices = 0;
+  // Edges flipped to reach the canonical Delaunay triangulation of the input coordinates (ties
+  // between cocircular points broken by index), so that every engine gives the same one: CGAL
+  // and Subdiv2D differ on ties, and Subdiv2D's float grid can get nearly cocircular ones wrong.
+  std::size_t flips = 0;
 };
 
 // Triangulates `points`. Throws Error for non-finite coordinates, fewer than 3 distinct points, all

@@ -15,6 +15,10 @@ namespace connect2d {
 // Sign of the signed area of (a, b, c): +1 counter-clockwise, -1 clockwise, 0 collinear. Exact.
 int orient2d(const Point& a, const Point& b, const Point& c);
 
+// +1 when d lies inside the circle through a, b, c (counter-clockwise), -1 outside, 0 on it. Exact:
+// a floating-point filter, then expansion arithmetic when the filter cannot decide.
+int incircle(const Point& a, const Point& b, const Point& c, const Point& d);
+
 // Whether the closed segments pq and rs share a point. Exact.
 bool segments_intersect(const Point& p, const Point& q, const Point& r, const Point& s);
 

@@ -49,6 +49,9 @@ struct Stats {
   std::size_t distinct_points = 0;  // after merging duplicates
   std::size_t triangles = 0;
   std::size_t hull_points = 0;
+  // Edges the engine's triangulation had to flip to become the canonical Delaunay triangulation
+  // (see DelaunayResult::flips); with subdiv2d, more than ties means its float grid erred.
+  std::size_t delaunay_flips = 0;
   std::size_t boundary_complex_edges = 0;
   std::size_t boundary_complex_components = 0;
   std::size_t pruned_edges = 0;  // removed from BC0 by pruning

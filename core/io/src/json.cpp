@@ -16,6 +16,7 @@ nlohmann::json stats_json(const Stats& s, bool with_times) {
       {"distinct_points", s.distinct_points},
       {"triangles", s.triangles},
       {"hull_points", s.hull_points},
+      {"delaunay_flips", s.delaunay_flips},
       {"boundary_complex_edges", s.boundary_complex_edges},
       {"boundary_complex_components", s.boundary_complex_components},
       {"pruned_edges", s.pruned_edges},

@@ -122,6 +122,7 @@ Stats read_stats(const Reader& r, const json& v) {
   count_of("distinct_points", s.distinct_points);
   count_of("triangles", s.triangles);
   count_of("hull_points", s.hull_points);
+  count_of("delaunay_flips", s.delaunay_flips);
   count_of("boundary_complex_edges", s.boundary_complex_edges);
   count_of("boundary_complex_components", s.boundary_complex_components);
   count_of("pruned_edges", s.pruned_edges);

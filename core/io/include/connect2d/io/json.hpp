@@ -16,7 +16,7 @@ namespace connect2d::io {
 //  "duplicates": [[dropped, kept], ...], "stats": {...}}, plus, when `with_stages` and the result
 // kept them, "stages": {"boundary_complex": [[a, b], ...], "enclosing_boundary": [...],
 // "inflated_boundary": [...]}. Indices refer to the input order. "stats" holds the counts of
-// connect2d::Stats under the same names (points, distinct_points, triangles, hull_points,
+// connect2d::Stats under the same names (points, distinct_points, triangles, hull_points, delaunay_flips,
 // boundary_complex_edges, boundary_complex_components, pruned_edges, closing_edges,
 // enclosing_triangles, inflated_triangles, sculptured_triangles, repairs, inserted,
 // boundary_length), "engine", "fallback_reason" (only when there is one) and "times_ms":

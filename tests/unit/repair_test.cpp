@@ -1,0 +1,145 @@
+// The repair of the sculptured boundary (refine.hpp) and the closing of BC0 at its bridges, and
+// the canonical Delaunay triangulation that makes the engines agree.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <set>
+
+#include "connect2d/delaunay.hpp"
+#include "connect2d/invariants.hpp"
+#include "connect2d/reconstruct.hpp"
+#include "connect2d/testing/quality.hpp"
+#include "connect2d/testing/shapes.hpp"
+
+using namespace connect2d;
+namespace t = connect2d::testing;
+
+namespace {
+
+// The flower r = 200 + 40 sin 5t at n independent random positions, written with 3 decimals.
+t::Sample rounded_flower(std::uint64_t seed, std::size_t n = 1000) {
+  t::Sample s = t::scale(t::sample_random(t::flower(5, 0.2), n, seed), 200);
+  t::round_to_grid(s.points, 1e-3);
+  return t::shuffle(std::move(s), seed);
+}
+
+std::set<std::array<Index, 3>> triangle_set(const Triangulation& tri) {
+  std::set<std::array<Index, 3>> out;
+  for (auto t3 : tri.triangles) {
+    std::rotate(t3.begin(), std::min_element(t3.begin(), t3.end()), t3.end());
+    out.insert(t3);
+  }
+  return out;
+}
+
+}  // namespace
+
+// Random positions along the curve, rounded: the greedy stages alone often return a valid polygon
+// with slits or chords; with the repair every one follows the curve.
+TEST(Repair, RoundedRandomFlowersFollowTheCurve) {
+  std::size_t wrong_without = 0;
+  for (std::uint64_t seed = 1; seed <= 30; ++seed) {
+    const t::Sample s = rounded_flower(seed);
+    const Result r = reconstruct(s.points);
+    ASSERT_TRUE(check_invariants(s.points, r).ok()) << "seed " << seed;
+    EXPECT_TRUE(r.uncovered.empty()) << "seed " << seed;
+    EXPECT_GE(t::area_iou(s, r), 0.99) << "seed " << seed;
+    EXPECT_LE(t::length_ratio(s, r), 1.02) << "seed " << seed;
+    Options plain;
+    plain.repair = false;
+    const Result p = reconstruct(s.points, plain);
+    ASSERT_TRUE(check_invariants(s.points, p).ok()) << "seed " << seed;
+    wrong_without += t::length_ratio(s, p) > 1.02 || !p.uncovered.empty();
+    EXPECT_LE(r.stats.boundary_length, p.stats.boundary_length * (1 + 1e-12)) << "seed " << seed;
+  }
+  // The cases are hard ones: without the repair a good part of them goes wrong.
+  EXPECT_GE(wrong_without, 5u);
+}
+
+// Uniform random points: no point is left off the curve.
+TEST(Repair, UniformRandomPointsAreAllCovered) {
+  for (std::size_t n : {1000u, 20000u}) {
+    const std::vector<Point> pts = t::uniform_random(n, n + 3);
+    const Result r = reconstruct(pts);
+    ASSERT_TRUE(check_invariants(pts, r).ok()) << n;
+    ASSERT_EQ(r.curves.size(), 1u);
+    EXPECT_EQ(r.curves[0].indices.size(), n);
+    EXPECT_TRUE(r.uncovered.empty()) << n << ": " << r.uncovered.size() << " uncovered";
+    EXPECT_GT(r.stats.inserted, 0u) << "sculpturing leaves points interior here; the repair puts them on";
+    Options plain;
+    plain.repair = false;
+    EXPECT_FALSE(reconstruct(pts, plain).uncovered.empty()) << n;
+  }
+}
+
+// The repair never lengthens the boundary and leaves exact reconstructions alone.
+TEST(Repair, EvenSamplesComeBackUnchanged) {
+  for (std::size_t n : {50u, 400u, 3000u}) {
+    const t::Sample s = t::shuffle(t::sample_uniform(t::flower(5, 0.2), n), n);
+    const Result r = reconstruct(s.points);
+    EXPECT_TRUE(t::compare_to_ground_truth(s, r).exact()) << n;
+    EXPECT_EQ(r.stats.repairs, 0u) << n;
+    EXPECT_EQ(r.stats.closing_edges, 0u) << n;
+    EXPECT_EQ(r.stats.inserted, 0u) << n;
+  }
+}
+
+// A chain of beads open at a wide gap (close triples along a circle): BC0 gives the points at the
+// gap two edges each before the gap's own edge, and is closed at its bridges.
+TEST(Repair, ChainOpenAtAGapIsClosed) {
+  std::vector<Point> pts;
+  const double pi = 3.14159265358979323846;
+  for (int k = 0; k < 40; ++k) {
+    const double t0 = 2 * pi * k / 41.5;  // the last gap is wider than the others
+    for (double d : {0.0, 0.004, 0.009}) pts.push_back({100 * std::cos(t0 + d), 100 * std::sin(t0 + d)});
+  }
+  const Result r = reconstruct(pts);
+  ASSERT_TRUE(check_invariants(pts, r).ok());
+  EXPECT_GT(r.stats.closing_edges, 0u);
+  // One loop around the circle: about its circumference, not a ribbon out and back.
+  EXPECT_LT(r.stats.boundary_length, 2 * pi * 100 * 1.01);
+  EXPECT_GT(r.stats.boundary_length, 2 * pi * 100 * 0.95);
+}
+
+// Cocircular points (a grid) and rounded coordinates: both engines give the same triangulation,
+// and so the same curve.
+TEST(CanonicalDelaunay, EnginesAgreeOnTiesAndRoundedInput) {
+  if (!engine_available(DelaunayEngine::cgal)) GTEST_SKIP() << "built without CGAL";
+  std::vector<std::vector<Point>> inputs;
+  inputs.push_back(t::grid(12, 9));
+  for (std::uint64_t seed : {3u, 8u, 21u}) inputs.push_back(rounded_flower(seed, 2000).points);
+  std::vector<Point> pixels = t::scale(t::sample_random(t::blob(4), 3000, 4), 300).points;
+  t::round_to_grid(pixels, 1);
+  inputs.push_back(pixels);
+  std::size_t compared = 0;
+  for (std::size_t i = 0; i < inputs.size(); ++i) {
+    DelaunayOptions a, b;
+    a.engine = DelaunayEngine::subdiv2d;
+    b.engine = DelaunayEngine::cgal;
+    const DelaunayResult da = delaunay(inputs[i], a);
+    const DelaunayResult db = delaunay(inputs[i], b);
+    Options oa, ob;
+    oa.delaunay = DelaunayEngine::subdiv2d;
+    ob.delaunay = DelaunayEngine::cgal;
+    const Result ra = reconstruct(inputs[i], oa);
+    if (!da.exact_geometry) {
+      // Subdiv2D's float grid turned a triangle over: its result holds only on the grid, and says so.
+      EXPECT_FALSE(ra.stats.fallback_reason.empty()) << i;
+      continue;
+    }
+    ++compared;
+    EXPECT_EQ(triangle_set(da.triangulation), triangle_set(db.triangulation)) << "input " << i;
+    EXPECT_EQ(ra.curves[0].indices, reconstruct(inputs[i], ob).curves[0].indices) << i;
+    Options automatic;
+    EXPECT_EQ(ra.curves[0].indices, reconstruct(inputs[i], automatic).curves[0].indices) << i;
+  }
+  EXPECT_GE(compared, 3u);
+  // The grid has cocircular quadruples everywhere: the tie rule is what decides them.
+  EXPECT_GT(delaunay(inputs[0]).flips + delaunay(inputs[0], [] {
+              DelaunayOptions o;
+              o.engine = DelaunayEngine::cgal;
+              return o;
+            }()).flips,
+            0u);
+}
