@@ -283,10 +283,24 @@ std::size_t prune_boundary_complex(const Triangulation& t, const std::vector<Poi
 }
 
 std::size_t close_boundary_complex(const Triangulation& t, const std::vector<Point>& points, BoundaryComplex& bc,
-                                  bool ends_first) {
+                                  BoundaryComplex* ends_first) {
   using HalfEdge = Triangulation::HalfEdge;
   const std::size_t n = t.vertex_count();
   const auto half_edges = static_cast<HalfEdge>(t.twin.size());
+  {
+    // Every point with exactly two edges: a union of cycles, which has no bridge.
+    std::vector<std::uint32_t> degree(n, 0);
+    for (HalfEdge h = 0; h < half_edges; ++h) {
+      const HalfEdge o = t.twin_of(h);
+      if (bc.has(h) && (o == Triangulation::none || h < o)) {
+        ++degree[t.origin(h)];
+        ++degree[t.target(h)];
+      }
+    }
+    bool cycles = true;
+    for (Index v = 0; v < n && cycles; ++v) cycles = degree[v] == 2 || t.vertex_edge[v] == Triangulation::none;
+    if (cycles) return 0;
+  }
   // The complex as outgoing half-edge lists per vertex (hull edges have no twin, so both
   // directions are listed by their one half-edge).
   std::vector<std::size_t> first(n + 1, 0);
@@ -376,12 +390,22 @@ std::size_t close_boundary_complex(const Triangulation& t, const std::vector<Poi
     ++blocks;
   }
   // Root every tree of the forest; parent and depth per block.
-  std::vector<std::vector<Index>> tree(blocks);
+  std::vector<std::size_t> tree_first(static_cast<std::size_t>(blocks) + 1, 0);
   for (HalfEdge h = 0; h < half_edges; ++h) {
     if (!bridge[static_cast<std::size_t>(h)]) continue;
-    const Index a = block[t.origin(h)], b = block[t.target(h)];
-    tree[a].push_back(b);
-    tree[b].push_back(a);
+    ++tree_first[block[t.origin(h)] + 1];
+    ++tree_first[block[t.target(h)] + 1];
+  }
+  for (Index b = 0; b < blocks; ++b) tree_first[b + 1] += tree_first[b];
+  std::vector<Index> tree(tree_first.back());
+  {
+    std::vector<std::size_t> fill(tree_first.begin(), tree_first.end() - 1);
+    for (HalfEdge h = 0; h < half_edges; ++h) {
+      if (!bridge[static_cast<std::size_t>(h)]) continue;
+      const Index a = block[t.origin(h)], b = block[t.target(h)];
+      tree[fill[a]++] = b;
+      tree[fill[b]++] = a;
+    }
   }
   std::vector<Index> parent(blocks, std::numeric_limits<Index>::max());
   std::vector<std::uint32_t> depth(blocks, unseen);
@@ -393,7 +417,8 @@ std::size_t close_boundary_complex(const Triangulation& t, const std::vector<Poi
     while (!todo.empty()) {
       const Index b = todo.back();
       todo.pop_back();
-      for (Index c : tree[b]) {
+      for (std::size_t i = tree_first[b]; i < tree_first[b + 1]; ++i) {
+        const Index c = tree[i];
         if (depth[c] != unseen) continue;
         depth[c] = depth[b] + 1;
         parent[c] = b;
@@ -403,10 +428,8 @@ std::size_t close_boundary_complex(const Triangulation& t, const std::vector<Poi
   }
   // Kruskal over the forest: the shortest Delaunay edges between two blocks of one component are
   // taken while they put bridges on a cycle. The blocks on the tree path between the two ends merge
-  // into the block nearest the root, so every bridge is covered once. With `ends_first`, a first
-  // pass takes only edges between two leaves of the forest (the ends of chains).
-  std::vector<std::uint32_t> tree_degree(blocks);
-  for (Index b = 0; b < blocks; ++b) tree_degree[b] = static_cast<std::uint32_t>(tree[b].size());
+  // into the block nearest the root, so every bridge is covered once. Ends first, a first pass
+  // takes only edges between two leaves of the forest (the ends of chains).
   std::vector<WeightedEdge> candidates;
   for (HalfEdge h = 0; h < half_edges; ++h) {
     const HalfEdge o = t.twin_of(h);
@@ -417,38 +440,46 @@ std::size_t close_boundary_complex(const Triangulation& t, const std::vector<Poi
     candidates.push_back({distance(points[a], points[b]), h});
   }
   sort_by_length(candidates, t);
-  DisjointSets merged(blocks);
-  std::vector<Index> top(blocks);
-  std::iota(top.begin(), top.end(), Index{0});
-  std::size_t added = 0;
-  std::size_t open = bridges;
-  for (const bool leaves_only : {true, false}) {
-    if (leaves_only && !ends_first) continue;
-    for (const WeightedEdge& e : candidates) {
-      if (open == 0) break;
-      Index a = top[merged.find(block[t.origin(e.h)])], b = top[merged.find(block[t.target(e.h)])];
-      if (a == b || (leaves_only && (tree_degree[a] > 1 || tree_degree[b] > 1))) continue;
-      std::uint32_t degree = 0, path = 0;
-      degree += tree_degree[a] + tree_degree[b];
-      while (a != b) {
-        if (depth[a] < depth[b]) std::swap(a, b);
-        const Index up = top[merged.find(parent[a])];
-        if (up != b) degree += tree_degree[up];
-        merged.unite(a, up);
-        top[merged.find(up)] = up;
-        ++path;
-        a = up;
+  auto cover = [&](BoundaryComplex& out, bool leaves_first) {
+    std::vector<std::uint32_t> tree_degree(blocks);
+    for (Index b = 0; b < blocks; ++b) tree_degree[b] = static_cast<std::uint32_t>(tree_first[b + 1] - tree_first[b]);
+    DisjointSets merged(blocks);
+    std::vector<Index> top(blocks);
+    std::iota(top.begin(), top.end(), Index{0});
+    std::size_t added = 0;
+    std::size_t open = bridges;
+    for (const bool leaves_only : {true, false}) {
+      if (leaves_only && !leaves_first) continue;
+      for (const WeightedEdge& e : candidates) {
+        if (open == 0) break;
+        Index a = top[merged.find(block[t.origin(e.h)])], b = top[merged.find(block[t.target(e.h)])];
+        if (a == b || (leaves_only && (tree_degree[a] > 1 || tree_degree[b] > 1))) continue;
+        std::uint32_t degree = tree_degree[a] + tree_degree[b], path = 0;
+        while (a != b) {
+          if (depth[a] < depth[b]) std::swap(a, b);
+          const Index up = top[merged.find(parent[a])];
+          if (up != b) degree += tree_degree[up];
+          merged.unite(a, up);
+          top[merged.find(up)] = up;
+          ++path;
+          a = up;
+        }
+        tree_degree[a] = degree - 2 * path;
+        open -= path;
+        out.contains[static_cast<std::size_t>(e.h)] = 1;
+        const HalfEdge o = t.twin_of(e.h);
+        if (o != Triangulation::none) out.contains[static_cast<std::size_t>(o)] = 1;
+        ++out.edge_count;
+        ++added;
       }
-      tree_degree[a] = degree - 2 * path;
-      open -= path;
-      bc.contains[static_cast<std::size_t>(e.h)] = 1;
-      const HalfEdge o = t.twin_of(e.h);
-      if (o != Triangulation::none) bc.contains[static_cast<std::size_t>(o)] = 1;
-      ++bc.edge_count;
-      ++added;
     }
+    return added;
+  };
+  if (ends_first != nullptr) {
+    *ends_first = bc;
+    cover(*ends_first, true);
   }
-  return added;
+  return cover(bc, false);
 }
 
 std::vector<Edge> edges_of(const Triangulation& t, const BoundaryComplex& bc) {

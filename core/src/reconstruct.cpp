@@ -30,9 +30,10 @@ class Stopwatch {
 };
 
 // Stages 3 to 6 on a given BC0: enclosing boundary, inflating, sculpturing, repair. Fills the
-// curves, uncovered points, their stats and stages of `result`; times are added to its stats.
+// curves, uncovered points, their stats and stages of `result`; the time each stage took is added
+// to `times`.
 void run_stages(const Triangulation& t, const std::vector<Point>& points, const Options& options,
-                const BoundaryComplex& bc, Result& result, Stopwatch& clock) {
+                const BoundaryComplex& bc, Result& result, Stopwatch& clock, StageTimes& times) {
   Stats& stats = result.stats;
   stats.boundary_complex_edges = bc.edge_count;
   stats.boundary_complex_components = bc.component_count;
@@ -43,13 +44,13 @@ void run_stages(const Triangulation& t, const std::vector<Point>& points, const 
     result.stages->boundary_complex = edges_of(t, bc);
     result.stages->enclosing_boundary = boundary.edges();
   }
-  stats.times.enclosing_boundary_ms += clock.lap_ms();
+  times.enclosing_boundary_ms += clock.lap_ms();
 
   stats.inflated_triangles = inflate(boundary);
   boundary.forget_complex();
   if (options.mode == Mode::single) stats.inflated_triangles += fill_holes(boundary);
   if (options.stages) result.stages->inflated_boundary = boundary.edges();
-  stats.times.inflate_ms += clock.lap_ms();
+  times.inflate_ms += clock.lap_ms();
 
   stats.sculptured_triangles = sculpture(boundary);
   result.curves = boundary.loops();
@@ -63,10 +64,11 @@ void run_stages(const Triangulation& t, const std::vector<Point>& points, const 
   for (Index v = 0; v < t.vertex_count(); ++v) {
     if (!on_curve[v] && t.vertex_edge[v] != Triangulation::none) result.uncovered.push_back(v);
   }
-  stats.times.sculpture_ms += clock.lap_ms();
+  times.sculpture_ms += clock.lap_ms();
 
   if (options.repair && options.mode == Mode::single && result.curves.size() == 1) {
-    const RefineStats repaired = refine(t, points, result.curves[0], result.uncovered);
+    const RefineStats repaired =
+        refine(t, points, result.curves[0], result.uncovered, suspects(t, bc, result.curves[0]));
     stats.repairs = repaired.repairs;
     stats.inserted = repaired.inserted;
   }
@@ -76,7 +78,7 @@ void run_stages(const Triangulation& t, const std::vector<Point>& points, const 
       stats.boundary_length += distance(points[c.indices[i]], points[c.indices[(i + 1) % c.indices.size()]]);
     }
   }
-  stats.times.refine_ms += clock.lap_ms();
+  times.refine_ms += clock.lap_ms();
 }
 
 }  // namespace
@@ -114,28 +116,28 @@ Result reconstruct(const std::vector<Point>& input, const Options& options) {
   stats.times.boundary_complex_ms = clock.lap_ms();
 
   if (!options.repair) {
-    run_stages(t, points, options, bc, result, clock);
+    run_stages(t, points, options, bc, result, clock, stats.times);
   } else {
     // Where BC0 has bridges there are two ways to close it (see close_boundary_complex): ends of
     // chains first, which closes a chain open at a gap, or shortest edges first, which keeps
     // small spurs local. Both run; the result with fewer uncovered points, then the shorter
-    // boundary, is kept.
-    BoundaryComplex local = bc;
-    const std::size_t added = close_boundary_complex(t, points, local, false);
+    // boundary, is kept (ends first on a tie).
+    BoundaryComplex ends = bc;
+    const std::size_t edges = bc.edge_count;
+    const std::size_t added = close_boundary_complex(t, points, bc, &ends);
     stats.times.boundary_complex_ms += clock.lap_ms();
     if (added == 0) {
-      run_stages(t, points, options, local, result, clock);
+      run_stages(t, points, options, bc, result, clock, stats.times);
     } else {
-      Result other = result;
-      other.stats.closing_edges = added;
-      run_stages(t, points, options, local, other, clock);
-      stats.closing_edges = close_boundary_complex(t, points, bc, true);
-      stats.times.boundary_complex_ms += clock.lap_ms();
-      run_stages(t, points, options, bc, result, clock);
-      if (std::make_pair(other.uncovered.size(), other.stats.boundary_length) <
+      Result local = result;
+      local.stats.closing_edges = added;
+      run_stages(t, points, options, bc, local, clock, stats.times);
+      stats.closing_edges = ends.edge_count - edges;
+      run_stages(t, points, options, ends, result, clock, stats.times);
+      if (std::make_pair(local.uncovered.size(), local.stats.boundary_length) <
           std::make_pair(result.uncovered.size(), result.stats.boundary_length)) {
-        other.stats.times = result.stats.times;  // the time both took
-        result = std::move(other);
+        local.stats.times = result.stats.times;  // the time both took
+        result = std::move(local);
       }
     }
   }

@@ -1,9 +1,12 @@
 #include "connect2d/refine.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <deque>
 #include <limits>
+#include <memory>
+#include <unordered_set>
 
 #include "connect2d/predicates.hpp"
 
@@ -13,55 +16,75 @@ namespace {
 constexpr Index no_vertex = std::numeric_limits<Index>::max();
 
 // The Delaunay graph as sorted neighbour lists, so that an edge test is a binary search even at a
-// vertex of very high degree.
+// vertex of very high degree. Lists are built on first use: the repair looks at few places of a
+// boundary that is nearly right, and a list, once built, never moves.
 class Neighbours {
  public:
-  explicit Neighbours(const Triangulation& t) : first_(t.vertex_count() + 1, 0) {
-    using HalfEdge = Triangulation::HalfEdge;
-    const auto half_edges = static_cast<HalfEdge>(t.twin.size());
-    auto each_edge = [&](auto&& f) {
-      for (HalfEdge h = 0; h < half_edges; ++h) {
-        const HalfEdge o = t.twin_of(h);
-        if (o == Triangulation::none || h < o) f(t.origin(h), t.target(h));
-      }
-    };
-    each_edge([&](Index a, Index b) {
-      ++first_[a + 1];
-      ++first_[b + 1];
-    });
-    for (std::size_t v = 0; v + 1 < first_.size(); ++v) first_[v + 1] += first_[v];
-    list_.resize(first_.back());
-    std::vector<std::size_t> fill(first_.begin(), first_.end() - 1);
-    each_edge([&](Index a, Index b) {
-      list_[fill[a]++] = b;
-      list_[fill[b]++] = a;
-    });
-    for (std::size_t v = 0; v + 1 < first_.size(); ++v) {
-      std::sort(list_.begin() + static_cast<std::ptrdiff_t>(first_[v]),
-                list_.begin() + static_cast<std::ptrdiff_t>(first_[v + 1]));
-    }
+  explicit Neighbours(const Triangulation& t)
+      : t_(t), where_(t.vertex_count(), unbuilt), size_(t.vertex_count(), 0) {}
+
+  const Index* begin(Index v) const { return list(v); }
+  const Index* end(Index v) const {
+    const Index* first = list(v);
+    return first + size_[v];
   }
-  const Index* begin(Index v) const { return list_.data() + first_[v]; }
-  const Index* end(Index v) const { return list_.data() + first_[v + 1]; }
   bool adjacent(Index a, Index b) const { return std::binary_search(begin(a), end(a), b); }
 
   // Marks a Delaunay edge as crossed by an edge of the cycle that is not a Delaunay edge, so that
   // no exchange takes it while that edge is there.
-  void block(Index a, Index b) {
-    if (blocked_.empty()) blocked_.assign(list_.size(), 0);
-    blocked_[slot(a, b)] = 1;
-    blocked_[slot(b, a)] = 1;
-  }
-  bool blocked(Index a, Index b) const { return !blocked_.empty() && blocked_[slot(a, b)] != 0; }
+  void block(Index a, Index b) { blocked_.insert(key(a, b)); }
+  bool blocked(Index a, Index b) const { return !blocked_.empty() && blocked_.count(key(a, b)) != 0; }
   void unblock_all() { blocked_.clear(); }
 
  private:
-  std::size_t slot(Index a, Index b) const {
-    return static_cast<std::size_t>(std::lower_bound(begin(a), end(a), b) - list_.data());
+  static constexpr std::size_t unbuilt = std::numeric_limits<std::size_t>::max();
+  static constexpr std::size_t chunk = 1 << 16;
+  static std::uint64_t key(Index a, Index b) {
+    return (static_cast<std::uint64_t>(std::min(a, b)) << 32) | std::max(a, b);
   }
-  std::vector<std::size_t> first_;
-  std::vector<Index> list_;
-  std::vector<std::uint8_t> blocked_;
+
+  const Index* list(Index v) const {
+    if (where_[v] == unbuilt) build(v);
+    return chunks_[where_[v] / chunk].get() + where_[v] % chunk;
+  }
+
+  void build(Index v) const {
+    using HalfEdge = Triangulation::HalfEdge;
+    scratch_.clear();
+    const HalfEdge first = t_.vertex_edge[v];
+    if (first != Triangulation::none) {
+      HalfEdge h = first, last = first;
+      do {
+        scratch_.push_back(t_.target(h));
+        last = h;
+        h = t_.next_around(h);
+      } while (h != Triangulation::none && h != first);
+      // Around a hull vertex the last neighbour counter-clockwise is only reached by an edge into v.
+      if (h == Triangulation::none) scratch_.push_back(t_.origin(Triangulation::prev(last)));
+    }
+    std::sort(scratch_.begin(), scratch_.end());
+    // A list goes whole into one chunk (its own when it is longer than a chunk).
+    if (chunks_.empty() || used_ + scratch_.size() > chunk) {
+      chunks_.emplace_back(new Index[std::max(chunk, scratch_.size())]);
+      used_ = 0;
+    }
+    Index* out = chunks_.back().get() + used_;
+    std::copy(scratch_.begin(), scratch_.end(), out);
+    where_[v] = (chunks_.size() - 1) * chunk + used_;
+    size_[v] = static_cast<std::uint32_t>(scratch_.size());
+    used_ += scratch_.size();
+    if (scratch_.size() > chunk) {  // an oversized list fills its chunk; the next list starts a new one
+      used_ = chunk;
+    }
+  }
+
+  const Triangulation& t_;
+  mutable std::vector<std::size_t> where_;
+  mutable std::vector<std::uint32_t> size_;
+  mutable std::vector<std::unique_ptr<Index[]>> chunks_;
+  mutable std::size_t used_ = 0;
+  mutable std::vector<Index> scratch_;
+  std::unordered_set<std::uint64_t> blocked_;
 };
 
 // The cyclic order as an array with positions; a path is reversed on its shorter side.
@@ -123,7 +146,8 @@ class Repair {
   // Puts interior points on the cycle given by next/prev (no_vertex for points off it) between two
   // consecutive boundary points that are both Delaunay neighbours, where the boundary grows least.
   // A point whose neighbours are all interior may become insertable once one of them is inserted.
-  std::size_t insert(std::vector<Index>& next, std::vector<Index>& prev, std::vector<Index>& uncovered) const {
+  std::size_t insert(std::vector<Index>& next, std::vector<Index>& prev, std::vector<Index>& uncovered,
+                     std::vector<Index>& touched) const {
     std::deque<Index> work(uncovered.begin(), uncovered.end());
     std::vector<std::uint8_t> waiting(vertices_, 0);
     for (Index v : uncovered) waiting[v] = 1;
@@ -143,7 +167,11 @@ class Repair {
     }
     std::vector<Index> left;
     for (Index v : uncovered) {
-      if (next[v] == no_vertex) left.push_back(v);
+      if (next[v] == no_vertex) {
+        left.push_back(v);
+      } else {
+        touched.insert(touched.end(), {prev[v], v, next[v]});
+      }
     }
     uncovered.swap(left);
     return inserted;
@@ -250,16 +278,17 @@ class Repair {
 
   // Edge exchanges that shorten the cycle, each vertex examined until none of its exchanges helps
   // (first improvement, with a queue of vertices whose edges changed).
-  std::size_t improve(Tour& tour) const {
+  std::size_t improve(Tour& tour, std::vector<Index> start) const {
     const std::size_t m = tour.size();
     if (m < 8) return 0;
     if (!extra_.empty()) block_crossed(tour);
     // A bound on the elements moved by path reversals keeps the repair O(n log n) on any input;
     // boundaries that are nearly right use a tiny fraction of it.
     const double log_m = std::log2(static_cast<double>(m));
-    const auto budget = static_cast<std::size_t>(32.0 * static_cast<double>(m) * log_m) + 100000;
-    std::deque<Index> queue(tour.order().begin(), tour.order().end());
-    std::sort(queue.begin(), queue.end());
+    const auto budget = static_cast<std::size_t>(4.0 * static_cast<double>(m) * log_m) + 100000;
+    std::sort(start.begin(), start.end());
+    start.erase(std::unique(start.begin(), start.end()), start.end());
+    std::deque<Index> queue(start.begin(), start.end());
     std::vector<std::uint8_t> queued(vertices_, 0);
     for (Index v : queue) queued[v] = 1;
     auto wake = [&](Index v) {
@@ -394,7 +423,7 @@ class Repair {
       h = t_.next_around(h);
     } while (h != Triangulation::none && h != first);
     if (cross == Triangulation::none) return false;
-    for (int steps = 0; steps < 512; ++steps) {
+    for (int steps = 0; steps < 128; ++steps) {
       const Index u = t_.origin(cross), w = t_.target(cross);
       if (!visit(u, w)) return false;
       const HalfEdge in = t_.twin_of(cross);  // w -> u in the next triangle
@@ -466,12 +495,13 @@ Curve oriented(const std::vector<Index>& order, const std::vector<Point>& points
 }  // namespace
 
 RefineStats refine(const Triangulation& t, const std::vector<Point>& points, Curve& curve,
-                   std::vector<Index>& uncovered) {
+                   std::vector<Index>& uncovered, const std::vector<Index>& suspects) {
   RefineStats stats;
-  if (curve.indices.size() < 3) return stats;
+  if (curve.indices.size() < 3 || (suspects.empty() && uncovered.empty())) return stats;
   const Repair repair(t, points);
   const std::size_t n = t.vertex_count();
   std::vector<Index> order = curve.indices;
+  std::vector<Index> start = suspects;
   // Insertions and exchanges alternate: an exchange can give a stuck point the consecutive
   // neighbours it needs, and an insertion opens new exchanges.
   for (int round = 0;; ++round) {
@@ -482,25 +512,53 @@ RefineStats refine(const Triangulation& t, const std::vector<Point>& points, Cur
         next[order[i]] = order[(i + 1) % m];
         prev[order[(i + 1) % m]] = order[i];
       }
-      const std::size_t inserted = repair.insert(next, prev, uncovered);
+      const std::size_t inserted = repair.insert(next, prev, uncovered, start);
       if (round > 0 && inserted == 0) break;
       stats.inserted += inserted;
-      const Index start = order[0];
+      const Index first = order[0];
       order.clear();
-      Index v = start;
+      Index v = first;
       do {
         order.push_back(v);
         v = next[v];
-      } while (v != start);
+      } while (v != first);
     } else if (round > 0) {
       break;
     }
     Tour tour(std::move(order), n);
-    stats.repairs += repair.improve(tour);
+    stats.repairs += repair.improve(tour, std::move(start));
+    start.clear();
     order = tour.order();
   }
   if (stats.repairs > 0 || stats.inserted > 0) curve = oriented(order, points);
   return stats;
+}
+
+std::vector<Index> suspects(const Triangulation& t, const BoundaryComplex& bc, const Curve& curve) {
+  using HalfEdge = Triangulation::HalfEdge;
+  const std::size_t n = t.vertex_count();
+  std::vector<std::uint32_t> degree(n, 0);
+  std::vector<std::array<Index, 2>> ends(n, {no_vertex, no_vertex});
+  const auto half_edges = static_cast<HalfEdge>(t.twin.size());
+  for (HalfEdge h = 0; h < half_edges; ++h) {
+    const HalfEdge o = t.twin_of(h);
+    if (!bc.has(h) || (o != Triangulation::none && o < h)) continue;
+    const Index a = t.origin(h), b = t.target(h);
+    if (degree[a] < 2) ends[a][degree[a]] = b;
+    if (degree[b] < 2) ends[b][degree[b]] = a;
+    ++degree[a];
+    ++degree[b];
+  }
+  std::vector<Index> out;
+  const std::size_t m = curve.indices.size();
+  for (std::size_t i = 0; i < m; ++i) {
+    const Index v = curve.indices[i];
+    const Index before = curve.indices[(i + m - 1) % m], after = curve.indices[(i + 1) % m];
+    const bool same = degree[v] == 2 && ((ends[v][0] == before && ends[v][1] == after) ||
+                                         (ends[v][0] == after && ends[v][1] == before));
+    if (!same) out.push_back(v);
+  }
+  return out;
 }
 
 }  // namespace connect2d

@@ -28,10 +28,11 @@ std::string number_text(double v) {
 
 std::string points_request(const std::vector<Point>& points, const Options& options, bool with_times) {
   const Options defaults;
-  if (options.prune != defaults.prune || options.cgal_above != defaults.cgal_above || options.seed != defaults.seed) {
+  if (options.prune != defaults.prune || options.repair != defaults.repair || options.cgal_above != defaults.cgal_above ||
+      options.seed != defaults.seed) {
     throw std::invalid_argument(
-        "the server takes only the mode, the Delaunay engine and the stages; prune, cgal_above and seed must keep "
-        "their defaults");
+        "the server takes only the mode, the Delaunay engine and the stages; prune, repair, cgal_above and seed must "
+        "keep their defaults");
   }
   std::string out;
   out.reserve(points.size() * 24 + 128);

@@ -40,12 +40,13 @@ std::size_t prune_boundary_complex(const Triangulation& t, const std::vector<Poi
 // edge comes up, and the complex stays a chain of beads open at the gap, which lets the exterior
 // reach the inside of the shape; the gap's edge joins the two ends of the chain, leaves of the tree
 // that the bridges make of the complex's blocks. Elsewhere a small spur hangs off the curve by a
-// bridge and a short edge next to it closes it. Delaunay edges are added, shortest first, each only
-// while it puts a bridge not yet covered on a cycle, within one component; with `ends_first`, edges
-// between two leaves of that tree go first. Returns the number of edges added (0 exactly when the
-// complex has no bridge). O(n log n).
+// bridge and a short edge next to it closes it. Delaunay edges are added to `bc`, shortest first,
+// each only while it puts a bridge not yet covered on a cycle, within one component. With
+// `ends_first`, it also receives the complex closed the other way, where edges between two leaves
+// of that tree go first (left unchanged when there is no bridge). Returns the number of edges
+// added to `bc` (0 exactly when the complex has no bridge). O(n log n).
 std::size_t close_boundary_complex(const Triangulation& t, const std::vector<Point>& points, BoundaryComplex& bc,
-                                   bool ends_first);
+                                   BoundaryComplex* ends_first = nullptr);
 
 std::vector<Edge> edges_of(const Triangulation& t, const BoundaryComplex& bc);
 

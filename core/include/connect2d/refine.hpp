@@ -13,6 +13,7 @@
 #include <cstddef>
 #include <vector>
 
+#include "connect2d/boundary_complex.hpp"
 #include "connect2d/triangulation.hpp"
 #include "connect2d/types.hpp"
 
@@ -25,10 +26,16 @@ struct RefineStats {
 
 // Repairs one closed boundary `curve` (a cycle of Delaunay edges of `t`) in place: points from
 // `uncovered` (ascending) are inserted where they lengthen it least, and those inserted are removed
-// from `uncovered`; then exchanges run until none shortens it further. The curve comes back
-// counter-clockwise, starting at its lowest index. Deterministic; O(n log n) expected, with a
-// bound on the total work of the exchanges that keeps it so on any input.
+// from `uncovered`; then exchanges run, from the `suspects` and the inserted points outwards, until
+// none shortens it further. The curve comes back counter-clockwise, starting at its lowest index.
+// Deterministic; O(n log n), with a bound on the total work of the exchanges that keeps it so on
+// any input, and nothing to do when there are no suspects and no uncovered points.
 RefineStats refine(const Triangulation& t, const std::vector<Point>& points, Curve& curve,
-                   std::vector<Index>& uncovered);
+                   std::vector<Index>& uncovered, const std::vector<Index>& suspects);
+
+// Where the sculptured boundary may be stuck: points whose two boundary edges are not their two
+// BC0 edges (points with other than two BC0 edges included). Where BC0 is already the curve, as on
+// every tidy sample, there are none.
+std::vector<Index> suspects(const Triangulation& t, const BoundaryComplex& bc, const Curve& curve);
 
 }  // namespace connect2d
