@@ -143,26 +143,24 @@ class Repair {
 
   double d(Index a, Index b) const { return distance(points_[a], points_[b]); }
 
-  // Puts interior points on the cycle given by next/prev (no_vertex for points off it) between two
-  // consecutive boundary points that are both Delaunay neighbours, where the boundary grows least.
-  // A point whose neighbours are all interior may become insertable once one of them is inserted.
+  // Puts the `uncovered` points on the cycle given by next/prev (no_vertex for points off it), each
+  // by the first of insert_between, insert_in_place_of and insert_visible that can. A point whose
+  // neighbours are all off the cycle may become insertable once one of them is on it, so the
+  // points are retried until a whole round inserts none. The points inserted leave `uncovered`;
+  // they and their new neighbours are added to `touched`. Returns how many were inserted.
   std::size_t insert(std::vector<Index>& next, std::vector<Index>& prev, std::vector<Index>& uncovered,
                      std::vector<Index>& touched) const {
     std::deque<Index> work(uncovered.begin(), uncovered.end());
-    std::vector<std::uint8_t> waiting(vertices_, 0);
-    for (Index v : uncovered) waiting[v] = 1;
     std::size_t inserted = 0, stalled = 0;
     while (!work.empty() && stalled <= work.size()) {
       const Index p = work.front();
       work.pop_front();
-      waiting[p] = 0;
       if (insert_between(p, next, prev) || insert_in_place_of(p, next, prev) || insert_visible(p, next, prev)) {
         stalled = 0;
         ++inserted;
         continue;
       }
       work.push_back(p);
-      waiting[p] = 1;
       ++stalled;
     }
     std::vector<Index> left;

@@ -226,7 +226,7 @@ struct Row {
   }
   double after_triangulation_ms() const {
     return stages.boundary_complex_ms + stages.enclosing_boundary_ms + stages.inflate_ms +
-           stages.sculpture_ms;
+           stages.sculpture_ms + stages.refine_ms;
   }
 };
 
@@ -276,7 +276,7 @@ Row run_config(const Workload& w, DelaunayEngine engine, int repeats) {
     } catch (const connect2d::Error&) {
     }
   }
-  std::vector<double> wall, tri, bc, enc, infl, sculpt, total;
+  std::vector<double> wall, tri, bc, enc, infl, sculpt, repair, total;
   for (int r = 0; r < repeats; ++r) {
     const auto start = std::chrono::steady_clock::now();
     try {
@@ -288,6 +288,7 @@ Row run_config(const Workload& w, DelaunayEngine engine, int repeats) {
       enc.push_back(t.enclosing_boundary_ms);
       infl.push_back(t.inflate_ms);
       sculpt.push_back(t.sculpture_ms);
+      repair.push_back(t.refine_ms);
       total.push_back(t.total_ms);
       if (r == 0) {
         row.used = connect2d::to_string(res.stats.engine);
@@ -303,7 +304,7 @@ Row run_config(const Workload& w, DelaunayEngine engine, int repeats) {
     }
   }
   row.reconstruct_ms = median(wall);
-  row.stages = {median(tri), median(bc), median(enc), median(infl), median(sculpt), median(total)};
+  row.stages = {median(tri), median(bc), median(enc), median(infl), median(sculpt), median(repair), median(total)};
   return row;
 }
 
@@ -334,24 +335,25 @@ std::string truth_cell(const Row& r) {
 void print_table(const std::vector<Row>& rows) {
   std::printf(
       "| workload | n | engine | used | delaunay() ms | reconstruct ms | DT | BC0 | B_e | inflate | "
-      "sculpture | peak "
+      "sculpture | repair | peak "
       "B/pt | curves | uncovered | ground truth |\n");
-  std::printf("|---|---:|---|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---|\n");
+  std::printf("|---|---:|---|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---|\n");
   for (const Row& r : rows) {
     std::printf("| %s | %s | %s | ", r.workload.c_str(), fmt_n(r.n).c_str(), r.engine.c_str());
     if (!r.note.empty()) {
-      std::printf("skipped: %s | | | | | | | | | | | |\n", r.note.c_str());
+      std::printf("skipped: %s | | | | | | | | | | | | |\n", r.note.c_str());
       continue;
     }
     const std::string dcell = r.delaunay_error.empty() ? fmt_ms(r.delaunay_ms) : r.delaunay_error;
     if (!r.reconstruct_ok()) {
-      std::printf("- | %s | %s | | | | | | | | | |\n", dcell.c_str(), r.reconstruct_error.c_str());
+      std::printf("- | %s | %s | | | | | | | | | | |\n", dcell.c_str(), r.reconstruct_error.c_str());
       continue;
     }
-    std::printf("%s | %s | %s | %s | %s | %s | %s | %s | %s | %zu | %zu | %s |\n", r.used.c_str(),
+    std::printf("%s | %s | %s | %s | %s | %s | %s | %s | %s | %s | %zu | %zu | %s |\n", r.used.c_str(),
                 dcell.c_str(), fmt_ms(r.reconstruct_ms).c_str(), fmt_ms(r.stages.delaunay_ms).c_str(),
                 fmt_ms(r.stages.boundary_complex_ms).c_str(), fmt_ms(r.stages.enclosing_boundary_ms).c_str(),
                 fmt_ms(r.stages.inflate_ms).c_str(), fmt_ms(r.stages.sculpture_ms).c_str(),
+                fmt_ms(r.stages.refine_ms).c_str(),
                 fmt(r.memory.bytes_per_point, 0).c_str(), r.curves, r.uncovered, truth_cell(r).c_str());
   }
 }
@@ -432,7 +434,7 @@ std::vector<Scaling> scaling(const std::vector<Row>& rows, const std::vector<std
 void print_ratios(const std::vector<StageRatios>& stages, const std::vector<Scaling>& scale) {
   std::printf(
       "\nRatios: end-to-end reconstruct() over bare delaunay() with cgal; time of the stages after the\n"
-      "triangulation (BC0 + B_e + inflate + sculpture) over the triangulation stage, from stats.times\n\n");
+      "triangulation (BC0 + B_e + inflate + sculpture + repair) over the triangulation stage, from stats.times\n\n");
   std::printf(
       "| workload | n | reconstruct/delaunay (cgal) | after-DT/DT (subdiv2d) | after-DT/DT (cgal) |\n");
   std::printf("|---|---:|---:|---:|---:|\n");
@@ -470,6 +472,7 @@ nlohmann::json to_json(const Row& r) {
                     {"enclosing_boundary", num(r.stages.enclosing_boundary_ms)},
                     {"inflate", num(r.stages.inflate_ms)},
                     {"sculpture", num(r.stages.sculpture_ms)},
+                    {"repair", num(r.stages.refine_ms)},
                     {"total", num(r.stages.total_ms)}};
   j["peak_bytes"] = r.memory.ok ? nlohmann::json(r.memory.peak_bytes) : nlohmann::json(nullptr);
   j["peak_bytes_per_point"] = r.memory.ok ? num(r.memory.bytes_per_point) : nlohmann::json(nullptr);

@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <set>
 
 #include "connect2d/delaunay.hpp"
@@ -54,6 +55,8 @@ TEST(Repair, RoundedRandomFlowersFollowTheCurve) {
     EXPECT_LE(r.stats.boundary_length, p.stats.boundary_length * (1 + 1e-12)) << "seed " << seed;
   }
   // The cases are hard ones: without the repair a good part of them goes wrong.
+  std::printf("without the repair %zu of 30 flowers come back wrong (longer than 1.02 x the curve, or points left)\n",
+              wrong_without);
   EXPECT_GE(wrong_without, 5u);
 }
 
