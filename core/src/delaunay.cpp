@@ -111,6 +111,9 @@ std::size_t canonical_delaunay(Triangulation& t, const std::vector<Point>& point
     const std::uint32_t t1 = Triangulation::triangle_of(h), t2 = Triangulation::triangle_of(o);
     const Index a = t.origin(h), b = t.target(h);
     const Index c = t.origin(Triangulation::prev(h)), d = t.origin(Triangulation::prev(o));
+    // A flip needs a strictly convex quadrilateral. Exact predicates always give one; the check
+    // keeps the triangulation valid even where underflow makes the incircle test unreliable.
+    if (orient2d(points[d], points[b], points[c]) <= 0 || orient2d(points[c], points[a], points[d]) <= 0) continue;
     // Outer neighbours: b->c and c->a of t1, a->d and d->b of t2.
     const HalfEdge bc = t.twin_of(Triangulation::next(h)), ca = t.twin_of(Triangulation::prev(h));
     const HalfEdge ad = t.twin_of(Triangulation::next(o)), db = t.twin_of(Triangulation::prev(o));
