@@ -52,10 +52,7 @@ struct WeightedEdge {
 // the (non-negative) lengths as floats, whose order matches the order of the values. The edge sort
 // dominates BC0; a comparison sort was several times slower on a million points.
 void sort_by_length(std::vector<WeightedEdge>& edges, const Triangulation& t) {
-  auto key = [&](Triangulation::HalfEdge h) {
-    const Index a = t.origin(h), b = t.target(h);
-    return std::make_pair(std::min(a, b), std::max(a, b));
-  };
+  auto key = [&](Triangulation::HalfEdge h) { return edge_key(t, h); };
   if (edges.size() < 8192) {  // below this the radix passes cost more than they save
     std::sort(edges.begin(), edges.end(), [&](const WeightedEdge& l, const WeightedEdge& r) {
       return l.length != r.length ? l.length < r.length : key(l.h) < key(r.h);
@@ -287,20 +284,6 @@ std::size_t close_boundary_complex(const Triangulation& t, const std::vector<Poi
   using HalfEdge = Triangulation::HalfEdge;
   const std::size_t n = t.vertex_count();
   const auto half_edges = static_cast<HalfEdge>(t.twin.size());
-  {
-    // Every point with exactly two edges: a union of cycles, which has no bridge.
-    std::vector<std::uint32_t> degree(n, 0);
-    for (HalfEdge h = 0; h < half_edges; ++h) {
-      const HalfEdge o = t.twin_of(h);
-      if (bc.has(h) && (o == Triangulation::none || h < o)) {
-        ++degree[t.origin(h)];
-        ++degree[t.target(h)];
-      }
-    }
-    bool cycles = true;
-    for (Index v = 0; v < n && cycles; ++v) cycles = degree[v] == 2 || t.vertex_edge[v] == Triangulation::none;
-    if (cycles) return 0;
-  }
   // The complex as outgoing half-edge lists per vertex (hull edges have no twin, so both
   // directions are listed by their one half-edge).
   std::vector<std::size_t> first(n + 1, 0);
@@ -314,6 +297,10 @@ std::size_t close_boundary_complex(const Triangulation& t, const std::vector<Poi
     ++first[t.origin(h) + 1];
     ++first[t.target(h) + 1];
   });
+  // Every point with exactly two edges: a union of cycles, which has no bridge.
+  bool cycles = true;
+  for (Index v = 0; v < n && cycles; ++v) cycles = first[v + 1] == 2 || t.vertex_edge[v] == Triangulation::none;
+  if (cycles) return 0;
   for (std::size_t v = 0; v < n; ++v) first[v + 1] += first[v];
   struct Arc {
     Index to;

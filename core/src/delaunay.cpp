@@ -68,14 +68,13 @@ std::size_t canonical_delaunay(Triangulation& t, const std::vector<Point>& point
   using HalfEdge = Triangulation::HalfEdge;
   // Degree-four terms of the incircle test must neither overflow nor underflow.
   double lo_x = INFINITY, lo_y = INFINITY, hi_x = -INFINITY, hi_y = -INFINITY, largest = 0;
-  for (const auto& tri : t.triangles) {
-    for (Index v : tri) {
-      lo_x = std::min(lo_x, points[v].x);
-      hi_x = std::max(hi_x, points[v].x);
-      lo_y = std::min(lo_y, points[v].y);
-      hi_y = std::max(hi_y, points[v].y);
-      largest = std::max({largest, std::fabs(points[v].x), std::fabs(points[v].y)});
-    }
+  for (Index v = 0; v < t.vertex_count(); ++v) {
+    if (t.vertex_edge[v] == Triangulation::none) continue;
+    lo_x = std::min(lo_x, points[v].x);
+    hi_x = std::max(hi_x, points[v].x);
+    lo_y = std::min(lo_y, points[v].y);
+    hi_y = std::max(hi_y, points[v].y);
+    largest = std::max({largest, std::fabs(points[v].x), std::fabs(points[v].y)});
   }
   if (!(largest <= 0x1p200) || !(std::max(hi_x - lo_x, hi_y - lo_y) >= 0x1p-200)) return 0;
   const auto half_edges = static_cast<HalfEdge>(t.twin.size());
