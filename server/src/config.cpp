@@ -97,6 +97,11 @@ const std::vector<Setting>& settings() {
       {"read-timeout", "CONNECT2D_READ_TIMEOUT", "SECONDS", "5",
        "time for a request's line and headers, and for each read of its body",
        [](Config& c, const std::string& v, const std::string& w) { c.read_timeout = parse_seconds(v, w, false); }},
+      {"request-timeout", "CONNECT2D_REQUEST_TIMEOUT", "SECONDS", "10",
+       "time for a whole request, head and body, plus 2 s per MiB of its declared body",
+       [](Config& c, const std::string& v, const std::string& w) {
+         c.request_timeout = parse_seconds(v, w, false);
+       }},
       {"write-timeout", "CONNECT2D_WRITE_TIMEOUT", "SECONDS", "5", "time for each write of a response",
        [](Config& c, const std::string& v, const std::string& w) { c.write_timeout = parse_seconds(v, w, false); }},
       {"keep-alive-max-count", "CONNECT2D_KEEP_ALIVE_MAX_COUNT", "N", "100", "requests per connection",

@@ -9,6 +9,7 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <cctype>
 #include <cerrno>
 #include <cstring>
 
@@ -40,10 +41,19 @@ void address_of(const sockaddr_storage& addr, std::string& ip, int& port) {
 
 }  // namespace
 
+bool is_token_char(char c) {
+  return std::isalnum(static_cast<unsigned char>(c)) || (c != '\0' && std::strchr("!#$%&'*+-.^_`|~", c) != nullptr);
+}
+
 // ---- SocketStream
 
-SocketStream::SocketStream(int fd, std::chrono::milliseconds read_timeout, std::chrono::milliseconds write_timeout)
-    : fd_(fd), read_timeout_(read_timeout), write_timeout_(write_timeout), buffer_(read_buffer_size) {}
+SocketStream::SocketStream(int fd, std::chrono::milliseconds read_timeout, std::chrono::milliseconds write_timeout,
+                           std::chrono::milliseconds request_timeout)
+    : fd_(fd),
+      read_timeout_(read_timeout),
+      write_timeout_(write_timeout),
+      request_timeout_(request_timeout),
+      buffer_(read_buffer_size) {}
 
 SocketStream::~SocketStream() { close(); }
 
@@ -71,7 +81,7 @@ bool SocketStream::wait(short events, Clock::time_point deadline) const {
 
 bool SocketStream::is_readable() const {
   if (has_buffered()) return true;
-  const auto deadline = in_body_ ? Clock::now() + read_timeout_ : head_deadline_;
+  const auto deadline = in_body_ ? std::min(Clock::now() + read_timeout_, request_deadline_) : head_deadline_;
   if (wait(POLLIN, deadline)) return true;
   if (Clock::now() >= deadline) timed_out_ = true;
   return false;
@@ -99,11 +109,17 @@ void SocketStream::begin_request(std::size_t head_limit) {
   head_bytes_ = 0;
   limit_ = head_limit;
   in_body_ = false;
-  head_deadline_ = Clock::now() + read_timeout_;
+  request_start_ = Clock::now();
+  request_deadline_ = request_start_ + request_timeout_;
+  head_deadline_ = std::min(request_start_ + read_timeout_, request_deadline_);
   timed_out_ = false;
   head_over_budget_ = false;
   head_line_ = 0;
   longest_line_ = 0;
+  head_lines_ = 0;
+  head_done_ = false;
+  line_has_colon_ = false;
+  head_defect_ = nullptr;
 }
 
 void SocketStream::allow_body(std::uint64_t body_bytes) {
@@ -112,21 +128,45 @@ void SocketStream::allow_body(std::uint64_t body_bytes) {
     in_body_ = true;
   }
   limit_ = head_bytes_ + body_bytes;
+  const double mibs = static_cast<double>(body_bytes) / static_cast<double>(1u << 20);
+  const auto allowance = std::chrono::duration<double, std::milli>(body_time_per_mib) * mibs;
+  request_deadline_ = request_start_ + request_timeout_ + std::chrono::duration_cast<Clock::duration>(allowance);
 }
 
 ssize_t SocketStream::read(char* ptr, size_t size) {
   const ssize_t n = read_within_budget(ptr, size);
   if (!in_body_ && n > 0) {
-    for (ssize_t i = 0; i < n; ++i) {
-      if (ptr[i] == '\n') {
-        longest_line_ = std::max(longest_line_, head_line_);
-        head_line_ = 0;
-      } else {
-        ++head_line_;
-      }
-    }
+    for (ssize_t i = 0; i < n && !head_done_; ++i) check_head_byte(ptr[i]);
   }
   return n;
+}
+
+void SocketStream::check_head_byte(char byte) {
+  auto defect = [this](const char* what) {
+    if (!head_defect_) head_defect_ = what;
+  };
+  if (byte == '\n') {
+    longest_line_ = std::max(longest_line_, head_line_);
+    if (head_lines_ > 0 && head_line_ > 0 && !line_has_colon_) defect("a header line without a colon");
+    if (head_lines_ > 0 && head_line_ == 0) head_done_ = true;
+    ++head_lines_;
+    head_line_ = 0;
+    line_has_colon_ = false;
+    return;
+  }
+  if (byte == '\r') return;  // part of the line end; cpp-httplib requires CRLF
+  if (byte == '\0') defect("a NUL byte in the request head");
+  if (head_lines_ > 0 && !line_has_colon_) {
+    if (byte == ':') {
+      if (head_line_ == 0) defect("a header with an empty name");
+      line_has_colon_ = true;
+    } else if (byte == ' ' || byte == '\t') {
+      defect(head_line_ == 0 ? "a folded header line" : "whitespace in a header name or before its colon");
+    } else if (!is_token_char(byte)) {
+      defect("a character outside the token set in a header name");
+    }
+  }
+  ++head_line_;
 }
 
 ssize_t SocketStream::read_within_budget(char* ptr, size_t size) {
@@ -193,8 +233,7 @@ void SocketStream::get_local_ip_and_port(std::string& ip, int& port) const {
 
 // ---- Poller
 
-Poller::Poller(Callback on_ready, Callback on_reject)
-    : on_ready_(std::move(on_ready)), on_reject_(std::move(on_reject)) {}
+Poller::Poller(Callback on_ready) : on_ready_(std::move(on_ready)) {}
 
 Poller::~Poller() { stop(); }
 
@@ -228,13 +267,7 @@ void Poller::stop() {
     std::lock_guard<std::mutex> lock(mutex_);
     left.swap(entries_);
   }
-  for (auto& [fd, entry] : left) {
-    if (entry.purpose == Purpose::reject) {
-      on_reject_(entry.connection);
-    } else {
-      entry.connection->stream.close();
-    }
-  }
+  for (auto& [fd, entry] : left) entry.connection->stream.close();
   if (epoll_fd_ >= 0) ::close(epoll_fd_);
   if (wake_fd_ >= 0) ::close(wake_fd_);
   epoll_fd_ = wake_fd_ = -1;
@@ -245,11 +278,7 @@ void Poller::hold(std::shared_ptr<Connection> connection, Purpose purpose, Clock
   std::unique_lock<std::mutex> lock(mutex_);
   if (stopping_ || (purpose == Purpose::idle && closing_idle_)) {
     lock.unlock();
-    if (purpose == Purpose::reject) {
-      on_reject_(connection);
-    } else {
-      connection->stream.close();
-    }
+    connection->stream.close();
     return;
   }
   entries_[fd] = Entry{std::move(connection), purpose, deadline};
@@ -304,15 +333,13 @@ bool Poller::peer_closed(int fd) {
 
 void Poller::dispatch(Entry entry, bool expired) {
   switch (entry.purpose) {
+    case Purpose::fresh:
     case Purpose::idle:
       if (expired) {
         entry.connection->stream.close();
       } else {
         on_ready_(std::move(entry.connection));
       }
-      return;
-    case Purpose::reject:
-      on_reject_(std::move(entry.connection));
       return;
     case Purpose::linger:
       entry.connection->stream.close();
@@ -372,18 +399,12 @@ void Poller::run() {
 
 // ---- WorkerPool
 
-WorkerPool::WorkerPool(std::size_t threads, std::size_t capacity,
-                       std::function<void(std::function<void()>)> overflow)
-    : capacity_(capacity), overflow_(std::move(overflow)) {
+WorkerPool::WorkerPool(std::size_t threads, std::size_t capacity) : capacity_(capacity) {
   workers_.reserve(threads);
   for (std::size_t i = 0; i < threads; ++i) workers_.emplace_back([this] { work(); });
 }
 
 WorkerPool::~WorkerPool() { shutdown(); }
-
-void WorkerPool::enqueue(std::function<void()> fn) {
-  if (!try_submit(fn)) overflow_(std::move(fn));
-}
 
 bool WorkerPool::try_submit(std::function<void()> fn) {
   {

@@ -3,8 +3,10 @@
 // cpp-httplib serves a connection on one pool thread for its whole life, keep-alive waits included,
 // so a few idle clients can hold every worker. Here a worker serves one request at a time: between
 // requests the connection is parked in the Poller (epoll), which hands it back to the pool when the
-// next request arrives. The pool's queue is bounded; when it is full the Poller answers 503 itself,
-// without a worker and without blocking the accept loop.
+// next request arrives. New connections start there too, so that a worker is only given a
+// connection with a request to read, and the liveness and readiness probes are answered by the
+// Poller itself, whatever the workers are doing. The pool's queue is bounded; when it is full the
+// Poller answers 503 itself, without a worker and without blocking the accept loop.
 #pragma once
 
 #include <chrono>
@@ -26,12 +28,16 @@ namespace connect2d::server {
 
 using Clock = std::chrono::steady_clock;
 
+// A character of an HTTP token (RFC 9110), the syntax of header names and methods.
+bool is_token_char(char c);
+
 // A client socket as cpp-httplib's Stream: buffered reads, complete writes, timeouts, and a budget
 // of bytes per request so that no request can make cpp-httplib read more than its head plus the
 // body that the front gate accepted.
 class SocketStream final : public httplib::Stream {
  public:
-  SocketStream(int fd, std::chrono::milliseconds read_timeout, std::chrono::milliseconds write_timeout);
+  SocketStream(int fd, std::chrono::milliseconds read_timeout, std::chrono::milliseconds write_timeout,
+               std::chrono::milliseconds request_timeout);
   ~SocketStream() override;
   SocketStream(const SocketStream&) = delete;
   SocketStream& operator=(const SocketStream&) = delete;
@@ -47,8 +53,13 @@ class SocketStream final : public httplib::Stream {
   // A new request: its line and headers get at most `head_limit` bytes and the read timeout overall.
   void begin_request(std::size_t head_limit);
   // The head is read and accepted: the request may read `body_bytes` more, each read within the
-  // read timeout.
+  // read timeout and the whole request within its deadline (see request_deadline()).
   void allow_body(std::uint64_t body_bytes);
+  // The whole request, head and body, must have arrived by then: the request timeout from the
+  // start of the request, plus body_time_per_mib for each MiB of declared body, so that a client
+  // trickling a large body cannot hold a worker for longer than an honest slow upload takes.
+  Clock::time_point request_deadline() const { return request_deadline_; }
+  static constexpr std::chrono::milliseconds body_time_per_mib{2000};
   std::uint64_t body_bytes_read() const { return in_body_ ? delivered_ - head_bytes_ : 0; }
   // Bytes received but not yet handed to cpp-httplib (a pipelined request).
   bool has_buffered() const { return pos_ < len_; }
@@ -61,6 +72,11 @@ class SocketStream final : public httplib::Stream {
   // than cpp-httplib takes (CPPHTTPLIB_HEADER_MAX_LENGTH).
   bool timed_out() const { return timed_out_; }
   bool head_too_large() const;
+  // What is wrong with the head's bytes, or empty: cpp-httplib's parser is lenient where RFC 9112
+  // asks for a 400 (a NUL byte, a header line without a colon, an empty name or one with a space
+  // or another character outside the token set, whitespace before the colon, a folded line), and
+  // a request that one parser reads differently from another can be smuggled past a proxy.
+  const char* head_defect() const { return head_defect_; }
   void shutdown_write();
   void close();
   bool is_open() const { return fd_ >= 0; }
@@ -72,6 +88,7 @@ class SocketStream final : public httplib::Stream {
   int fd_;
   std::chrono::milliseconds read_timeout_;
   std::chrono::milliseconds write_timeout_;
+  std::chrono::milliseconds request_timeout_;
   std::vector<char> buffer_;
   std::size_t pos_ = 0;
   std::size_t len_ = 0;
@@ -79,20 +96,31 @@ class SocketStream final : public httplib::Stream {
   std::uint64_t limit_ = 0;      // most bytes this request may be handed
   std::uint64_t head_bytes_ = 0;
   bool in_body_ = false;
+  Clock::time_point request_start_{};
   Clock::time_point head_deadline_{};
+  Clock::time_point request_deadline_{};
   mutable bool timed_out_ = false;
   bool head_over_budget_ = false;
   std::size_t head_line_ = 0;      // length of the head line being delivered
   std::size_t longest_line_ = 0;   // longest head line delivered in this request
+  std::size_t head_lines_ = 0;     // complete head lines delivered (the request line is the first)
+  bool head_done_ = false;         // the empty line that ends the head was delivered
+  bool line_has_colon_ = false;
+  const char* head_defect_ = nullptr;
+  void check_head_byte(char byte);
 };
 
 // One client connection and what the server knows about its current request.
 struct Connection {
-  Connection(int fd, std::chrono::milliseconds read_timeout, std::chrono::milliseconds write_timeout)
-      : stream(fd, read_timeout, write_timeout) {}
+  Connection(int fd, std::chrono::milliseconds read_timeout, std::chrono::milliseconds write_timeout,
+             std::chrono::milliseconds request_timeout)
+      : stream(fd, read_timeout, write_timeout, request_timeout) {}
 
   SocketStream stream;
   std::size_t requests_served = 0;
+  // When the Poller handed the connection to the pool: the request's time includes its wait in
+  // the queue.
+  Clock::time_point queued_at{};
   // Per request:
   Clock::time_point started{};
   bool counted = false;      // counted in flight and not yet logged
@@ -106,13 +134,13 @@ struct Connection {
 class Poller {
  public:
   enum class Purpose {
+    fresh,   // accepted, no request yet; ready -> on_ready, deadline -> closed; kept while draining
     idle,    // between requests; ready -> on_ready, deadline -> closed
-    reject,  // owed a 503; ready or deadline -> on_reject
     linger,  // half-closed after an early answer; what arrives is discarded until EOF or deadline
   };
   using Callback = std::function<void(std::shared_ptr<Connection>)>;
 
-  Poller(Callback on_ready, Callback on_reject);
+  explicit Poller(Callback on_ready);
   ~Poller();
   Poller(const Poller&) = delete;
   Poller& operator=(const Poller&) = delete;
@@ -141,7 +169,6 @@ class Poller {
   static bool peer_closed(int fd);
 
   Callback on_ready_;
-  Callback on_reject_;
   int epoll_fd_ = -1;
   int wake_fd_ = -1;
   std::thread thread_;
@@ -151,29 +178,28 @@ class Poller {
   bool closing_idle_ = false;
 };
 
-// The bounded queue in front of the workers, given to cpp-httplib as its TaskQueue.
-class WorkerPool final : public httplib::TaskQueue {
+// The bounded queue in front of the workers.
+class WorkerPool {
  public:
-  // `overflow` gets what enqueue() cannot queue; it must not block.
-  WorkerPool(std::size_t threads, std::size_t capacity, std::function<void(std::function<void()>)> overflow);
-  ~WorkerPool() override;
+  WorkerPool(std::size_t threads, std::size_t capacity);
+  ~WorkerPool();
+  WorkerPool(const WorkerPool&) = delete;
+  WorkerPool& operator=(const WorkerPool&) = delete;
 
-  // cpp-httplib's accept loop hands over each new connection here.
-  void enqueue(std::function<void()> fn) override;
   // No new work; finishes what is queued and running, then joins the workers.
-  void shutdown() override;
+  void shutdown();
 
   // Queues `fn` unless the queue is full or shut down.
   bool try_submit(std::function<void()> fn);
   std::size_t queued() const;
   std::size_t busy() const;
   std::size_t threads() const { return workers_.size(); }
+  std::size_t capacity() const { return capacity_; }
 
  private:
   void work();
 
   std::size_t capacity_;
-  std::function<void(std::function<void()>)> overflow_;
   std::vector<std::thread> workers_;
   mutable std::mutex mutex_;
   std::condition_variable cv_;
@@ -182,11 +208,14 @@ class WorkerPool final : public httplib::TaskQueue {
   bool shutdown_ = false;
 };
 
-// What cpp-httplib owns: a forwarding handle, so that the pool outlives the accept loop.
+// What cpp-httplib owns as its TaskQueue. The accept loop's job for a new connection runs at once
+// on the accept thread: it only hands the socket to the Poller (see ServerState::adopt), so that
+// no worker or queue place is taken before a request has arrived. Shutting it down shuts the pool
+// down, so that the pool outlives the accept loop.
 class TaskQueueHandle final : public httplib::TaskQueue {
  public:
   explicit TaskQueueHandle(WorkerPool& pool) : pool_(pool) {}
-  void enqueue(std::function<void()> fn) override { pool_.enqueue(std::move(fn)); }
+  void enqueue(std::function<void()> fn) override { fn(); }
   void shutdown() override { pool_.shutdown(); }
 
  private:

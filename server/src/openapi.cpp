@@ -104,7 +104,7 @@ constexpr const char* document = R"json(
     },
     "/readyz": {
       "get": {
-        "operationId": "readyz", "summary": "Readiness: 503 while draining",
+        "operationId": "readyz", "summary": "Readiness: 503 while draining; 200 with status busy while the queue is full",
         "responses": {"200": {"description": "Ready", "content": {"application/json": {"schema": {"$ref": "#/components/schemas/Status"}}}},
                       "405": {"$ref": "#/components/responses/MethodNotAllowed"},
                       "503": {"$ref": "#/components/responses/Unavailable"}}
@@ -182,7 +182,7 @@ constexpr const char* document = R"json(
         ]
       },
       "FeatureCollection": {"type": "object", "description": "RFC 7946 FeatureCollection, one Feature per curve"},
-      "Status": {"type": "object", "properties": {"status": {"type": "string"}}},
+      "Status": {"type": "object", "properties": {"status": {"type": "string", "enum": ["ok", "ready", "busy"]}}},
       "Error": {
         "type": "object", "required": ["error"],
         "properties": {
@@ -201,7 +201,7 @@ constexpr const char* document = R"json(
       "BadRequest": {"description": "Malformed JSON, wrong types (details name the field or index), bad parameters, an image that is not one, truncated or blank (parse_error, invalid_option, invalid_parameter, not_an_image, truncated, empty, missing_field, bad_request)", "content": {"application/json": {"schema": {"$ref": "#/components/schemas/Error"}}}},
       "Unauthorized": {"description": "Missing or wrong bearer token (unauthorized)", "content": {"application/json": {"schema": {"$ref": "#/components/schemas/Error"}}}},
       "NotFound": {"description": "No such path (not_found)", "content": {"application/json": {"schema": {"$ref": "#/components/schemas/Error"}}}},
-      "RequestTimeout": {"description": "The request line and headers, or a read of the body, took longer than --read-timeout (request_timeout)", "content": {"application/json": {"schema": {"$ref": "#/components/schemas/Error"}}}},
+      "RequestTimeout": {"description": "The request line and headers, or a read of the body, took longer than --read-timeout, or the whole request longer than --request-timeout plus 2 s per MiB of body (request_timeout)", "content": {"application/json": {"schema": {"$ref": "#/components/schemas/Error"}}}},
       "HeadersTooLarge": {"description": "Request head over 64 KiB, or a header line over 8 KiB (headers_too_large)", "content": {"application/json": {"schema": {"$ref": "#/components/schemas/Error"}}}},
       "MethodNotAllowed": {"description": "Method not allowed; the Allow header lists the allowed ones (method_not_allowed)", "content": {"application/json": {"schema": {"$ref": "#/components/schemas/Error"}}}},
       "LengthRequired": {"description": "POST without Content-Length, or with Transfer-Encoding (length_required)", "content": {"application/json": {"schema": {"$ref": "#/components/schemas/Error"}}}},

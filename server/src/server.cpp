@@ -13,10 +13,12 @@
 #include <condition_variable>
 #include <cstdio>
 #include <cstdlib>
+#include <cstring>
 #include <ctime>
 #include <limits>
 #include <mutex>
 #include <optional>
+#include <string_view>
 #include <thread>
 
 #include <httplib.h>
@@ -49,15 +51,11 @@ using HandlerResponse = httplib::Server::HandlerResponse;
 
 // Bytes allowed for a request line and its headers.
 constexpr std::size_t head_limit = 64 * 1024;
-// How long a connection owed a 503 may take to send its request, and how long the server keeps
-// reading (and discarding) after an early answer before it closes.
-constexpr std::chrono::milliseconds reject_wait{1000};
+// How long the server keeps reading (and discarding) after an early answer before it closes.
 constexpr std::chrono::milliseconds linger_time{1000};
 
 // The connection the current worker thread is serving.
 thread_local Connection* t_connection = nullptr;
-// Set while the accept loop's overflow hands over a connection that gets a 503.
-thread_local bool t_overflow = false;
 
 std::string lower(std::string s) {
   for (char& c : s) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
@@ -116,6 +114,7 @@ std::string printable(const std::string& s) {
 
 const char* status_text(int status) {
   switch (status) {
+    case 200: return "OK";
     case 503: return "Service Unavailable";
     default: return "Error";
   }
@@ -309,6 +308,11 @@ struct ServerState {
 
   // ---- connections
   void adopt(socket_t fd);
+  // A connection with a request to read: the probes are answered at once, anything else goes to
+  // the pool (or gets a 503 when the queue is full).
+  void ready(const std::shared_ptr<Connection>& connection);
+  bool answer_probe(Connection& connection);
+  std::string readiness() const;
   void serve(const std::shared_ptr<Connection>& connection);
   void finish(const std::shared_ptr<Connection>& connection);
   void reject(const std::shared_ptr<Connection>& connection);
@@ -427,7 +431,7 @@ void handle_healthz(ServerState&, const Request&, Response& res) {
 
 void handle_readyz(ServerState& s, const Request&, Response& res) {
   if (s.draining) throw ApiError(503, "draining", "the server is shutting down");
-  set_body(res, R"({"status":"ready"})", "application/json");
+  set_body(res, s.readiness(), "application/json");
 }
 
 void handle_metrics(ServerState& s, const Request&, Response& res) {
@@ -540,6 +544,14 @@ HandlerResponse ServerState::gate(const Request& req, Response& res) {
     c->route = metrics.route_index(route ? route->path : page_file ? page_route_label : "");
   }
   add_cors(req, res);
+  if (c && c->stream.head_defect()) {
+    // Nothing of such a request is trusted, its framing included: answer and close.
+    c->close_after = c->linger = true;
+    res.set_header("Connection", "close");
+    write_error(res, map_exception(std::make_exception_ptr(
+                         ApiError(400, "bad_request", std::string("malformed request head: ") + c->stream.head_defect()))));
+    return HandlerResponse::Handled;
+  }
   const std::string length = trim(req.get_header_value("Content-Length"));
   const bool declares_body = req.has_header("Transfer-Encoding") || (!length.empty() && length != "0");
   // A body left unread (or a POST whose body has no framing) would be parsed as the next request:
@@ -623,17 +635,146 @@ void ServerState::adopt(socket_t fd) {
   const int one = 1;
   ::setsockopt(fd, IPPROTO_TCP, TCP_NODELAY, &one, sizeof one);
   ++open_connections;
-  std::shared_ptr<Connection> connection(new Connection(fd, config.read_timeout, config.write_timeout),
-                                         [this](Connection* c) {
-                                           delete c;
-                                           --open_connections;
-                                         });
-  if (t_overflow) {
-    // The queue is full: answer 503 once the request has arrived, from the poller.
-    poller->hold(std::move(connection), Poller::Purpose::reject, Clock::now() + reject_wait);
+  std::shared_ptr<Connection> connection(
+      new Connection(fd, config.read_timeout, config.write_timeout, config.request_timeout), [this](Connection* c) {
+        delete c;
+        --open_connections;
+      });
+  poller->hold(std::move(connection), Poller::Purpose::fresh, Clock::now() + config.read_timeout);
+}
+
+void ServerState::ready(const std::shared_ptr<Connection>& connection) {
+  if (answer_probe(*connection)) {
+    if (connection->requests_served >= config.keep_alive_max_count || draining) {
+      connection->stream.close();
+    } else {
+      poller->hold(connection, Poller::Purpose::idle, Clock::now() + config.keep_alive_timeout);
+    }
     return;
   }
-  serve(connection);
+  connection->queued_at = Clock::now();
+  if (!pool->try_submit([this, connection] { serve(connection); })) reject(connection);
+}
+
+std::string ServerState::readiness() const {
+  // Busy is not unready: a full queue answers 503 to work, and taking the replica out of the
+  // balancer for it would only move the load onto the others.
+  return pool && pool->queued() >= pool->capacity() ? R"({"status":"busy"})" : R"({"status":"ready"})";
+}
+
+// The liveness and readiness probes, answered without a worker so that they say the truth about
+// the process whatever the workers are doing. Only a plain, complete request is answered here: a
+// request line `GET|HEAD /healthz|/readyz HTTP/1.x`, well-formed headers, no body, no Origin.
+// Anything else (a partial head, a body, an odd header) is left to the full parser, which answers
+// it or refuses it as for any other path.
+bool ServerState::answer_probe(Connection& c) {
+  if (c.stream.has_buffered() || !c.stream.is_open()) return false;
+  constexpr std::size_t probe_head_max = 8192;
+  char buf[probe_head_max];
+  ssize_t n;
+  do {
+    n = ::recv(c.stream.socket(), buf, sizeof buf, MSG_PEEK | MSG_DONTWAIT);
+  } while (n < 0 && errno == EINTR);
+  if (n <= 0) return false;
+  const std::string_view text(buf, static_cast<std::size_t>(n));
+  const auto head_end = text.find("\r\n\r\n");
+  if (head_end == std::string_view::npos) return false;
+  const std::string_view head = text.substr(0, head_end + 2);
+  if (head.find('\0') != std::string_view::npos) return false;
+
+  auto line_end = head.find("\r\n");
+  const std::string_view line = head.substr(0, line_end);
+  std::string_view method, path;
+  bool http10 = false;
+  if (line.rfind("GET ", 0) == 0) {
+    method = "GET";
+  } else if (line.rfind("HEAD ", 0) == 0) {
+    method = "HEAD";
+  } else {
+    return false;
+  }
+  const std::string_view rest = line.substr(method.size() + 1);
+  if (rest == "/healthz HTTP/1.1" || rest == "/readyz HTTP/1.1") {
+    path = rest.substr(0, rest.size() - 9);
+  } else if (rest == "/healthz HTTP/1.0" || rest == "/readyz HTTP/1.0") {
+    path = rest.substr(0, rest.size() - 9);
+    http10 = true;
+  } else {
+    return false;
+  }
+  bool close = http10;
+  for (std::size_t pos = line_end + 2; pos < head.size();) {
+    line_end = head.find("\r\n", pos);
+    const std::string_view header = head.substr(pos, line_end - pos);
+    pos = line_end + 2;
+    const auto colon = header.find(':');
+    if (colon == 0 || colon == std::string_view::npos) return false;
+    for (std::size_t i = 0; i < colon; ++i)
+      if (!is_token_char(header[i])) return false;
+    const std::string name = lower(std::string(header.substr(0, colon)));
+    const std::string value = lower(trim(std::string(header.substr(colon + 1))));
+    if (name == "content-length" || name == "transfer-encoding" || name == "expect" || name == "origin") return false;
+    if (name == "connection") {
+      if (value == "close") {
+        close = true;
+      } else if (value == "keep-alive") {
+        close = false;
+      } else {
+        return false;
+      }
+    }
+  }
+
+  const auto start = c.queued_at != Clock::time_point{} ? c.queued_at : Clock::now();
+  // Take the head off the socket: exactly what was peeked, so a pipelined request stays.
+  std::size_t taken = 0;
+  while (taken < head_end + 4) {
+    const ssize_t m = ::recv(c.stream.socket(), buf, head_end + 4 - taken, MSG_DONTWAIT);
+    if (m < 0 && errno == EINTR) continue;
+    if (m <= 0) return false;  // cannot happen after the peek; the full parser would see the same
+    taken += static_cast<std::size_t>(m);
+  }
+  ++c.requests_served;
+  if (draining || c.requests_served >= config.keep_alive_max_count) close = true;
+  int status = 200;
+  std::string body = R"({"status":"ok"})";
+  std::string code;
+  std::string extra;
+  if (path == "/readyz") {
+    if (draining) {
+      const ErrorResponse e =
+          map_exception(std::make_exception_ptr(ApiError(503, "draining", "the server is shutting down")));
+      status = e.status;
+      body = dump(e.body);
+      code = e.code;
+      for (const auto& [k, v] : e.headers) extra += k + ": " + v + "\r\n";
+    } else {
+      body = readiness();
+    }
+  }
+  std::string response = "HTTP/1.1 " + std::to_string(status) + " " + status_text(status) +
+                         "\r\nContent-Length: " + std::to_string(body.size()) +
+                         "\r\nContent-Type: application/json\r\n" + extra;
+  if (close) {
+    response += "Connection: close\r\n";
+  } else {
+    response += "Keep-Alive: timeout=" + std::to_string(std::max<long long>(1, config.keep_alive_timeout.count() / 1000)) +
+                ", max=" + std::to_string(config.keep_alive_max_count) + "\r\n";
+  }
+  response += "\r\n";
+  const std::size_t out = method == "HEAD" ? 0 : body.size();
+  if (out) response += body;
+  const bool sent = c.stream.write(response.data(), response.size()) == static_cast<ssize_t>(response.size());
+  const double secs = std::chrono::duration<double>(Clock::now() - start).count();
+  c.queued_at = {};
+  metrics.record_request(metrics.route_index(std::string(path)), status, secs, 0, out);
+  if (!code.empty()) metrics.record_rejection(code);
+  std::string remote;
+  int port = 0;
+  c.stream.get_remote_ip_and_port(remote, port);
+  log_request(remote, std::string(method), std::string(path), status, secs * 1000.0, 0, out);
+  if (!sent || close) c.requests_served = config.keep_alive_max_count;  // the caller closes it
+  return true;
 }
 
 void ServerState::serve(const std::shared_ptr<Connection>& connection) {
@@ -645,7 +786,8 @@ void ServerState::serve(const std::shared_ptr<Connection>& connection) {
       poller->hold(connection, Poller::Purpose::idle, Clock::now() + wait);
       return;
     }
-    c.started = Clock::now();
+    c.started = c.queued_at != Clock::time_point{} ? c.queued_at : Clock::now();
+    c.queued_at = {};
     c.counted = false;
     c.close_after = false;
     c.linger = false;
@@ -671,6 +813,7 @@ void ServerState::serve(const std::shared_ptr<Connection>& connection) {
     // Fairness: with other connections waiting, this one's next request goes to the back of the
     // queue instead of taking the worker again.
     if (c.stream.readable_now() && pool->queued() > 0) {
+      c.queued_at = Clock::now();
       if (!pool->try_submit([this, connection] { serve(connection); })) reject(connection);
       return;
     }
@@ -843,15 +986,8 @@ int Server::start() {
   s.http.set_logger([&s](const Request& req, const Response& res) { s.account(req, res); });
   s.http.adopt = [&s](socket_t fd) { s.adopt(fd); };
 
-  s.poller = std::make_unique<Poller>([&s](std::shared_ptr<Connection> c) {
-    if (!s.pool->try_submit([&s, c] { s.serve(c); })) s.reject(c);
-  },
-                                      [&s](std::shared_ptr<Connection> c) { s.reject(c); });
-  s.pool = std::make_unique<WorkerPool>(cfg.worker_threads(), cfg.queue, [](std::function<void()> job) {
-    t_overflow = true;
-    job();  // adopt() sees the flag and hands the connection to the poller for a 503
-    t_overflow = false;
-  });
+  s.poller = std::make_unique<Poller>([&s](std::shared_ptr<Connection> c) { s.ready(c); });
+  s.pool = std::make_unique<WorkerPool>(cfg.worker_threads(), cfg.queue);
   s.http.new_task_queue = [&s] { return new TaskQueueHandle(*s.pool); };
   s.poller->start();
 

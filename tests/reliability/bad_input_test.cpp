@@ -597,6 +597,33 @@ std::vector<Case> cases() {
                  return a;
                },
                200, ""});
+  // Heads that cpp-httplib's parser would read leniently, and another parser (a proxy in front)
+  // differently: refused before anything of the request is trusted.
+  for (const auto& [name, header] : std::vector<std::pair<std::string, std::string>>{
+           {"transfer_encoding_with_space_before_colon", "Transfer-Encoding : chunked"},
+           {"transfer_encoding_with_tab_before_colon", "Transfer-Encoding\t: chunked"},
+           {"nul_in_a_header_value", std::string("X-Token: secret\0garbage", 23)},
+           {"nul_in_content_length", std::string("Content-Length: 68\0junk", 23)},
+           {"header_line_without_colon", "X-No-Colon"},
+           {"header_name_with_a_space", "X Bad: 1"},
+           {"header_with_an_empty_name", ": value"},
+           {"folded_header_line", "X-Folded: a\r\n continued"},
+           {"non_token_header_name", "X-Caf\xc3\xa9: 1"}}) {
+    const std::string h = header;
+    add({name, Target::plain, sends([h] {
+           return head_only("POST", "/v1/reconstruct", {"Content-Type: application/json", "Content-Length: 68", h}) +
+                  reference_body().substr(0, 68);
+         }),
+         400, "bad_request"});
+  }
+  add({"authorization_with_a_nul_after_the_token", Target::token, sends([] {
+         const std::string body = reference_body();
+         return head_only("POST", "/v1/reconstruct",
+                          {"Content-Type: application/json", "Content-Length: " + std::to_string(body.size()),
+                           std::string("Authorization: Bearer ") + token + std::string("\0garbage", 8)}) +
+                body;
+       }),
+       400, "bad_request"});
   add({"range_header_is_ignored", Target::plain,
                sends([] { return post_json("/v1/reconstruct", reference_body(), {"Range: bytes=0-10"}); }), 200, "",
                [](const Answer& a, const Running& r) { EXPECT_EQ(a.body, r.reference_answer); }});

@@ -7,6 +7,7 @@ add_executable(connect2d_server_tests
   image_test.cpp
   config_test.cpp
   static_test.cpp
+  slow_clients_test.cpp
 )
 target_link_libraries(connect2d_server_tests PRIVATE connect2d::server connect2d::io connect2d::warnings
                       opencv_core opencv_imgproc opencv_imgcodecs ZLIB::ZLIB GTest::gtest_main)

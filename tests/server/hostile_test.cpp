@@ -13,9 +13,10 @@ Config small_limits() {
   return cfg;
 }
 
+// A request that needs a worker (the probes do not).
 void expect_still_answering(const Running& s) {
   auto c = s.client();
-  auto r = c.Get("/healthz");
+  auto r = c.Get("/metrics");
   ASSERT_TRUE(r) << httplib::to_string(r.error());
   EXPECT_EQ(r->status, 200);
 }

@@ -11,12 +11,6 @@
 namespace connect2d::server::test {
 namespace {
 
-const httplib::Headers no_headers;
-
-httplib::Result post_json(httplib::Client& c, const std::string& path, const std::string& body,
-                          const httplib::Headers& headers = no_headers) {
-  return c.Post(path.c_str(), headers, body, "application/json");
-}
 
 TEST(Endpoints, HealthAndReadiness) {
   Running s;
@@ -381,25 +375,38 @@ TEST(Drain, RequestsInFlightFinishAndNewOnesAreRefused) {
   });
   for (int i = 0; i < 2000 && s.server().in_flight() < 1; ++i) std::this_thread::sleep_for(std::chrono::milliseconds(5));
   ASSERT_GE(s.server().in_flight(), 1);
-  // This one waits in the queue behind the slow request, and is answered once draining started.
+  // This one waits in the queue behind the slow request, and is still answered once draining
+  // started.
   auto queued = std::async(std::launch::async, [&] {
     auto c = s.client();
-    return c.Get("/readyz");
+    return c.Get("/metrics");
   });
+  // A connection accepted before the drain whose probe arrives during it.
+  const int late = connect_raw(s.port());
+  ASSERT_GE(late, 0);
   std::this_thread::sleep_for(std::chrono::milliseconds(200));
 
   const auto t0 = std::chrono::steady_clock::now();
-  EXPECT_TRUE(s.server().drain(std::chrono::seconds(120)));
-  EXPECT_LT(std::chrono::steady_clock::now() - t0, std::chrono::seconds(120));
+  auto drained = std::async(std::launch::async, [&] { return s.server().drain(std::chrono::seconds(120)); });
+  for (int i = 0; i < 2000 && s.server().ready(); ++i) std::this_thread::sleep_for(std::chrono::milliseconds(5));
   EXPECT_FALSE(s.server().ready());
+  send_all(late, "GET /readyz HTTP/1.1\r\nHost: x\r\n\r\n");
+  const std::string late_answer = read_until_close(late);
+  ::close(late);
+  EXPECT_EQ(status_of(late_answer), 503) << late_answer;
+  EXPECT_EQ(body_of(late_answer)["error"]["code"], "draining") << late_answer;
+  EXPECT_NE(late_answer.find("Retry-After: 1"), std::string::npos) << late_answer;
+  EXPECT_NE(late_answer.find("Connection: close"), std::string::npos) << late_answer;
+  EXPECT_TRUE(drained.get());
+  EXPECT_LT(std::chrono::steady_clock::now() - t0, std::chrono::seconds(120));
 
   auto done = slow.get();
   ASSERT_TRUE(done) << httplib::to_string(done.error());
   EXPECT_EQ(done->status, 200);
   EXPECT_EQ(json::parse(done->body)["curves"].size(), 1u);
-  auto ready = queued.get();
-  expect_error(ready, 503, "draining");
-  EXPECT_EQ(ready->get_header_value("Retry-After"), "1");
+  auto metrics = queued.get();
+  ASSERT_TRUE(metrics) << httplib::to_string(metrics.error());
+  EXPECT_EQ(metrics->status, 200);
   // Nothing listens any more.
   EXPECT_LT(connect_raw(s.port()), 0);
   EXPECT_EQ(s.server().in_flight(), 0);
@@ -426,11 +433,24 @@ TEST(Overload, FullQueueIsAnswered503AtOnce) {
   std::vector<std::future<std::pair<int, std::string>>> probes;
   for (int i = 0; i < 6; ++i) {
     probes.push_back(std::async(std::launch::async, [&] {
-      // The queued probe is answered only after the slow request: a generous bound, not a timing.
-      const std::string raw = raw_exchange(s.port(), "GET /healthz HTTP/1.1\r\nHost: x\r\n\r\n", std::chrono::seconds(240));
+      // The queued request is answered only after the slow one: a generous bound, not a timing.
+      const std::string raw = raw_exchange(s.port(), "GET /metrics HTTP/1.1\r\nHost: x\r\n\r\n", std::chrono::seconds(240));
       return std::make_pair(status_of(raw), raw);
     }));
   }
+  // The probes do not queue: liveness is answered, and readiness says busy, not unready.
+  for (int i = 0; i < 2000 && s.server().in_flight() < 1; ++i) std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  const std::string alive = raw_exchange(s.port(), "GET /healthz HTTP/1.1\r\nHost: x\r\nConnection: close\r\n\r\n");
+  EXPECT_EQ(status_of(alive), 200) << alive;
+  EXPECT_EQ(body_of(alive), json({{"status", "ok"}}));
+  std::string readiness;
+  for (int i = 0; i < 400; ++i) {
+    readiness = raw_exchange(s.port(), "GET /readyz HTTP/1.1\r\nHost: x\r\nConnection: close\r\n\r\n");
+    if (body_of(readiness) == json({{"status", "busy"}})) break;
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  }
+  EXPECT_EQ(status_of(readiness), 200) << readiness;
+  EXPECT_EQ(body_of(readiness), json({{"status", "busy"}})) << readiness;
   int rejected = 0, served = 0;
   for (auto& p : probes) {
     const auto [status, raw] = p.get();

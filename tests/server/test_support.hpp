@@ -89,6 +89,11 @@ inline std::string points_body(const std::vector<std::vector<double>>& pts, cons
   return doc.dump();
 }
 
+inline httplib::Result post_json(httplib::Client& c, const std::string& path, const std::string& body,
+                                 const httplib::Headers& headers = {}) {
+  return c.Post(path.c_str(), headers, body, "application/json");
+}
+
 // Connects a plain TCP socket to the server.
 inline int connect_raw(int port) {
   const int fd = ::socket(AF_INET, SOCK_STREAM, 0);

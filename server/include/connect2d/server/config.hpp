@@ -22,6 +22,8 @@ struct Config {
   std::size_t max_points = 2000000;
   std::size_t max_image_pixels = 40000000;
   std::chrono::milliseconds read_timeout{5000};
+  // The whole request (head and body) must arrive within this, plus 2 s per MiB of declared body.
+  std::chrono::milliseconds request_timeout{10000};
   std::chrono::milliseconds write_timeout{5000};
   std::size_t keep_alive_max_count = 100;  // requests per connection
   std::chrono::milliseconds keep_alive_timeout{5000};
