@@ -25,6 +25,25 @@ void triangulate_cgal(const std::vector<Point>& points, const std::vector<Index>
     std::vector<std::pair<Kernel::Point_2, Index>> input;
     input.reserve(distinct.size());
     for (Index i : distinct) input.emplace_back(Kernel::Point_2(points[i].x, points[i].y), i);
+    // While every point inserted so far is collinear the triangulation is one-dimensional, and
+    // CGAL locates each new point by walking along the line: quadratic for long collinear runs
+    // (150,000 collinear points and one apex took 44 s). Three points that span the plane go in
+    // first (the first point, the lexicographically largest, and the first point off their line),
+    // so that the spatially sorted insertion of the rest walks in two dimensions from its last
+    // position. Points inserted twice keep their vertex and index.
+    if (input.size() >= 3) {
+      std::size_t far = 0;
+      for (std::size_t i = 1; i < input.size(); ++i)
+        if (CGAL::compare_xy(input[i].first, input[far].first) == CGAL::LARGER) far = i;
+      std::vector<std::pair<Kernel::Point_2, Index>> seed{input[0], input[far]};
+      for (const auto& p : input) {
+        if (CGAL::orientation(input[0].first, input[far].first, p.first) != CGAL::COLLINEAR) {
+          seed.push_back(p);
+          break;
+        }
+      }
+      if (seed.size() == 3) dt.insert(seed.begin(), seed.end());
+    }
     dt.insert(input.begin(), input.end());  // spatially sorted insertion
   }
   out.triangles.clear();

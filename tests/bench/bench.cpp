@@ -19,6 +19,7 @@
 #include <iostream>
 #include <map>
 #include <optional>
+#include <random>
 #include <string>
 #include <vector>
 
@@ -112,6 +113,15 @@ Workload make_workload(const std::string& name, std::size_t n) {
   if (name == "curve") {
     w.truth = testing::dense_curve(n, 1);
     w.points = w.truth->points;
+  } else if (name == "fan") {
+    // n - 1 collinear points in shuffled order and one apex: the triangulation is a fan, and any
+    // stage that walks the collinear run point by point turns quadratic.
+    std::vector<connect2d::Index> order(n - 1);
+    for (std::size_t i = 0; i + 1 < n; ++i) order[i] = static_cast<connect2d::Index>(i);
+    std::mt19937_64 rng(3);
+    std::shuffle(order.begin(), order.end(), rng);
+    for (connect2d::Index i : order) w.points.push_back({static_cast<double>(i), 0.0});
+    w.points.push_back({static_cast<double>(n) / 2, 1.0});
   } else {
     w.points = testing::uniform_random(n, 2);
   }
@@ -499,14 +509,15 @@ int main(int argc, char** argv) {
     if (std::find(all_sizes.begin(), all_sizes.end(), args.max_n) == all_sizes.end())
       sizes.push_back(args.max_n);
   }
-  const std::vector<std::string> workloads = {"curve", "uniform"};
+  const std::vector<std::string> workloads = {"curve", "uniform", "fan"};
   const std::vector<DelaunayEngine> engines = {DelaunayEngine::subdiv2d, DelaunayEngine::cgal,
                                                DelaunayEngine::automatic};
 
   std::printf("# connect2d_bench\n\n");
   std::printf(
       "workloads: curve = testing::dense_curve(n, 1) (jittered samples of a smooth blob, shuffled); "
-      "uniform = testing::uniform_random(n, 2) in the unit square\n");
+      "uniform = testing::uniform_random(n, 2) in the unit square; fan = n - 1 shuffled collinear points and one "
+      "apex\n");
   std::printf(
       "times: median over repeats (5 for n <= 10k, 3 above, unless --repeat); stage columns from "
       "Result::stats.times; peak B/pt from one reconstruct() in a forked child\n\n");
@@ -518,12 +529,13 @@ int main(int argc, char** argv) {
       const Workload w = make_workload(wname, n);
       const int repeats = args.repeat ? *args.repeat : (n <= 10000 ? 5 : 3);
       for (DelaunayEngine e : engines) {
-        if (e == DelaunayEngine::subdiv2d && wname == "uniform" && n >= 1000000) {
+        const bool subdiv2d_skipped = (wname == "uniform" && n >= 1000000) || (wname == "fan" && n > 10000);
+        if (e == DelaunayEngine::subdiv2d && subdiv2d_skipped) {
           Row skipped;
           skipped.workload = wname;
           skipped.n = n;
           skipped.engine = "subdiv2d";
-          skipped.note = "subdiv2d not run on uniform 1M";
+          skipped.note = wname == "fan" ? "subdiv2d not run on fans above 10k" : "subdiv2d not run on uniform 1M";
           rows.push_back(skipped);
           continue;
         }
