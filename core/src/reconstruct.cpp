@@ -88,6 +88,12 @@ Result reconstruct(const std::vector<Point>& input, const Options& options) {
   if (exponent != 0) {
     Result r = reconstruct(scaled(input, exponent), options);
     r.stats.boundary_length = std::ldexp(r.stats.boundary_length, exponent);
+    // Points near the largest doubles can have a boundary longer than any double: refused rather
+    // than answered with a length that no output format can write.
+    if (!std::isfinite(r.stats.boundary_length)) {
+      throw Error(ErrorCode::out_of_range,
+                  "the boundary is longer than the largest double (about 1.8e308); scale the coordinates down");
+    }
     return r;
   }
   const std::vector<Point>& points = input;

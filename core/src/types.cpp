@@ -9,6 +9,7 @@ const char* to_string(ErrorCode code) {
     case ErrorCode::non_finite: return "non_finite";
     case ErrorCode::engine_unavailable: return "engine_unavailable";
     case ErrorCode::triangulation_failed: return "triangulation_failed";
+    case ErrorCode::out_of_range: return "out_of_range";
     case ErrorCode::invalid_option: return "invalid_option";
   }
   return "unknown";

@@ -32,6 +32,7 @@ int status_of(ErrorCode code) {
     case ErrorCode::non_finite:
     case ErrorCode::engine_unavailable:
     case ErrorCode::triangulation_failed:
+    case ErrorCode::out_of_range:
       return 422;
   }
   return 422;

@@ -207,7 +207,7 @@ constexpr const char* document = R"json(
       "LengthRequired": {"description": "POST without Content-Length, or with Transfer-Encoding (length_required)", "content": {"application/json": {"schema": {"$ref": "#/components/schemas/Error"}}}},
       "TooLarge": {"description": "Body, point count or image too large (body_too_large, too_many_points, too_large)", "content": {"application/json": {"schema": {"$ref": "#/components/schemas/Error"}}}},
       "UnsupportedMediaType": {"description": "Unsupported Content-Type, any Content-Encoding but identity, or an image format that cannot be decoded here (unsupported_media_type, unsupported_encoding, unsupported_format)", "content": {"application/json": {"schema": {"$ref": "#/components/schemas/Error"}}}},
-      "Unprocessable": {"description": "Degenerate geometry (too_few_points, collinear, non_finite with details.index) or an engine failure (engine_unavailable, triangulation_failed)", "content": {"application/json": {"schema": {"$ref": "#/components/schemas/Error"}}}},
+      "Unprocessable": {"description": "Degenerate geometry (too_few_points, collinear, non_finite with details.index) or an engine failure (engine_unavailable, triangulation_failed), or coordinates so large that the boundary's length overflows a double (out_of_range)", "content": {"application/json": {"schema": {"$ref": "#/components/schemas/Error"}}}},
       "Unavailable": {"description": "Queue full or draining (queue_full, draining); Retry-After says when to retry", "headers": {"Retry-After": {"schema": {"type": "integer"}}}, "content": {"application/json": {"schema": {"$ref": "#/components/schemas/Error"}}}}
     }
   }

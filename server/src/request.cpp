@@ -1,6 +1,9 @@
 #include "request.hpp"
 
+#include <algorithm>
 #include <optional>
+#include <string>
+#include <vector>
 #include <utility>
 
 #include <nlohmann/json.hpp>
@@ -22,13 +25,34 @@ using json = nlohmann::json;
 RequestOptions parse_options(const std::string& body) {
   RequestOptions request;
   Options& options = request.geometry;
-  const auto first = body.find_first_not_of(" \t\r\n");
+  // A UTF-8 byte-order mark is skipped, as the point parser skips it.
+  const std::size_t start = body.compare(0, 3, "\xEF\xBB\xBF") == 0 ? 3 : 0;
+  const auto first = body.find_first_not_of(" \t\r\n", start);
   if (first == std::string::npos || body[first] != '{') return request;
-  const json doc = json::parse(
-      body, [](int depth, json::parse_event_t event, json& parsed) {
-        if (depth == 1 && event == json::parse_event_t::key) return parsed == "options";
-        return true;
-      });
+  // Only `options` is kept. It, or a key in it, given twice is refused: JSON parsers disagree on
+  // which one counts. (The point parser refuses `points`, `x` and `y` given twice.)
+  std::vector<std::string> top_keys;
+  std::vector<std::string> option_keys;
+  bool in_options = false;  // the last key of the top-level object was "options"
+  auto once = [](std::vector<std::string>& seen, const std::string& key, const std::string& field) {
+    if (std::find(seen.begin(), seen.end(), key) != seen.end()) bad_option(field, field + " is given twice");
+    seen.push_back(key);
+  };
+  const json doc = json::parse(body.begin() + static_cast<std::ptrdiff_t>(start), body.end(),
+                               [&](int depth, json::parse_event_t event, json& parsed) {
+                                 if (event != json::parse_event_t::key) return true;
+                                 if (depth == 1) {
+                                   const std::string key = parsed.get<std::string>();
+                                   in_options = key == "options";
+                                   if (in_options) once(top_keys, key, key);
+                                   return in_options;
+                                 }
+                                 if (depth == 2 && in_options) {
+                                   const std::string key = parsed.get<std::string>();
+                                   once(option_keys, key, "options." + key);
+                                 }
+                                 return true;
+                               });
   const auto it = doc.find("options");
   if (it == doc.end() || it->is_null()) return request;
   if (!it->is_object()) bad_option("options", "options must be an object");

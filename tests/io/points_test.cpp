@@ -153,6 +153,14 @@ TEST(ParseJson, PointsObject) {
   EXPECT_EQ(p[2], (Point{3, 400}));
 }
 
+TEST(ParseJson, NulByteIsRefusedWhereItIs) {
+  // nlohmann's reader would stop at the NUL and accept the document before it.
+  const ParseError e = json_error(std::string("{\"points\": [[0,0],[1,0],[0,1]]}\n\0garbage", 40));
+  EXPECT_EQ(e.line(), 2u);
+  EXPECT_EQ(e.column(), 1u);
+  EXPECT_NE(std::string(e.what()).find("NUL"), std::string::npos) << e.what();
+}
+
 TEST(ParseJson, CoordinateArrays) {
   const Points p = parse_points("  \n{\"x\": [0, 1, 2], \"y\": [5, 6, 7]}", "j");
   ASSERT_EQ(p.size(), 3u);

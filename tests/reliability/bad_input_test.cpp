@@ -299,6 +299,35 @@ std::vector<Case> cases() {
                [](const Answer& a, const Running&) {
                  EXPECT_EQ(json::parse(a.body)["error"]["details"]["field"], "options.mode") << a.body;
                }});
+  add({"options_given_twice", Target::plain,
+       sends_json([=] {
+         return R"({"points": )" + tri + R"(, "options": {"mode": "single"}, "options": {"mode": "components"}})";
+       }),
+       400, "invalid_option",
+       [](const Answer& a, const Running&) {
+         EXPECT_EQ(json::parse(a.body)["error"]["details"]["field"], "options") << a.body;
+       }});
+  add({"option_given_twice", Target::plain,
+       sends_json([=] { return R"({"points": )" + tri + R"(, "options": {"mode": "single", "mode": "components"}})"; }),
+       400, "invalid_option",
+       [](const Answer& a, const Running&) {
+         EXPECT_EQ(json::parse(a.body)["error"]["details"]["field"], "options.mode") << a.body;
+       }});
+  // A byte-order mark is skipped and the options after it count: two squares in components mode.
+  add({"byte_order_mark_keeps_the_options", Target::plain, sends_json([] {
+         return std::string("\xEF\xBB\xBF") +
+                R"({"points": [[0,0],[10,0],[10,10],[0,10],[30,0],[40,0],[40,10],[30,10]], "options": {"mode": "components"}})";
+       }),
+       200, "",
+       [](const Answer& a, const Running&) { EXPECT_EQ(json::parse(a.body)["curves"].size(), 2u) << a.body; }});
+  add({"byte_order_mark_then_an_unknown_option", Target::plain,
+       sends_json([=] { return "\xEF\xBB\xBF" R"({"points": )" + tri + R"(, "options": {"speed": "fast"}})"; }), 400,
+       "invalid_option"});
+  add({"json_then_a_nul_and_garbage", Target::plain,
+       sends_json([=] { return R"({"points": )" + tri + "}" + std::string("\0garbage", 8); }), 400, "parse_error"});
+  add({"coordinates_near_the_largest_double", Target::plain,
+       sends_json([] { return std::string(R"({"points": [[1e308, 1e308], [-1e308, 1e308], [0, -1e308]]})"); }), 422,
+       "out_of_range"});
   add({"unknown_option", Target::plain,
                sends_json([=] { return R"({"points": )" + tri + R"(, "options": {"speed": "fast"}})"; }), 400,
                "invalid_option"});

@@ -38,6 +38,14 @@ TEST(Degenerate, Collinear) {
   EXPECT_EQ(error_of({{0, 0}, {1e-9, 0}, {1, 0}, {0.5, 0}}), ErrorCode::collinear);
 }
 
+TEST(Degenerate, BoundaryLongerThanTheLargestDouble) {
+  // Each coordinate is finite, the perimeter (about 7e308) is not.
+  EXPECT_EQ(error_of({{1e308, 1e308}, {-1e308, 1e308}, {0, -1e308}}), ErrorCode::out_of_range);
+  // Just inside: the same shape a little smaller has a finite length.
+  const Result r = reconstruct({{2e307, 2e307}, {-2e307, 2e307}, {0, -2e307}});
+  EXPECT_TRUE(std::isfinite(r.stats.boundary_length));
+}
+
 TEST(Degenerate, MillionPointsOnALineFailFast) {
   std::vector<Point> pts;
   pts.reserve(1000000);
@@ -179,7 +187,8 @@ TEST(Degenerate, HugeAndTinyMagnitudes) {
 // the others below 2^-1019, so a signed area in doubles cancels to 0 and the checker called this
 // counter-clockwise triangle clockwise. The checker now decides orientation exactly.
 TEST(Degenerate, HugeNextToSmallCoordinatesPassTheChecker) {
-  const double huge = std::numeric_limits<double>::max();
+  // A quarter of the largest double: squares and products overflow, the perimeter does not.
+  const double huge = std::numeric_limits<double>::max() / 4;
   const std::vector<Point> pts = {{huge, -huge}, {17, 1.0 / 256}, {0, 0}};
   for (DelaunayEngine engine : {DelaunayEngine::automatic, DelaunayEngine::cgal}) {
     Options o;
@@ -187,13 +196,20 @@ TEST(Degenerate, HugeNextToSmallCoordinatesPassTheChecker) {
     const Result r = reconstruct(pts, o);
     ASSERT_EQ(r.curves.size(), 1u);
     EXPECT_EQ(r.curves[0].indices, (std::vector<Index>{0, 1, 2}));
+    EXPECT_TRUE(std::isfinite(r.stats.boundary_length));
     const auto report = check_invariants(pts, r);
     EXPECT_TRUE(report.ok()) << report.summary();
   }
-  // The same triangle listed clockwise must still be reported.
-  Result reversed = reconstruct(pts, Options{});
-  reversed.curves[0].indices = {0, 2, 1};
-  EXPECT_FALSE(check_invariants(pts, reversed).ok());
+  // At the largest double the perimeter overflows and the input is refused; the checker still
+  // judges such a curve, and a clockwise listing of it must be reported.
+  const double max = std::numeric_limits<double>::max();
+  const std::vector<Point> extreme = {{max, -max}, {17, 1.0 / 256}, {0, 0}};
+  EXPECT_EQ(error_of(extreme), ErrorCode::out_of_range);
+  Result by_hand;
+  by_hand.curves.push_back(Curve{{0, 1, 2}, true});
+  EXPECT_TRUE(check_invariants(extreme, by_hand).ok()) << check_invariants(extreme, by_hand).summary();
+  by_hand.curves[0].indices = {0, 2, 1};
+  EXPECT_FALSE(check_invariants(extreme, by_hand).ok());
 }
 
 // Found by the reconstruct fuzz target: point 4 duplicates point 1 exactly, and subdiv2d's grid

@@ -56,6 +56,7 @@ enum class ErrorCode {
   engine_unavailable,    // the requested engine was not built
   triangulation_failed,  // no engine produced a valid triangulation
   invalid_option,        // an option is out of range
+  out_of_range,          // finite coordinates whose boundary is longer than the largest double
 };
 
 const char* to_string(ErrorCode code);

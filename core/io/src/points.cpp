@@ -129,6 +129,14 @@ std::string wrong_shape(std::string_view line) {
   return "expected two numbers, got " + quote(trim_blanks(line));
 }
 
+// 1-based line and column of the byte at `offset`.
+std::pair<std::size_t, std::size_t> line_and_column(std::string_view text, std::size_t offset) {
+  const std::string_view before = text.substr(0, offset);
+  const std::size_t line = 1 + static_cast<std::size_t>(std::count(before.begin(), before.end(), '\n'));
+  const std::size_t line_start = before.rfind('\n');
+  return {line, offset - (line_start == std::string_view::npos ? 0 : line_start + 1) + 1};
+}
+
 [[noreturn]] void fail_line(const std::string& source, std::size_t line, std::size_t column,
                             std::string reason) {
   throw ParseError(source, line, column, "", std::move(reason));
@@ -297,10 +305,7 @@ class PointsSax {
                    const nlohmann::detail::exception& ex) {
     // `position` counts the characters read, the offending one included.
     const std::size_t offset = std::min(position > 0 ? position - 1 : 0, text_.size());
-    const std::string_view before = text_.substr(0, offset);
-    const std::size_t line = 1 + static_cast<std::size_t>(std::count(before.begin(), before.end(), '\n'));
-    const std::size_t line_start = before.rfind('\n');
-    const std::size_t column = offset - (line_start == std::string_view::npos ? 0 : line_start + 1) + 1;
+    const auto [line, column] = line_and_column(text_, offset);
     constexpr int number_overflow = 406;  // nlohmann's out_of_range.406, "number overflow parsing"
     if (ex.id == number_overflow) {
       // Reported once the whole literal is read: point at its start.
@@ -526,6 +531,13 @@ std::vector<Point> parse_points_json(std::string_view text, std::string_view sou
   const std::size_t first = skip_space_and_bom(text);
   if (first >= text.size() || (text[first] != '{' && text[first] != '[')) {
     throw ParseError(std::string(source_name), 0, 0, "", "expected a JSON object or array of points");
+  }
+  // nlohmann's reader takes a NUL byte for the end of the input and would ignore what follows; no
+  // JSON text contains one.
+  const std::size_t nul = text.find('\0');
+  if (nul != std::string_view::npos) {
+    const auto [line, column] = line_and_column(text, nul);
+    throw ParseError(std::string(source_name), line, column, "", "invalid JSON: a NUL byte", true);
   }
   nlohmann::json::sax_parse(text.begin(), text.end(), &sax);
   return points;
