@@ -118,6 +118,57 @@ TEST(Errors, TruncatedJpeg) {
   EXPECT_EQ(sample_code(jpeg.substr(0, 100)), ImageErrorCode::truncated);
 }
 
+TEST(Errors, JpegWithTooManyScans) {
+  const std::string progressive = encode(picture(3), ".jpg", {cv::IMWRITE_JPEG_PROGRESSIVE, 1});
+  const sampling::ImageInfo info = sampling::probe(progressive);
+  EXPECT_GT(info.scans, 1);
+  EXPECT_LE(info.scans, sampling::max_jpeg_scans);
+  EXPECT_EQ(sampling::probe(encode(picture(3), ".jpg")).scans, 1);
+  EXPECT_EQ(sampling::reconstruct_image(progressive).result.curves.size(), 1u);
+  // The last scan repeated until there are more than the limit: each repeat would decode the
+  // whole image again. Refused from the header walk, before decoding.
+  const std::size_t last_scan = progressive.rfind("\xff\xda");
+  const std::size_t end = progressive.rfind("\xff\xd9");
+  ASSERT_NE(last_scan, std::string::npos);
+  ASSERT_GT(end, last_scan);
+  const std::string scan = progressive.substr(last_scan, end - last_scan);
+  std::string many = progressive.substr(0, end);
+  while (sampling::probe(many + "\xff\xd9").scans <= sampling::max_jpeg_scans) many += scan;
+  many += "\xff\xd9";
+  EXPECT_EQ(sample_code(many), ImageErrorCode::too_large);
+}
+
+// Little-endian TIFF written by OpenCV: the first IFD's entry for `tag` gets the number `as`.
+std::string retag_tiff(std::string tiff, std::uint16_t tag, std::uint16_t as) {
+  auto le16 = [&](std::size_t at) {
+    return static_cast<std::uint16_t>(static_cast<unsigned char>(tiff[at]) | static_cast<unsigned char>(tiff[at + 1]) << 8);
+  };
+  const std::size_t ifd = le16(4) | static_cast<std::size_t>(le16(6)) << 16;
+  for (std::size_t i = 0, n = le16(ifd); i < n; ++i) {
+    const std::size_t e = ifd + 2 + 12 * i;
+    if (le16(e) == tag) {
+      tiff[e] = static_cast<char>(as & 0xff);
+      tiff[e + 1] = static_cast<char>(as >> 8);
+      return tiff;
+    }
+  }
+  ADD_FAILURE() << "no tag " << tag;
+  return tiff;
+}
+
+TEST(Errors, TiffTagGivenTwice) {
+  const std::string tiff = encode(picture(1), ".tiff");
+  ASSERT_EQ(tiff.substr(0, 2), "II");
+  EXPECT_EQ(sampling::probe(tiff).width, 160);
+  // Photometric interpretation (262) turned into a second image width (256).
+  EXPECT_EQ(sample_code(retag_tiff(tiff, 262, 256)), ImageErrorCode::not_an_image);
+  try {
+    sampling::probe(retag_tiff(tiff, 262, 256));
+  } catch (const sampling::ImageError& e) {
+    EXPECT_NE(std::string(e.what()).find("tag 256 appears twice"), std::string::npos) << e.what();
+  }
+}
+
 TEST(Errors, TruncatedOtherFormats) {
   for (const char* extension : {".bmp", ".tiff", ".webp"}) {
     SCOPED_TRACE(extension);

@@ -3,6 +3,7 @@
 #include <cstring>
 #include <limits>
 #include <string>
+#include <vector>
 
 #include "connect2d/sampling/sampling.hpp"
 
@@ -201,6 +202,7 @@ ImageInfo probe_jpeg(Bytes b) {
     if (marker == 0xda) {
       if (!have_frame) fail(ImageErrorCode::not_an_image, "invalid JPEG: image data before the frame header");
       in_scan = true;
+      ++info.scans;
     }
     pos += length;
   }
@@ -283,8 +285,14 @@ ImageInfo probe_tiff(Bytes b) {
     bool present = false;
   };
   Field width_f, height_f, bits_f, samples_f, strip_off, strip_len, tile_off, tile_len;
+  std::vector<bool> seen(1u << 16);  // tags are 16-bit
   for (std::size_t i = 0; i < count; ++i) {
     const std::size_t e = ifd + 2 + 12 * i;
+    // A tag given twice is invalid TIFF, and readers differ on which one counts (libtiff takes the
+    // first): the size checked here could then differ from the size decoded.
+    const std::uint32_t tag = r16(e);
+    if (seen[tag]) fail(ImageErrorCode::not_an_image, "invalid TIFF: tag " + std::to_string(tag) + " appears twice in the first IFD");
+    seen[tag] = true;
     Field f{r16(e + 2), r32(e + 4), e + 8, true};
     switch (r16(e)) {
       case 256:

@@ -72,6 +72,11 @@ ImageInfo decode_into(std::string_view encoded, const SamplingOptions& options, 
                          std::to_string(info.height) + " pixels exceeds the limit of " +
                          std::to_string(options.max_pixels) + " pixels");
   }
+  if (info.scans > max_jpeg_scans) {
+    throw ImageError(ImageErrorCode::too_large, "JPEG image with " + std::to_string(info.scans) +
+                                                    " scans; at most " + std::to_string(max_jpeg_scans) +
+                                                    " are decoded (each scan decodes the whole image again)");
+  }
   if (encoded.size() > static_cast<std::size_t>(INT_MAX)) {
     throw ImageError(ImageErrorCode::too_large, "image files above 2 GiB are not supported");
   }

@@ -88,13 +88,19 @@ struct ImageInfo {
   int channels = 0;   // as stored: 1 gray, 2 gray + alpha, 3 colour, 4 colour + alpha (palette: 3)
   int bit_depth = 0;  // bits per channel
   ImageFormat format = ImageFormat::unknown;  // unknown for decoded frames
+  int scans = 0;      // JPEG: the number of scans (each decodes the whole image again); 0 otherwise
 };
+
+// The most scans a JPEG may have: a progressive JPEG's decoding time grows with its scans times
+// its pixels, and common encoders write at most a few dozen.
+constexpr int max_jpeg_scans = 64;
 
 // The declared size and layout from the header of a PNG (IHDR), JPEG (SOFn), BMP, TIFF (first IFD)
 // or WebP (VP8, VP8L, VP8X) file, without decoding. Also walks the file's structure (PNG chunks up
 // to IEND, JPEG segments to the end of the scan, BMP pixel array size, RIFF size) so that truncated
 // files are recognised before decoding. O(size of the file) at most, no allocation.
-// Throws ImageError: not_an_image, truncated, unsupported_format (GIF, BigTIFF, ...) or empty.
+// Throws ImageError: not_an_image (a TIFF tag given twice included), truncated, unsupported_format
+// (GIF, BigTIFF, ...) or empty.
 ImageInfo probe(std::string_view encoded);
 
 // Where the time went, in milliseconds.
