@@ -1060,6 +1060,10 @@ void Server::stop() {
 
 bool Server::ready() const { return impl_->started && !impl_->state.draining; }
 
+void Server::log_message(const std::string& source, const std::string& text) {
+  impl_->state.log_event("message", {{"source", source}, {"message", text}});
+}
+
 long Server::in_flight() const { return impl_->state.metrics.in_flight(); }
 
 std::vector<RouteInfo> Server::routes() const {

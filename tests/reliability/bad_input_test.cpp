@@ -12,6 +12,7 @@
 #include <map>
 #include <memory>
 #include <set>
+#include <sstream>
 #include <thread>
 
 #include <gtest/gtest.h>
@@ -721,6 +722,32 @@ TEST_P(BadInput, EachCaseGetsItsStatusAndCodeAndTheDaemonGoesOn) {
 
 INSTANTIATE_TEST_SUITE_P(Group, BadInput, ::testing::ValuesIn(groups()),
                          [](const ::testing::TestParamInfo<std::string>& p) { return p.param; });
+
+// The decoding libraries print their own warnings on standard error; with --log-format json they
+// must arrive as JSON events like every other line, and nothing of them may be lost.
+TEST(JsonLog, EveryLineIsJsonLibraryWarningsIncluded) {
+  connect2d::testing::Daemon d(CONNECT2D_SERVER_BINARY, {"--log-format", "json"});
+  EXPECT_EQ(round_trip(d.port(), image_request(corrupt_png())).status, 415);
+  EXPECT_EQ(round_trip(d.port(), image_request(jpeg_with_garbled_scan(), "image/jpeg")).status, 200);
+  EXPECT_EQ(d.terminate(), 0);
+  const std::string log = d.log();
+  std::istringstream lines(log);
+  std::size_t count = 0, captured = 0;
+  for (std::string line; std::getline(lines, line);) {
+    ++count;
+    const json j = json::parse(line, nullptr, false);
+    ASSERT_TRUE(j.is_object()) << "not a JSON line: " << line;
+    EXPECT_TRUE(j.contains("time")) << line;
+    if (j.value("source", "") == "stderr") {
+      ++captured;
+      EXPECT_EQ(j.value("event", ""), "message") << line;
+      EXPECT_FALSE(j.value("message", "").empty()) << line;
+    }
+  }
+  EXPECT_GE(count, 4u) << log;  // listening, two requests, draining, stopped
+  EXPECT_GE(captured, 1u) << "no library warning was captured:\n" << log;
+  EXPECT_NE(log.find("libpng"), std::string::npos) << log;
+}
 
 TEST(BadInputTable, HasEnoughCasesWithUniqueNames) {
   std::set<std::string> names;

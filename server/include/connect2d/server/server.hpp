@@ -38,6 +38,9 @@ class Server {
 
   bool ready() const;
   long in_flight() const;
+  // A line another part of the process wrote to standard error (a decoding library's warning),
+  // written to the log as an event in the log's format.
+  void log_message(const std::string& source, const std::string& text);
   // Every route registered with the HTTP layer (what /openapi.json must describe).
   std::vector<RouteInfo> routes() const;
 
