@@ -9,6 +9,7 @@ pkg_check_modules(HTTPLIB REQUIRED IMPORTED_TARGET cpp-httplib)
 add_library(connect2d_server_lib
   src/config.cpp
   src/errors.cpp
+  src/memory.cpp
   src/metrics.cpp
   src/connection.cpp
   src/openapi.cpp

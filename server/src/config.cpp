@@ -94,6 +94,15 @@ const std::vector<Setting>& settings() {
        [](Config& c, const std::string& v, const std::string& w) { c.max_points = parse_size(v, w, 3); }},
       {"max-image-pixels", "CONNECT2D_MAX_IMAGE_PIXELS", "N", "40000000", "largest image (width x height)",
        [](Config& c, const std::string& v, const std::string& w) { c.max_image_pixels = parse_size(v, w, 1); }},
+      {"max-memory", "CONNECT2D_MAX_MEMORY", "BYTES|auto", "auto (3/4 of the cgroup memory limit, else none)",
+       "memory all requests together may reserve (0: no limit); beyond it 503 memory_busy",
+       [](Config& c, const std::string& v, const std::string& w) {
+         if (v == "auto") {
+           c.max_memory.reset();
+         } else {
+           c.max_memory = parse_size(v, w, 0);
+         }
+       }},
       {"read-timeout", "CONNECT2D_READ_TIMEOUT", "SECONDS", "5",
        "time for a request's line and headers, and for each read of its body",
        [](Config& c, const std::string& v, const std::string& w) { c.read_timeout = parse_seconds(v, w, false); }},

@@ -128,6 +128,7 @@ struct Connection {
   bool linger = false;       // drain what the client still sends before closing
   std::size_t route = 0;     // metrics route index
   std::string error_code;    // of the error answered, for the rejection metric
+  bool trim_after = false;   // a large request: give freed memory back once it is done
 };
 
 // Holds connections that wait for something to read, without a thread each.

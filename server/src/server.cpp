@@ -32,6 +32,7 @@
 #include "connect2d/sampling/sampling.hpp"
 #include "connection.hpp"
 #include "errors.hpp"
+#include "memory.hpp"
 #include "metrics.hpp"
 #include "openapi.hpp"
 #include "request.hpp"
@@ -53,6 +54,8 @@ using HandlerResponse = httplib::Server::HandlerResponse;
 constexpr std::size_t head_limit = 64 * 1024;
 // How long the server keeps reading (and discarding) after an early answer before it closes.
 constexpr std::chrono::milliseconds linger_time{1000};
+// Requests that reserve at least this much return freed memory to the system afterwards.
+constexpr std::uint64_t large_request_bytes = 64u << 20;
 
 // The connection the current worker thread is serving.
 thread_local Connection* t_connection = nullptr;
@@ -221,6 +224,7 @@ struct ServerState {
   std::unique_ptr<WorkerPool> pool;
   std::unique_ptr<Poller> poller;
   std::string openapi_text;
+  MemoryBudget memory;
   std::atomic<bool> draining{false};
   std::atomic<long> open_connections{0};
   std::mutex log_mutex;
@@ -300,6 +304,29 @@ struct ServerState {
     return std::string(route.method) == "GET" ? "GET, HEAD, OPTIONS" : std::string(route.method) + ", OPTIONS";
   }
 
+  // Reserves `bytes` for the current request until the returned reservation goes, or throws
+  // 503 memory_busy (other requests hold too much now) or 413 over_memory_budget.
+  MemoryBudget::Reservation reserve_memory(std::uint64_t bytes) {
+    MemoryBudget::Refusal why{};
+    std::optional<MemoryBudget::Reservation> r = memory.reserve(bytes, why);
+    const auto mib = [](std::uint64_t b) { return std::to_string((b + (1u << 20) - 1) >> 20) + " MiB"; };
+    const json details = {{"estimated_bytes", bytes}, {"max_memory", memory.total()}};
+    if (!r && why == MemoryBudget::Refusal::too_large) {
+      throw ApiError(413, "over_memory_budget",
+                     "the request needs about " + mib(bytes) + ", more than the server's memory budget of " +
+                         mib(memory.total()),
+                     details);
+    }
+    if (!r) {
+      throw ApiError(503, "memory_busy",
+                     "the request needs about " + mib(bytes) + " and other requests hold the memory now; retry later",
+                     details, {{"Retry-After", "1"}});
+    }
+    // Large requests give their memory back to the system when they are done.
+    if (t_connection && bytes >= large_request_bytes) t_connection->trim_after = true;
+    return std::move(*r);
+  }
+
   // ---- the front gate: runs once a request's line and headers are read, before any body is read
   HandlerResponse gate(const Request& req, Response& res);
   void check_body_headers(const Request& req, const Route& route);
@@ -342,6 +369,7 @@ void handle_reconstruct(ServerState& s, const Request& req, Response& res) {
   }
   const RequestOptions request = parse_options(req.body);
   const Options& options = request.geometry;
+  const MemoryBudget::Reservation memory = s.reserve_memory(points_request_bytes(points.size()));
   const Result result = reconstruct(points, options);
   s.metrics.add_points(points.size());
   if (geojson) {
@@ -419,6 +447,8 @@ void handle_image(ServerState& s, const Request& req, Response& res) {
       throw ApiError(400, "missing_field", "the multipart body has no file field 'image'", {{"field", "image"}});
     data = file->second.content;
   }
+  const MemoryBudget::Reservation memory =
+      s.reserve_memory(image_request_bytes(sampling::probe(data), options.max_points));
   const sampling::ImageReconstruction r = sampling::reconstruct_image(data, options, geometry);
   s.metrics.add_points(r.sampled.points.size());
   const bool times = !req.has_param("times") || bool_param(req, "times");
@@ -435,10 +465,16 @@ void handle_readyz(ServerState& s, const Request&, Response& res) {
 }
 
 void handle_metrics(ServerState& s, const Request&, Response& res) {
-  set_body(res,
-           s.metrics.render(s.pool ? s.pool->queued() : 0, s.pool ? s.pool->busy() : 0, s.pool ? s.pool->threads() : 0,
-                            static_cast<std::size_t>(std::max(0L, s.open_connections.load())), !s.draining),
-           "text/plain; version=0.0.4; charset=utf-8");
+  std::string text =
+      s.metrics.render(s.pool ? s.pool->queued() : 0, s.pool ? s.pool->busy() : 0, s.pool ? s.pool->threads() : 0,
+                       static_cast<std::size_t>(std::max(0L, s.open_connections.load())), !s.draining);
+  const auto gauge = [&text](const char* name, const char* help, std::uint64_t value) {
+    text += std::string("# HELP ") + name + " " + help + "\n# TYPE " + name + " gauge\n" + name + " " +
+            std::to_string(value) + "\n";
+  };
+  gauge("connect2d_memory_reserved_bytes", "Memory reserved by the requests being computed.", s.memory.reserved());
+  gauge("connect2d_memory_budget_bytes", "Memory all requests together may reserve (0: no limit).", s.memory.total());
+  set_body(res, text, "text/plain; version=0.0.4; charset=utf-8");
 }
 
 void handle_openapi(ServerState& s, const Request&, Response& res) { set_body(res, s.openapi_text, "application/json"); }
@@ -462,8 +498,13 @@ std::vector<std::string> route_names() {
   return names;
 }
 
+std::uint64_t memory_budget(const Config& config) {
+  if (config.max_memory) return *config.max_memory;
+  return cgroup_memory_limit() / 4 * 3;
+}
+
 ServerState::ServerState(Config c)
-    : config(std::move(c)), routes(route_table), metrics(route_names()) {
+    : config(std::move(c)), routes(route_table), metrics(route_names()), memory(memory_budget(config)) {
   openapi_text = dump(openapi_document(config, CONNECT2D_VERSION));
 }
 
@@ -804,6 +845,10 @@ void ServerState::serve(const std::shared_ptr<Connection>& connection) {
       ok = false;
     }
     t_connection = nullptr;
+    if (c.trim_after) {  // the request and its answer are freed by now
+      c.trim_after = false;
+      return_free_memory();
+    }
     ++c.requests_served;
     if (c.counted) {  // no answer was written (the client went away)
       c.counted = false;

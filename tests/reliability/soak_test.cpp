@@ -15,6 +15,7 @@
 #include <algorithm>
 #include <atomic>
 #include <cstdlib>
+#include <iostream>
 #include <mutex>
 #include <thread>
 
@@ -212,6 +213,33 @@ Connection hold_worker(int port, const std::string& body) {
   const Answer go = c.read_answer(milliseconds(30000), true);
   EXPECT_EQ(go.status, 100) << "the held request got no 100 Continue";
   return c;
+}
+
+// A large request's memory goes back to the system once it is answered, instead of staying
+// resident for the life of the daemon. (The sanitizers' allocators keep freed memory on purpose.)
+TEST(Memory, ALargeRequestGivesItsMemoryBack) {
+  if (sanitized) GTEST_SKIP() << "the sanitizer allocators keep freed memory in quarantine";
+  Daemon d(CONNECT2D_SERVER_BINARY, {"--threads", "1", "--max-body-bytes", "33554432"});
+  const std::string body = points_body(flower(600000, 1, 0.0001));
+  const Answer warm = round_trip(d.port(), post_json("/v1/reconstruct", points_body(flower(1000))));
+  ASSERT_EQ(warm.status, 200);
+  const long before = rss_kib(d.pid());
+  for (int i = 0; i < 2; ++i) {
+    const Answer a = round_trip(d.port(), post_json("/v1/reconstruct", body), std::chrono::seconds(120));
+    ASSERT_EQ(a.status, 200) << a.body.substr(0, 200);
+  }
+  // The answer arrives before the worker has freed the request: look for a moment.
+  constexpr long bound_kib = 40 * 1024;
+  long after = rss_kib(d.pid());
+  for (int i = 0; i < 100 && after - before >= bound_kib; ++i) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    after = rss_kib(d.pid());
+  }
+  std::cout << "resident before " << before / 1024 << " MiB, after two 600,000-point requests (24 MB each) "
+            << after / 1024 << " MiB" << std::endl;
+  // Each request peaks about 160 MiB above the idle daemon; without giving memory back the daemon
+  // kept 75 to 190 MiB of it resident.
+  EXPECT_LT(after - before, bound_kib) << "before " << before << " KiB, after " << after << " KiB";
 }
 
 TEST(Overload, ExcessGets503WhileTheWorkerIsBusyThenEveryRequestSucceeds) {

@@ -8,6 +8,7 @@ add_executable(connect2d_server_tests
   config_test.cpp
   static_test.cpp
   slow_clients_test.cpp
+  memory_test.cpp
 )
 target_link_libraries(connect2d_server_tests PRIVATE connect2d::server connect2d::io connect2d::warnings
                       opencv_core opencv_imgproc opencv_imgcodecs ZLIB::ZLIB GTest::gtest_main)

@@ -4,6 +4,7 @@
 
 #include <chrono>
 #include <cstddef>
+#include <cstdint>
 #include <functional>
 #include <optional>
 #include <stdexcept>
@@ -21,6 +22,9 @@ struct Config {
   std::size_t max_body_bytes = 16u << 20;
   std::size_t max_points = 2000000;
   std::size_t max_image_pixels = 40000000;
+  // Memory all requests together may reserve (see docs/reliability.md); 0: no limit; unset: 3/4
+  // of the cgroup's memory limit, or no limit without one.
+  std::optional<std::uint64_t> max_memory;
   std::chrono::milliseconds read_timeout{5000};
   // The whole request (head and body) must arrive within this, plus 2 s per MiB of declared body.
   std::chrono::milliseconds request_timeout{10000};
