@@ -72,6 +72,8 @@ class SocketStream final : public httplib::Stream {
   // than cpp-httplib takes (CPPHTTPLIB_HEADER_MAX_LENGTH).
   bool timed_out() const { return timed_out_; }
   bool head_too_large() const;
+  // The head went over its budget before the request line ended.
+  bool request_line_too_long() const { return head_over_budget_ && head_lines_ == 0; }
   // What is wrong with the head's bytes, or empty: cpp-httplib's parser is lenient where RFC 9112
   // asks for a 400 (a NUL byte, a header line without a colon, an empty name or one with a space
   // or another character outside the token set, whitespace before the colon, a folded line), and

@@ -118,6 +118,7 @@ std::string printable(const std::string& s) {
 const char* status_text(int status) {
   switch (status) {
     case 200: return "OK";
+    case 414: return "URI Too Long";
     case 503: return "Service Unavailable";
     default: return "Error";
   }
@@ -343,6 +344,9 @@ struct ServerState {
   void serve(const std::shared_ptr<Connection>& connection);
   void finish(const std::shared_ptr<Connection>& connection);
   void reject(const std::shared_ptr<Connection>& connection);
+  // An error answered on the socket directly (no request was parsed): sent, counted and logged.
+  void answer_raw(Connection& c, const ErrorResponse& e, const std::string& method, const std::string& path,
+                  Clock::time_point start);
 };
 
 // ---- handlers
@@ -845,6 +849,13 @@ void ServerState::serve(const std::shared_ptr<Connection>& connection) {
       ok = false;
     }
     t_connection = nullptr;
+    if (!ok && c.stream.request_line_too_long()) {
+      // cpp-httplib gives up on such a line without an answer.
+      answer_raw(c, map_exception(std::make_exception_ptr(ApiError(
+                        414, "uri_too_long", "the request line is longer than " + std::to_string(head_limit >> 10) + " KiB"))),
+                 "", "", c.started);
+      c.linger = true;
+    }
     if (c.trim_after) {  // the request and its answer are freed by now
       c.trim_after = false;
       return_free_memory();
@@ -878,6 +889,29 @@ void ServerState::finish(const std::shared_ptr<Connection>& connection) {
   }
 }
 
+void ServerState::answer_raw(Connection& c, const ErrorResponse& e, const std::string& method, const std::string& path,
+                             Clock::time_point start) {
+  const std::string body = e.body.is_null() ? std::string("{}") : dump(e.body);
+  std::string response = "HTTP/1.1 " + std::to_string(e.status) + " " + status_text(e.status) +
+                         "\r\nContent-Type: application/json\r\nContent-Length: " + std::to_string(body.size()) +
+                         "\r\nConnection: close\r\n";
+  for (const auto& [k, v] : e.headers) response += k + ": " + v + "\r\n";
+  response += "\r\n" + body;
+  const Route* route = find_route(path);
+  metrics.record_request(metrics.route_index(route ? route->path : ""), e.status,
+                         std::chrono::duration<double>(Clock::now() - start).count(), 0, body.size());
+  metrics.record_rejection(e.code);
+  if (c.stream.is_open()) {
+    [[maybe_unused]] const ssize_t n =
+        ::send(c.stream.socket(), response.data(), response.size(), MSG_DONTWAIT | MSG_NOSIGNAL);
+  }
+  std::string remote;
+  int port = 0;
+  if (c.stream.is_open()) c.stream.get_remote_ip_and_port(remote, port);
+  log_request(remote, method, path, e.status, std::chrono::duration<double, std::milli>(Clock::now() - start).count(),
+              0, body.size());
+}
+
 void ServerState::reject(const std::shared_ptr<Connection>& connection) {
   Connection& c = *connection;
   const auto start = Clock::now();
@@ -901,29 +935,10 @@ void ServerState::reject(const std::shared_ptr<Connection>& connection) {
       path = path.substr(0, path.find('?'));
     }
   }
-  const bool is_draining = draining.load();
   const ErrorResponse e = map_exception(std::make_exception_ptr(
-      is_draining ? ApiError(503, "draining", "the server is shutting down")
-                  : ApiError(503, "queue_full", "the server is busy; retry later")));
-  const std::string body = e.body.is_null() ? std::string("{}") : dump(e.body);
-  std::string response = "HTTP/1.1 503 " + std::string(status_text(503)) +
-                         "\r\nContent-Type: application/json\r\nContent-Length: " + std::to_string(body.size()) +
-                         "\r\nConnection: close\r\n";
-  for (const auto& [k, v] : e.headers) response += k + ": " + v + "\r\n";
-  response += "\r\n" + body;
-  const Route* route = find_route(path);
-  metrics.record_request(metrics.route_index(route ? route->path : ""), 503,
-                         std::chrono::duration<double>(Clock::now() - start).count(), 0, body.size());
-  metrics.record_rejection(e.code);
-  if (c.stream.is_open()) {
-    [[maybe_unused]] const ssize_t n =
-        ::send(c.stream.socket(), response.data(), response.size(), MSG_DONTWAIT | MSG_NOSIGNAL);
-  }
-  std::string remote;
-  int port = 0;
-  if (c.stream.is_open()) c.stream.get_remote_ip_and_port(remote, port);
-  log_request(remote, method, path, 503, std::chrono::duration<double, std::milli>(Clock::now() - start).count(), 0,
-              body.size());
+      draining.load() ? ApiError(503, "draining", "the server is shutting down")
+                      : ApiError(503, "queue_full", "the server is busy; retry later")));
+  answer_raw(c, e, method, path, start);
   c.linger = true;
   finish(connection);
 }

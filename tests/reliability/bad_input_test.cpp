@@ -442,6 +442,10 @@ std::vector<Case> cases() {
                "headers_too_large"});
   add({"uri_too_long", Target::plain,
                sends([] { return request("GET", "/healthz?" + std::string(20000, 'q')); }), 414, "uri_too_long"});
+  // Over the whole head's budget before the line ends: cpp-httplib gives up without an answer, the
+  // server answers it.
+  add({"request_line_over_the_head_budget", Target::plain,
+       sends([] { return request("GET", "/healthz?" + std::string(200000, 'q')); }), 414, "uri_too_long"});
 
   section = "slow_clients";
   // -- clients too slow for --read-timeout (0.5 s on this daemon): gaps of 0.8 s between bytes
