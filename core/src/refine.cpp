@@ -6,7 +6,10 @@
 #include <deque>
 #include <limits>
 #include <memory>
+#include <cstdint>
+#include <unordered_map>
 #include <unordered_set>
+#include <utility>
 
 #include "connect2d/predicates.hpp"
 
@@ -136,10 +139,123 @@ class Tour {
   std::size_t work_ = 0;
 };
 
+// The cycle's edges that are not Delaunay edges, in a uniform grid, so that the test of a new
+// short edge against them looks only at the few nearby. On tidy input there are none; on a noisy
+// band of samples there can be thousands, and a scan of all of them for every candidate edge made
+// the repair quadratic.
+class ExtraEdges {
+ public:
+  explicit ExtraEdges(const std::vector<Point>& points) : points_(points) {
+    if (points.empty()) return;
+    double x0 = points[0].x, x1 = x0, y0 = points[0].y, y1 = y0;
+    for (const Point& q : points) {
+      x0 = std::min(x0, q.x);
+      x1 = std::max(x1, q.x);
+      y0 = std::min(y0, q.y);
+      y1 = std::max(y1, q.y);
+    }
+    origin_ = {x0, y0};
+    // About one cell per 16 points of a uniform spread; curves occupy far fewer cells.
+    const double side = std::max(x1 - x0, y1 - y0);
+    const double cells = std::max(1.0, std::sqrt(static_cast<double>(points.size()) / 16.0));
+    cell_ = side > 0 && std::isfinite(side) ? side / cells : 1.0;
+  }
+
+  bool empty() const { return edges_.empty(); }
+  const std::vector<Edge>& edges() const { return edges_; }
+
+  void add(Edge e) {
+    const auto id = static_cast<std::uint32_t>(edges_.size());
+    edges_.push_back(e);
+    seen_.push_back(0);
+    const auto [c0, c1] = cells_of(points_[e.a], points_[e.b]);
+    if (span(c0, c1) > max_cells_per_edge) {
+      wide_.push_back(id);
+      return;
+    }
+    for (std::int64_t cx = c0.first; cx <= c1.first; ++cx)
+      for (std::int64_t cy = c0.second; cy <= c1.second; ++cy) grid_[key(cx, cy)].push_back(id);
+  }
+
+  // Replaces the set by `kept`.
+  void assign(const std::vector<Edge>& kept) {
+    edges_.clear();
+    seen_.clear();
+    grid_.clear();
+    wide_.clear();
+    for (const Edge& e : kept) add(e);
+  }
+
+  // Calls fn(edge) for every edge whose bounding box may meet that of segment p-q (each once);
+  // stops and returns false as soon as fn does.
+  template <typename Fn>
+  bool each_near(const Point& p, const Point& q, Fn&& fn) const {
+    if (++stamp_ == 0) {  // wrapped: forget every mark
+      std::fill(seen_.begin(), seen_.end(), 0);
+      stamp_ = 1;
+    }
+    auto visit = [&](std::uint32_t id) {
+      if (seen_[id] == stamp_) return true;
+      seen_[id] = stamp_;
+      return fn(edges_[id]);
+    };
+    for (const std::uint32_t id : wide_)
+      if (!visit(id)) return false;
+    const auto [c0, c1] = cells_of(p, q);
+    if (span(c0, c1) > max_cells_per_edge) {  // a long query: every edge
+      for (std::uint32_t id = 0; id < edges_.size(); ++id)
+        if (!visit(id)) return false;
+      return true;
+    }
+    for (std::int64_t cx = c0.first; cx <= c1.first; ++cx) {
+      for (std::int64_t cy = c0.second; cy <= c1.second; ++cy) {
+        const auto it = grid_.find(key(cx, cy));
+        if (it == grid_.end()) continue;
+        for (const std::uint32_t id : it->second)
+          if (!visit(id)) return false;
+      }
+    }
+    return true;
+  }
+
+ private:
+  using Cell = std::pair<std::int64_t, std::int64_t>;
+  static constexpr std::int64_t max_cells_per_edge = 64;
+
+  Cell cell_of(const Point& q) const {
+    const auto index = [&](double v, double o) {
+      const double c = std::floor((v - o) / cell_);
+      return static_cast<std::int64_t>(std::clamp(c, -1e15, 1e15));
+    };
+    return {index(q.x, origin_.x), index(q.y, origin_.y)};
+  }
+  std::pair<Cell, Cell> cells_of(const Point& p, const Point& q) const {
+    const Cell a = cell_of(p), b = cell_of(q);
+    return {{std::min(a.first, b.first), std::min(a.second, b.second)},
+            {std::max(a.first, b.first), std::max(a.second, b.second)}};
+  }
+  static std::int64_t span(const Cell& c0, const Cell& c1) {
+    const std::int64_t w = c1.first - c0.first + 1, h = c1.second - c0.second + 1;
+    return w > max_cells_per_edge || h > max_cells_per_edge ? max_cells_per_edge + 1 : w * h;
+  }
+  static std::uint64_t key(std::int64_t cx, std::int64_t cy) {
+    return static_cast<std::uint64_t>(cx) * 0x9E3779B97F4A7C15ull ^ static_cast<std::uint64_t>(cy);
+  }
+
+  const std::vector<Point>& points_;
+  Point origin_{0, 0};
+  double cell_ = 1.0;
+  std::vector<Edge> edges_;
+  std::unordered_map<std::uint64_t, std::vector<std::uint32_t>> grid_;
+  std::vector<std::uint32_t> wide_;  // edges over too many cells, tested by every query
+  mutable std::vector<std::uint32_t> seen_;
+  mutable std::uint32_t stamp_ = 0;
+};
+
 class Repair {
  public:
   Repair(const Triangulation& t, const std::vector<Point>& points)
-      : t_(t), points_(points), graph_(t), vertices_(t.vertex_count()) {}
+      : t_(t), points_(points), graph_(t), vertices_(t.vertex_count()), extra_(points) {}
 
   double d(Index a, Index b) const { return distance(points_[a], points_[b]); }
 
@@ -258,7 +374,7 @@ class Repair {
     }
     if (best_x == no_vertex) return false;
     link(next[best_x] == best_y ? best_x : best_y, p, next, prev);
-    extra_.push_back({std::min(p, best_y), std::max(p, best_y)});
+    extra_.add({std::min(p, best_y), std::max(p, best_y)});
     walk(p, best_y, [&](Index u, Index w) {
       graph_.block(u, w);
       return true;
@@ -439,11 +555,11 @@ class Repair {
   // Whether the segment from p to y crosses no edge of the cycle and passes through no point.
   template <typename OnCycle>
   bool clear(Index p, Index y, OnCycle&& on_cycle) const {
-    for (const Edge& e : extra_) {
-      if (!on_cycle(e.a, e.b) || e.a == p || e.b == p || e.a == y || e.b == y) continue;
-      if (segments_intersect(points_[p], points_[y], points_[e.a], points_[e.b])) return false;
-    }
-    return walk(p, y, [&](Index u, Index w) { return !on_cycle(u, w); });
+    const bool crosses_none = extra_.each_near(points_[p], points_[y], [&](const Edge& e) {
+      if (!on_cycle(e.a, e.b) || e.a == p || e.b == p || e.a == y || e.b == y) return true;
+      return !segments_intersect(points_[p], points_[y], points_[e.a], points_[e.b]);
+    });
+    return crosses_none && walk(p, y, [&](Index u, Index w) { return !on_cycle(u, w); });
   }
 
   // Marks the Delaunay edges crossed by the cycle's non-Delaunay edges, dropping those that
@@ -451,7 +567,7 @@ class Repair {
   void block_crossed(const Tour& tour) const {
     graph_.unblock_all();
     std::vector<Edge> kept;
-    for (const Edge& e : extra_) {
+    for (const Edge& e : extra_.edges()) {
       if (tour.succ(e.a) != e.b && tour.pred(e.a) != e.b) continue;
       kept.push_back(e);
       walk(e.a, e.b, [&](Index u, Index w) {
@@ -459,7 +575,7 @@ class Repair {
         return true;
       });
     }
-    extra_.swap(kept);
+    extra_.assign(kept);
   }
 
   const Triangulation& t_;
@@ -467,8 +583,8 @@ class Repair {
   mutable Neighbours graph_;
   std::size_t vertices_;
   // Edges of the cycle that are not Delaunay edges (from insertions that needed one); every later
-  // exchange is checked against them. Few or none.
-  mutable std::vector<Edge> extra_;
+  // insertion is checked against them.
+  mutable ExtraEdges extra_;
 };
 
 // The curve counter-clockwise from its lowest index. The lexicographically smallest vertex of a

@@ -113,6 +113,19 @@ Workload make_workload(const std::string& name, std::size_t n) {
   if (name == "curve") {
     w.truth = testing::dense_curve(n, 1);
     w.points = w.truth->points;
+  } else if (name == "band") {
+    // A wavy closed curve (radius 100 +- 12) with every point moved by up to 0.01: from about 100k
+    // points the noise exceeds the spacing and the samples form a band, where many points need
+    // the repair stage's insertions.
+    std::mt19937_64 rng(4);
+    std::uniform_real_distribution<double> jitter(-0.01, 0.01);
+    const double pi = std::acos(-1.0);
+    for (std::size_t i = 0; i < n; ++i) {
+      const double a = 2 * pi * static_cast<double>(i) / static_cast<double>(n);
+      const double r = 100 + 12 * std::sin(5 * a);
+      w.points.push_back({r * std::cos(a) + jitter(rng), r * std::sin(a) + jitter(rng)});
+    }
+    std::shuffle(w.points.begin(), w.points.end(), rng);
   } else if (name == "fan") {
     // n - 1 collinear points in shuffled order and one apex: the triangulation is a fan, and any
     // stage that walks the collinear run point by point turns quadratic.
@@ -509,7 +522,7 @@ int main(int argc, char** argv) {
     if (std::find(all_sizes.begin(), all_sizes.end(), args.max_n) == all_sizes.end())
       sizes.push_back(args.max_n);
   }
-  const std::vector<std::string> workloads = {"curve", "uniform", "fan"};
+  const std::vector<std::string> workloads = {"curve", "uniform", "fan", "band"};
   const std::vector<DelaunayEngine> engines = {DelaunayEngine::subdiv2d, DelaunayEngine::cgal,
                                                DelaunayEngine::automatic};
 
@@ -517,7 +530,7 @@ int main(int argc, char** argv) {
   std::printf(
       "workloads: curve = testing::dense_curve(n, 1) (jittered samples of a smooth blob, shuffled); "
       "uniform = testing::uniform_random(n, 2) in the unit square; fan = n - 1 shuffled collinear points and one "
-      "apex\n");
+      "apex; band = a wavy curve of radius 100 with every point moved by up to 0.01 (a band from about 100k)\n");
   std::printf(
       "times: median over repeats (5 for n <= 10k, 3 above, unless --repeat); stage columns from "
       "Result::stats.times; peak B/pt from one reconstruct() in a forked child\n\n");
@@ -529,13 +542,14 @@ int main(int argc, char** argv) {
       const Workload w = make_workload(wname, n);
       const int repeats = args.repeat ? *args.repeat : (n <= 10000 ? 5 : 3);
       for (DelaunayEngine e : engines) {
-        const bool subdiv2d_skipped = (wname == "uniform" && n >= 1000000) || (wname == "fan" && n > 10000);
+        const bool subdiv2d_skipped =
+            (wname == "uniform" && n >= 1000000) || (wname == "fan" && n > 10000) || (wname == "band" && n > 10000);
         if (e == DelaunayEngine::subdiv2d && subdiv2d_skipped) {
           Row skipped;
           skipped.workload = wname;
           skipped.n = n;
           skipped.engine = "subdiv2d";
-          skipped.note = wname == "fan" ? "subdiv2d not run on fans above 10k" : "subdiv2d not run on uniform 1M";
+          skipped.note = wname == "uniform" ? "subdiv2d not run on uniform 1M" : "subdiv2d not run on " + wname + " above 10k";
           rows.push_back(skipped);
           continue;
         }
