@@ -125,6 +125,10 @@ export interface FeatureCollection {
 
 export interface Health {
   status: string;
+  /** The server's version (from /healthz). */
+  version?: string;
+  /** The Delaunay engines the server was built with (from /healthz). */
+  engines?: Array<'subdiv2d' | 'cgal'>;
 }
 
 export interface Client {

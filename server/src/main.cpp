@@ -14,6 +14,7 @@
 #include <thread>
 #include <vector>
 
+#include "connect2d/delaunay.hpp"
 #include "connect2d/server/config.hpp"
 #include "connect2d/server/server.hpp"
 
@@ -141,7 +142,13 @@ int main(int argc, char** argv) {
     return exit_ok;
   }
   if (cmd.version) {
-    std::printf("connect2d-server %s\n", CONNECT2D_VERSION);
+    std::string engines;
+    for (connect2d::DelaunayEngine e : {connect2d::DelaunayEngine::subdiv2d, connect2d::DelaunayEngine::cgal}) {
+      if (!connect2d::engine_available(e)) continue;
+      if (!engines.empty()) engines += ", ";
+      engines += connect2d::to_string(e);
+    }
+    std::printf("connect2d-server %s (Delaunay engines: %s)\n", CONNECT2D_VERSION, engines.c_str());
     return exit_ok;
   }
   ensure_decoder_limit(argv, cmd.config.max_image_pixels);

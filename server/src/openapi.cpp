@@ -182,7 +182,7 @@ constexpr const char* document = R"json(
         ]
       },
       "FeatureCollection": {"type": "object", "description": "RFC 7946 FeatureCollection, one Feature per curve"},
-      "Status": {"type": "object", "properties": {"status": {"type": "string", "enum": ["ok", "ready", "busy"]}}},
+      "Status": {"type": "object", "properties": {"status": {"type": "string", "enum": ["ok", "ready", "busy"]}, "version": {"type": "string", "description": "/healthz only"}, "engines": {"type": "array", "items": {"type": "string", "enum": ["subdiv2d", "cgal"]}, "description": "/healthz only: the Delaunay engines of this build"}}},
       "Error": {
         "type": "object", "required": ["error"],
         "properties": {

@@ -24,6 +24,7 @@
 #include <httplib.h>
 #include <nlohmann/json.hpp>
 
+#include "connect2d/delaunay.hpp"
 #include "connect2d/io/geojson.hpp"
 #include "connect2d/io/json.hpp"
 #include "connect2d/io/points.hpp"
@@ -225,6 +226,7 @@ struct ServerState {
   std::unique_ptr<WorkerPool> pool;
   std::unique_ptr<Poller> poller;
   std::string openapi_text;
+  std::string health_body;  // {"status": "ok", "version", "engines"}
   MemoryBudget memory;
   std::atomic<bool> draining{false};
   std::atomic<long> open_connections{0};
@@ -459,9 +461,7 @@ void handle_image(ServerState& s, const Request& req, Response& res) {
   set_body(res, dump(sampling::to_json(r, false, times)), "application/json");
 }
 
-void handle_healthz(ServerState&, const Request&, Response& res) {
-  set_body(res, R"({"status":"ok"})", "application/json");
-}
+void handle_healthz(ServerState& s, const Request&, Response& res) { set_body(res, s.health_body, "application/json"); }
 
 void handle_readyz(ServerState& s, const Request&, Response& res) {
   if (s.draining) throw ApiError(503, "draining", "the server is shutting down");
@@ -510,6 +510,10 @@ std::uint64_t memory_budget(const Config& config) {
 ServerState::ServerState(Config c)
     : config(std::move(c)), routes(route_table), metrics(route_names()), memory(memory_budget(config)) {
   openapi_text = dump(openapi_document(config, CONNECT2D_VERSION));
+  json engines = json::array();
+  for (DelaunayEngine e : {DelaunayEngine::subdiv2d, DelaunayEngine::cgal})
+    if (engine_available(e)) engines.push_back(to_string(e));
+  health_body = dump({{"status", "ok"}, {"version", CONNECT2D_VERSION}, {"engines", engines}});
 }
 
 // ---- the gate
@@ -782,7 +786,7 @@ bool ServerState::answer_probe(Connection& c) {
   ++c.requests_served;
   if (draining || c.requests_served >= config.keep_alive_max_count) close = true;
   int status = 200;
-  std::string body = R"({"status":"ok"})";
+  std::string body = health_body;
   std::string code;
   std::string extra;
   if (path == "/readyz") {

@@ -253,8 +253,11 @@ describe('against connect2d-server', () => {
     await assert.rejects(client.reconstruct([]), isError('too_few_points', 422));
   });
 
-  test('health() answers ok', async () => {
-    assert.deepEqual(await client.health(), { status: 'ok' });
+  test('health() answers ok, with the version and the engines of the build', async () => {
+    const health = await client.health();
+    assert.equal(health.status, 'ok');
+    assert.equal(typeof health.version, 'string');
+    assert.ok(health.engines.includes('subdiv2d'));
   });
 });
 
@@ -280,6 +283,6 @@ describe('against connect2d-server with a token', () => {
   });
 
   test('health() needs no token', async () => {
-    assert.deepEqual(await createClient({ baseUrl: daemon.url }).health(), { status: 'ok' });
+    assert.equal((await createClient({ baseUrl: daemon.url }).health()).status, 'ok');
   });
 });

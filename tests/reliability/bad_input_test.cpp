@@ -84,7 +84,7 @@ void expect_healthy(Target t) {
   EXPECT_EQ(answer.body, r.reference_answer);
   const Answer health = round_trip(r.daemon->port(), request("GET", "/healthz"));
   EXPECT_EQ(health.status, 200) << health.body;
-  EXPECT_EQ(health.body, R"({"status":"ok"})");
+  EXPECT_EQ(json::parse(health.body, nullptr, false).value("status", ""), "ok") << health.body;
   const std::string log = r.daemon->log();
   EXPECT_EQ(log.find("runtime error"), std::string::npos) << log;
   EXPECT_EQ(log.find("Sanitizer"), std::string::npos) << log;
@@ -613,7 +613,7 @@ std::vector<Case> cases() {
                  EXPECT_EQ(first.status, 200);
                  EXPECT_EQ(second.body, R"({"status":"ready"})");
                  EXPECT_EQ(third.error_code(), "too_few_points");
-                 EXPECT_EQ(fourth.body, R"({"status":"ok"})");
+                 EXPECT_EQ(json::parse(fourth.body, nullptr, false).value("status", ""), "ok") << fourth.body;
                  Answer a = first;
                  if (!(second.complete && third.complete && fourth.complete)) a.status = -1;
                  return a;

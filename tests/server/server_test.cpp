@@ -5,6 +5,7 @@
 
 #include "connect2d/io/json.hpp"
 #include "connect2d/io/points.hpp"
+#include "connect2d/delaunay.hpp"
 #include "connect2d/reconstruct.hpp"
 #include "test_support.hpp"
 
@@ -18,7 +19,15 @@ TEST(Endpoints, HealthAndReadiness) {
   auto h = c.Get("/healthz");
   ASSERT_TRUE(h);
   EXPECT_EQ(h->status, 200);
-  EXPECT_EQ(json::parse(h->body)["status"], "ok");
+  const json health = json::parse(h->body);
+  EXPECT_EQ(health["status"], "ok");
+  EXPECT_FALSE(health["version"].get<std::string>().empty());
+  // The engines this build has: subdiv2d always, cgal unless built without it.
+  std::vector<std::string> engines;
+  for (DelaunayEngine e : {DelaunayEngine::subdiv2d, DelaunayEngine::cgal})
+    if (engine_available(e)) engines.push_back(to_string(e));
+  EXPECT_EQ(health["engines"], json(engines));
+  EXPECT_EQ(health["engines"][0], "subdiv2d");
   auto r = c.Get("/readyz");
   ASSERT_TRUE(r);
   EXPECT_EQ(r->status, 200);
@@ -442,7 +451,7 @@ TEST(Overload, FullQueueIsAnswered503AtOnce) {
   for (int i = 0; i < 2000 && s.server().in_flight() < 1; ++i) std::this_thread::sleep_for(std::chrono::milliseconds(5));
   const std::string alive = raw_exchange(s.port(), "GET /healthz HTTP/1.1\r\nHost: x\r\nConnection: close\r\n\r\n");
   EXPECT_EQ(status_of(alive), 200) << alive;
-  EXPECT_EQ(body_of(alive), json({{"status", "ok"}}));
+  EXPECT_EQ(body_of(alive)["status"], "ok");
   std::string readiness;
   for (int i = 0; i < 400; ++i) {
     readiness = raw_exchange(s.port(), "GET /readyz HTTP/1.1\r\nHost: x\r\nConnection: close\r\n\r\n");

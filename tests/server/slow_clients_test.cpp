@@ -105,7 +105,7 @@ TEST(SlowClients, ProbesAreAnsweredWhileEveryWorkerAndTheQueueAreHeld) {
     const std::string alive =
         raw_exchange(s.port(), "GET /healthz HTTP/1.1\r\nHost: x\r\nConnection: close\r\n\r\n", 2s);
     EXPECT_EQ(status_of(alive), 200) << alive;
-    EXPECT_EQ(body_of(alive), json({{"status", "ok"}})) << alive;
+    EXPECT_EQ(body_of(alive)["status"], "ok") << alive;
     const std::string ready = raw_exchange(s.port(), "GET /readyz HTTP/1.0\r\n\r\n", 2s);
     EXPECT_EQ(status_of(ready), 200) << ready;
     EXPECT_NE(ready.find("Connection: close"), std::string::npos) << ready;
@@ -117,8 +117,8 @@ TEST(SlowClients, ProbesAreAnsweredWhileEveryWorkerAndTheQueueAreHeld) {
   const std::string both = read_until_close(fd, 2s);
   ::close(fd);
   EXPECT_EQ(count_of(both, "HTTP/1.1 200 OK"), 2u) << both;
-  EXPECT_EQ(count_of(both, R"({"status":"ok"})"), 1u) << both;
-  EXPECT_EQ(both.rfind("{\"status\":\"ok\"}"), both.size() - 15) << both;
+  EXPECT_EQ(count_of(both, R"("status":"ok")"), 1u) << both;  // no body for HEAD
+  EXPECT_EQ(both.back(), '}') << both;
   for (const int h : holders) ::close(h);
   // Work is served again once the holders are gone (and their places in the queue are freed).
   auto c = s.client();
