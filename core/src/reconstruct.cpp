@@ -29,6 +29,10 @@ class Stopwatch {
   std::chrono::steady_clock::time_point last_ = std::chrono::steady_clock::now();
 };
 
+void check_cancel(const Options& options) {
+  if (options.cancel && options.cancel()) throw Error(ErrorCode::cancelled, "the reconstruction was cancelled");
+}
+
 // Stages 3 to 6 on a given BC0: enclosing boundary, inflating, sculpturing, repair. Fills the
 // curves, uncovered points, their stats and stages of `result`; the time each stage took is added
 // to `times`.
@@ -45,12 +49,14 @@ void run_stages(const Triangulation& t, const std::vector<Point>& points, const 
     result.stages->enclosing_boundary = boundary.edges();
   }
   times.enclosing_boundary_ms += clock.lap_ms();
+  check_cancel(options);
 
   stats.inflated_triangles = inflate(boundary);
   boundary.forget_complex();
   if (options.mode == Mode::single) stats.inflated_triangles += fill_holes(boundary);
   if (options.stages) result.stages->inflated_boundary = boundary.edges();
   times.inflate_ms += clock.lap_ms();
+  check_cancel(options);
 
   stats.sculptured_triangles = sculpture(boundary);
   result.curves = boundary.loops();
@@ -65,6 +71,7 @@ void run_stages(const Triangulation& t, const std::vector<Point>& points, const 
     if (!on_curve[v] && t.vertex_edge[v] != Triangulation::none) result.uncovered.push_back(v);
   }
   times.sculpture_ms += clock.lap_ms();
+  check_cancel(options);
 
   if (options.repair && options.mode == Mode::single && result.curves.size() == 1) {
     const RefineStats repaired =
@@ -97,6 +104,7 @@ Result reconstruct(const std::vector<Point>& input, const Options& options) {
     return r;
   }
   const std::vector<Point>& points = input;
+  check_cancel(options);
   Stopwatch clock;
   Result result;
   Stats& stats = result.stats;
@@ -116,10 +124,12 @@ Result reconstruct(const std::vector<Point>& input, const Options& options) {
   stats.hull_points = dg.hull_vertices;
   stats.delaunay_flips = dg.flips;
   stats.times.delaunay_ms = clock.lap_ms();
+  check_cancel(options);
 
   BoundaryComplex bc = boundary_complex(t, points, options.mode);
   if (options.prune) stats.pruned_edges = prune_boundary_complex(t, points, options.mode, bc);
   stats.times.boundary_complex_ms = clock.lap_ms();
+  check_cancel(options);
 
   if (!options.repair) {
     run_stages(t, points, options, bc, result, clock, stats.times);

@@ -10,6 +10,7 @@ const char* to_string(ErrorCode code) {
     case ErrorCode::engine_unavailable: return "engine_unavailable";
     case ErrorCode::triangulation_failed: return "triangulation_failed";
     case ErrorCode::out_of_range: return "out_of_range";
+    case ErrorCode::cancelled: return "cancelled";
     case ErrorCode::invalid_option: return "invalid_option";
   }
   return "unknown";

@@ -111,6 +111,11 @@ const std::vector<Setting>& settings() {
        [](Config& c, const std::string& v, const std::string& w) {
          c.request_timeout = parse_seconds(v, w, false);
        }},
+      {"max-request-seconds", "CONNECT2D_MAX_REQUEST_SECONDS", "SECONDS", "60",
+       "computing time one request may take (0: no limit); beyond it 422 over_time_budget",
+       [](Config& c, const std::string& v, const std::string& w) {
+         c.max_request_time = parse_seconds(v, w, true);
+       }},
       {"write-timeout", "CONNECT2D_WRITE_TIMEOUT", "SECONDS", "5", "time for each write of a response",
        [](Config& c, const std::string& v, const std::string& w) { c.write_timeout = parse_seconds(v, w, false); }},
       {"keep-alive-max-count", "CONNECT2D_KEEP_ALIVE_MAX_COUNT", "N", "100", "requests per connection",

@@ -33,6 +33,7 @@ int status_of(ErrorCode code) {
     case ErrorCode::engine_unavailable:
     case ErrorCode::triangulation_failed:
     case ErrorCode::out_of_range:
+    case ErrorCode::cancelled:
       return 422;
   }
   return 422;
@@ -93,6 +94,11 @@ ErrorResponse map_exception(const std::exception_ptr& error) noexcept {
       return out;
     } catch (const Error& e) {
       ErrorResponse out;
+      if (e.code() == ErrorCode::cancelled) {  // only the server cancels: its compute budget ran out
+        return from_api(ApiError(422, "over_time_budget",
+                                 "the request needs more computing time than the server gives one request "
+                                 "(--max-request-seconds)"));
+      }
       out.status = status_of(e.code());
       out.code = to_string(e.code());
       out.body = with_details(io::error_to_json(e));

@@ -307,6 +307,14 @@ struct ServerState {
     return std::string(route.method) == "GET" ? "GET, HEAD, OPTIONS" : std::string(route.method) + ", OPTIONS";
   }
 
+  // Options::cancel for a request that starts now: true once it has computed for longer than
+  // --max-request-seconds.
+  std::function<bool()> time_budget() const {
+    if (config.max_request_time.count() == 0) return nullptr;
+    const auto deadline = Clock::now() + config.max_request_time;
+    return [deadline] { return Clock::now() > deadline; };
+  }
+
   // Reserves `bytes` for the current request until the returned reservation goes, or throws
   // 503 memory_busy (other requests hold too much now) or 413 over_memory_budget.
   MemoryBudget::Reservation reserve_memory(std::uint64_t bytes) {
@@ -374,7 +382,8 @@ void handle_reconstruct(ServerState& s, const Request& req, Response& res) {
                    {{"points", points.size()}, {"max_points", s.config.max_points}});
   }
   const RequestOptions request = parse_options(req.body);
-  const Options& options = request.geometry;
+  Options options = request.geometry;
+  options.cancel = s.time_budget();
   const MemoryBudget::Reservation memory = s.reserve_memory(points_request_bytes(points.size()));
   const Result result = reconstruct(points, options);
   s.metrics.add_points(points.size());
@@ -443,6 +452,7 @@ void handle_image(ServerState& s, const Request& req, Response& res) {
   const sampling::SamplingOptions options = sampling_params(s, req);
   Options geometry = sampling::image_options();
   geometry.mode = mode_param(req, geometry.mode);
+  geometry.cancel = s.time_budget();
 
   // The format is read from the bytes (sampling::probe checks the header, and the declared size
   // against --max-image-pixels, before anything is decoded).

@@ -132,6 +132,24 @@ TEST(SlowClients, ProbesAreAnsweredWhileEveryWorkerAndTheQueueAreHeld) {
   EXPECT_EQ(status, 200);
 }
 
+TEST(SlowClients, ComputingTimeIsBoundedPerRequest) {
+  Config cfg;
+  cfg.threads = 1;
+  cfg.max_request_time = 20ms;
+  Running s(cfg);
+  auto c = s.client();
+  // 150,000 points take well over 20 ms; the work stops at the next stage and the worker is free.
+  auto slow = post_json(c, "/v1/reconstruct", points_body(flower(150000)));
+  ASSERT_TRUE(slow);
+  expect_error(slow, 422, "over_time_budget");
+  auto quick = post_json(c, "/v1/reconstruct", points_body(circle(8)));
+  ASSERT_TRUE(quick);
+  EXPECT_EQ(quick->status, 200);
+  auto m = c.Get("/metrics");
+  ASSERT_TRUE(m);
+  EXPECT_EQ(metric(m->body, "connect2d_http_rejections_total{reason=\"over_time_budget\"}"), 1);
+}
+
 TEST(SlowClients, UnusualProbesGoThroughTheFullParser) {
   Running s;
   // A body, a query, another method are not for the fast path; each still gets the answer the

@@ -79,7 +79,9 @@ TEST(Degenerate, DuplicatesAndNearDuplicatesAreReported) {
   auto pts = test::circle(24);
   pts.push_back(pts[3]);                           // exact
   pts.push_back({pts[7].x + 1e-13, pts[7].y});     // near
-  const Result r = reconstruct(pts, Options{Mode::single, DelaunayEngine::subdiv2d});
+  Options subdiv2d;
+  subdiv2d.delaunay = DelaunayEngine::subdiv2d;
+  const Result r = reconstruct(pts, subdiv2d);
   EXPECT_TRUE(check_invariants(pts, r).ok());
   using P = std::pair<Index, Index>;
   EXPECT_EQ(r.duplicates, (std::vector<P>{{24, 3}, {25, 7}}));

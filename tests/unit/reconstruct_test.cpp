@@ -152,3 +152,32 @@ TEST(Invariants, DetectBrokenResults) {
   twice.uncovered.push_back(r.curves[0].indices[0]);
   EXPECT_FALSE(check_invariants(pts, twice).ok());
 }
+
+TEST(Reconstruct, CancelStopsBetweenStagesAndNeverChangesTheResult) {
+  const auto pts = test::circle(200);
+  // Asked at the start and between every two stages: a hook that never stops changes nothing.
+  int asked = 0;
+  Options counting;
+  counting.cancel = [&asked] {
+    ++asked;
+    return false;
+  };
+  const Result plain = reconstruct(pts);
+  const Result counted = reconstruct(pts, counting);
+  EXPECT_EQ(counted.curves[0].indices, plain.curves[0].indices);
+  EXPECT_EQ(counted.stats.boundary_length, plain.stats.boundary_length);
+  EXPECT_GE(asked, 6);
+  // Stopping at any of those points throws cancelled.
+  for (int stop_at = 1; stop_at <= asked; ++stop_at) {
+    int calls = 0;
+    Options stopping;
+    stopping.cancel = [&calls, stop_at] { return ++calls >= stop_at; };
+    try {
+      reconstruct(pts, stopping);
+      ADD_FAILURE() << "not stopped at call " << stop_at;
+    } catch (const Error& e) {
+      EXPECT_EQ(e.code(), ErrorCode::cancelled);
+      EXPECT_EQ(calls, stop_at);
+    }
+  }
+}

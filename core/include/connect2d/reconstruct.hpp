@@ -7,6 +7,7 @@
 #pragma once
 
 #include <cstdint>
+#include <functional>
 #include <optional>
 #include <string>
 #include <utility>
@@ -32,6 +33,10 @@ struct Options {
   // Seeds the insertion order of the subdiv2d engine. Results do not depend on it for inputs in
   // general position; it exists so that every run is reproducible.
   std::uint64_t seed = 0x436f6e6e65637432ULL;
+  // Asked at the start and between the stages (the triangulation, BC0, each stage after it); when
+  // it returns true, reconstruct() stops and throws Error(ErrorCode::cancelled). For time budgets:
+  // it can stop the work, never change its result.
+  std::function<bool()> cancel;
 };
 
 struct StageTimes {

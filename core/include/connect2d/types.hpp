@@ -57,6 +57,7 @@ enum class ErrorCode {
   triangulation_failed,  // no engine produced a valid triangulation
   invalid_option,        // an option is out of range
   out_of_range,          // finite coordinates whose boundary is longer than the largest double
+  cancelled,             // Options::cancel asked to stop
 };
 
 const char* to_string(ErrorCode code);

@@ -29,6 +29,8 @@ struct Config {
   // The whole request (head and body) must arrive within this, plus 2 s per MiB of declared body.
   std::chrono::milliseconds request_timeout{10000};
   std::chrono::milliseconds write_timeout{5000};
+  // Computing time one request may take (checked between the stages); 0: no limit.
+  std::chrono::milliseconds max_request_time{60000};
   std::size_t keep_alive_max_count = 100;  // requests per connection
   std::chrono::milliseconds keep_alive_timeout{5000};
   std::size_t queue = 128;  // connections with a request waiting for a worker
