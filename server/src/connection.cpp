@@ -81,7 +81,11 @@ bool SocketStream::wait(short events, Clock::time_point deadline) const {
 
 bool SocketStream::is_readable() const {
   if (has_buffered()) return true;
-  const auto deadline = in_body_ ? std::min(Clock::now() + read_timeout_, request_deadline_) : head_deadline_;
+  auto deadline = in_body_ ? std::min(Clock::now() + read_timeout_, request_deadline_) : head_deadline_;
+  if (cutoff_) {
+    const Clock::rep cut = cutoff_->load(std::memory_order_relaxed);
+    if (cut != 0) deadline = std::min(deadline, Clock::time_point(Clock::duration(cut)));
+  }
   if (wait(POLLIN, deadline)) return true;
   if (Clock::now() >= deadline) timed_out_ = true;
   return false;

@@ -9,6 +9,7 @@
 // Poller answers 503 itself, without a worker and without blocking the accept loop.
 #pragma once
 
+#include <atomic>
 #include <chrono>
 #include <condition_variable>
 #include <cstddef>
@@ -60,6 +61,10 @@ class SocketStream final : public httplib::Stream {
   // trickling a large body cannot hold a worker for longer than an honest slow upload takes.
   Clock::time_point request_deadline() const { return request_deadline_; }
   static constexpr std::chrono::milliseconds body_time_per_mib{2000};
+  // A time after which no read waits, whatever the request's own deadlines: set by a drain, so
+  // that a request still trickling in is answered 408 before the drain times out. Shared by every
+  // connection; its count of Clock ticks, 0 while not draining.
+  void set_cutoff(const std::atomic<Clock::rep>* cutoff) { cutoff_ = cutoff; }
   std::uint64_t body_bytes_read() const { return in_body_ ? delivered_ - head_bytes_ : 0; }
   // Bytes received but not yet handed to cpp-httplib (a pipelined request).
   bool has_buffered() const { return pos_ < len_; }
@@ -91,6 +96,7 @@ class SocketStream final : public httplib::Stream {
   std::chrono::milliseconds read_timeout_;
   std::chrono::milliseconds write_timeout_;
   std::chrono::milliseconds request_timeout_;
+  const std::atomic<Clock::rep>* cutoff_ = nullptr;
   std::vector<char> buffer_;
   std::size_t pos_ = 0;
   std::size_t len_ = 0;

@@ -229,6 +229,7 @@ struct ServerState {
   std::string health_body;  // {"status": "ok", "version", "engines"}
   MemoryBudget memory;
   std::atomic<bool> draining{false};
+  std::atomic<Clock::rep> read_cutoff{0};  // see SocketStream::set_cutoff
   std::atomic<long> open_connections{0};
   std::mutex log_mutex;
 
@@ -699,6 +700,7 @@ void ServerState::adopt(socket_t fd) {
         delete c;
         --open_connections;
       });
+  connection->stream.set_cutoff(&read_cutoff);
   poller->hold(std::move(connection), Poller::Purpose::fresh, Clock::now() + config.read_timeout);
 }
 
@@ -1108,6 +1110,9 @@ bool Server::drain(std::chrono::milliseconds timeout) {
   if (!im.started) return true;
   const auto deadline = Clock::now() + timeout;
   if (!s.draining.exchange(true)) {
+    // Requests still arriving get 408 when three quarters of the drain time are gone, so that
+    // they end before it does.
+    s.read_cutoff = (Clock::now() + timeout * 3 / 4).time_since_epoch().count();
     s.log_event("draining", {{"in_flight", s.metrics.in_flight()}});
     s.poller->close_idle();
     s.http.stop();  // closes the listening socket; the accept loop then shuts the pool down

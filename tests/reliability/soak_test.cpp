@@ -333,6 +333,31 @@ std::size_t count_of(const std::string& text, const std::string& needle) {
   return n;
 }
 
+// A client still sending its body when the drain starts must not hold the daemon past the drain
+// timeout (which would end it with status 1): it is answered 408 before then.
+TEST(Drain, ARequestStillArrivingEndsBeforeTheDrainTimesOut) {
+  Daemon d(CONNECT2D_SERVER_BINARY, {"--threads", "1", "--drain-timeout", "3", "--read-timeout", "1"});
+  Connection c(d.port());
+  ASSERT_TRUE(c.send("POST /v1/reconstruct HTTP/1.1\r\nHost: x\r\nContent-Type: application/json\r\n"
+                     "Content-Length: 100000\r\n\r\n{"));
+  // One byte every 200 ms: each read is within the read timeout, the whole body would take 5 hours.
+  std::atomic<bool> stop{false};
+  std::thread trickle([&] {
+    while (!stop && c.send(" ")) std::this_thread::sleep_for(std::chrono::milliseconds(200));
+  });
+  std::this_thread::sleep_for(std::chrono::milliseconds(500));
+  const auto t0 = std::chrono::steady_clock::now();
+  const int status = d.terminate(std::chrono::seconds(20));
+  const double took = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  stop = true;
+  trickle.join();
+  const Answer a = c.read_answer(std::chrono::milliseconds(2000));
+  EXPECT_EQ(status, 0) << d.log();
+  EXPECT_EQ(a.status, 408) << a.body;
+  EXPECT_EQ(a.error_code(), "request_timeout") << a.body;
+  std::cout << "drain with a trickling client took " << took << " s (drain timeout 3 s)" << std::endl;
+}
+
 TEST(Drain, SigtermUnderLoadLosesNoAcceptedRequestAndExitsZero) {
   Daemon d(CONNECT2D_SERVER_BINARY, {"--threads", "2", "--queue", "256", "--read-timeout", "60",
                                      "--drain-timeout", "60"});
