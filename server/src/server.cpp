@@ -707,7 +707,9 @@ void ServerState::adopt(socket_t fd) {
 void ServerState::ready(const std::shared_ptr<Connection>& connection) {
   if (answer_probe(*connection)) {
     if (connection->requests_served >= config.keep_alive_max_count || draining) {
-      connection->stream.close();
+      // Closing with unread requests behind would reset the connection under the answers sent.
+      connection->linger = true;
+      finish(connection);
     } else {
       poller->hold(connection, Poller::Purpose::idle, Clock::now() + config.keep_alive_timeout);
     }
@@ -825,7 +827,14 @@ bool ServerState::answer_probe(Connection& c) {
   response += "\r\n";
   const std::size_t out = method == "HEAD" ? 0 : body.size();
   if (out) response += body;
-  const bool sent = c.stream.write(response.data(), response.size()) == static_cast<ssize_t>(response.size());
+  // One send that never waits: the poller serves every connection, and a client that does not
+  // read its answers (pipelined probes filling the socket buffer) must not stall it. Such a client
+  // loses its connection instead.
+  ssize_t written;
+  do {
+    written = ::send(c.stream.socket(), response.data(), response.size(), MSG_DONTWAIT | MSG_NOSIGNAL);
+  } while (written < 0 && errno == EINTR);
+  const bool sent = written == static_cast<ssize_t>(response.size());
   const double secs = std::chrono::duration<double>(Clock::now() - start).count();
   c.queued_at = {};
   metrics.record_request(metrics.route_index(std::string(path)), status, secs, 0, out);

@@ -150,6 +150,22 @@ TEST(SlowClients, ComputingTimeIsBoundedPerRequest) {
   EXPECT_EQ(metric(m->body, "connect2d_http_rejections_total{reason=\"over_time_budget\"}"), 1);
 }
 
+TEST(SlowClients, PipelinedProbesKeepToTheRequestsPerConnection) {
+  Config cfg;
+  cfg.keep_alive_max_count = 100;
+  Running s(cfg);
+  // 150 pipelined probes: the first 100 are answered, the last of them with Connection: close, and
+  // the connection closes. (So a client that never reads gets at most 100 small answers queued.)
+  std::string pipelined;
+  for (int i = 0; i < 150; ++i) pipelined += "GET /healthz HTTP/1.1\r\nHost: x\r\n\r\n";
+  const std::string answers = raw_exchange(s.port(), pipelined);
+  EXPECT_EQ(count_of(answers, "HTTP/1.1 200 OK"), 100u);
+  EXPECT_EQ(count_of(answers, "Connection: close"), 1u);
+  const auto last = answers.rfind("HTTP/1.1 200 OK");
+  ASSERT_NE(last, std::string::npos);
+  EXPECT_NE(answers.find("Connection: close", last), std::string::npos);
+}
+
 TEST(SlowClients, UnusualProbesGoThroughTheFullParser) {
   Running s;
   // A body, a query, another method are not for the fast path; each still gets the answer the
