@@ -350,12 +350,19 @@ struct ServerState {
   // A connection with a request to read: the probes are answered at once, anything else goes to
   // the pool (or gets a 503 when the queue is full).
   void ready(const std::shared_ptr<Connection>& connection);
-  bool answer_probe(Connection& connection);
+  enum class Probe { not_one, answered, answered_close };
+  Probe answer_probe(Connection& connection);
   std::string readiness() const;
   void serve(const std::shared_ptr<Connection>& connection);
   void finish(const std::shared_ptr<Connection>& connection);
   void reject(const std::shared_ptr<Connection>& connection);
-  // An error answered on the socket directly (no request was parsed): sent, counted and logged.
+  // An answer written on the socket directly, not through cpp-httplib: sent without waiting (the
+  // poller writes them too), counted and logged. `headers` are complete lines; `close` adds
+  // Connection: close, else the keep-alive header. False when the socket did not take it whole.
+  bool send_direct(Connection& c, int status, const std::string& body, const std::string& headers, bool close,
+                   const std::string& method, const std::string& path, const std::string& code, Clock::time_point start,
+                   bool head_only = false);
+  // An error answered on the socket directly (no request was parsed), and the connection closed.
   void answer_raw(Connection& c, const ErrorResponse& e, const std::string& method, const std::string& path,
                   Clock::time_point start);
 };
@@ -705,8 +712,8 @@ void ServerState::adopt(socket_t fd) {
 }
 
 void ServerState::ready(const std::shared_ptr<Connection>& connection) {
-  if (answer_probe(*connection)) {
-    if (connection->requests_served >= config.keep_alive_max_count || draining) {
+  if (const Probe probe = answer_probe(*connection); probe != Probe::not_one) {
+    if (probe == Probe::answered_close) {
       // Closing with unread requests behind would reset the connection under the answers sent.
       connection->linger = true;
       finish(connection);
@@ -730,20 +737,20 @@ std::string ServerState::readiness() const {
 // request line `GET|HEAD /healthz|/readyz HTTP/1.x`, well-formed headers, no body, no Origin.
 // Anything else (a partial head, a body, an odd header) is left to the full parser, which answers
 // it or refuses it as for any other path.
-bool ServerState::answer_probe(Connection& c) {
-  if (c.stream.has_buffered() || !c.stream.is_open()) return false;
+ServerState::Probe ServerState::answer_probe(Connection& c) {
+  if (c.stream.has_buffered() || !c.stream.is_open()) return Probe::not_one;
   constexpr std::size_t probe_head_max = 8192;
   char buf[probe_head_max];
   ssize_t n;
   do {
     n = ::recv(c.stream.socket(), buf, sizeof buf, MSG_PEEK | MSG_DONTWAIT);
   } while (n < 0 && errno == EINTR);
-  if (n <= 0) return false;
+  if (n <= 0) return Probe::not_one;
   const std::string_view text(buf, static_cast<std::size_t>(n));
   const auto head_end = text.find("\r\n\r\n");
-  if (head_end == std::string_view::npos) return false;
+  if (head_end == std::string_view::npos) return Probe::not_one;
   const std::string_view head = text.substr(0, head_end + 2);
-  if (head.find('\0') != std::string_view::npos) return false;
+  if (head.find('\0') != std::string_view::npos) return Probe::not_one;
 
   auto line_end = head.find("\r\n");
   const std::string_view line = head.substr(0, line_end);
@@ -754,7 +761,7 @@ bool ServerState::answer_probe(Connection& c) {
   } else if (line.rfind("HEAD ", 0) == 0) {
     method = "HEAD";
   } else {
-    return false;
+    return Probe::not_one;
   }
   const std::string_view rest = line.substr(method.size() + 1);
   if (rest == "/healthz HTTP/1.1" || rest == "/readyz HTTP/1.1") {
@@ -763,7 +770,7 @@ bool ServerState::answer_probe(Connection& c) {
     path = rest.substr(0, rest.size() - 9);
     http10 = true;
   } else {
-    return false;
+    return Probe::not_one;
   }
   bool close = http10;
   for (std::size_t pos = line_end + 2; pos < head.size();) {
@@ -771,30 +778,30 @@ bool ServerState::answer_probe(Connection& c) {
     const std::string_view header = head.substr(pos, line_end - pos);
     pos = line_end + 2;
     const auto colon = header.find(':');
-    if (colon == 0 || colon == std::string_view::npos) return false;
+    if (colon == 0 || colon == std::string_view::npos) return Probe::not_one;
     for (std::size_t i = 0; i < colon; ++i)
-      if (!is_token_char(header[i])) return false;
+      if (!is_token_char(header[i])) return Probe::not_one;
     const std::string name = lower(std::string(header.substr(0, colon)));
     const std::string value = lower(trim(std::string(header.substr(colon + 1))));
-    if (name == "content-length" || name == "transfer-encoding" || name == "expect" || name == "origin") return false;
+    if (name == "content-length" || name == "transfer-encoding" || name == "expect" || name == "origin") return Probe::not_one;
     if (name == "connection") {
       if (value == "close") {
         close = true;
       } else if (value == "keep-alive") {
         close = false;
       } else {
-        return false;
+        return Probe::not_one;
       }
     }
   }
 
-  const auto start = c.queued_at != Clock::time_point{} ? c.queued_at : Clock::now();
+  const auto start = Clock::now();
   // Take the head off the socket: exactly what was peeked, so a pipelined request stays.
   std::size_t taken = 0;
   while (taken < head_end + 4) {
     const ssize_t m = ::recv(c.stream.socket(), buf, head_end + 4 - taken, MSG_DONTWAIT);
     if (m < 0 && errno == EINTR) continue;
-    if (m <= 0) return false;  // cannot happen after the peek; the full parser would see the same
+    if (m <= 0) return Probe::not_one;  // cannot happen after the peek; the full parser would see the same
     taken += static_cast<std::size_t>(m);
   }
   ++c.requests_served;
@@ -802,7 +809,7 @@ bool ServerState::answer_probe(Connection& c) {
   int status = 200;
   std::string body = health_body;
   std::string code;
-  std::string extra;
+  std::string headers;
   if (path == "/readyz") {
     if (draining) {
       const ErrorResponse e =
@@ -810,41 +817,16 @@ bool ServerState::answer_probe(Connection& c) {
       status = e.status;
       body = dump(e.body);
       code = e.code;
-      for (const auto& [k, v] : e.headers) extra += k + ": " + v + "\r\n";
+      for (const auto& [k, v] : e.headers) headers += k + ": " + v + "\r\n";
     } else {
       body = readiness();
     }
   }
-  std::string response = "HTTP/1.1 " + std::to_string(status) + " " + status_text(status) +
-                         "\r\nContent-Length: " + std::to_string(body.size()) +
-                         "\r\nContent-Type: application/json\r\n" + extra;
-  if (close) {
-    response += "Connection: close\r\n";
-  } else {
-    response += "Keep-Alive: timeout=" + std::to_string(std::max<long long>(1, config.keep_alive_timeout.count() / 1000)) +
-                ", max=" + std::to_string(config.keep_alive_max_count) + "\r\n";
-  }
-  response += "\r\n";
-  const std::size_t out = method == "HEAD" ? 0 : body.size();
-  if (out) response += body;
-  // One send that never waits: the poller serves every connection, and a client that does not
-  // read its answers (pipelined probes filling the socket buffer) must not stall it. Such a client
-  // loses its connection instead.
-  ssize_t written;
-  do {
-    written = ::send(c.stream.socket(), response.data(), response.size(), MSG_DONTWAIT | MSG_NOSIGNAL);
-  } while (written < 0 && errno == EINTR);
-  const bool sent = written == static_cast<ssize_t>(response.size());
-  const double secs = std::chrono::duration<double>(Clock::now() - start).count();
-  c.queued_at = {};
-  metrics.record_request(metrics.route_index(std::string(path)), status, secs, 0, out);
-  if (!code.empty()) metrics.record_rejection(code);
-  std::string remote;
-  int port = 0;
-  c.stream.get_remote_ip_and_port(remote, port);
-  log_request(remote, std::string(method), std::string(path), status, secs * 1000.0, 0, out);
-  if (!sent || close) c.requests_served = config.keep_alive_max_count;  // the caller closes it
-  return true;
+  // A client that does not read its answers (pipelined probes filling the socket buffer) loses its
+  // connection rather than stall the poller.
+  const bool sent = send_direct(c, status, body, headers, close, std::string(method), std::string(path), code, start,
+                                method == "HEAD");
+  return sent && !close ? Probe::answered : Probe::answered_close;
 }
 
 void ServerState::serve(const std::shared_ptr<Connection>& connection) {
@@ -914,27 +896,44 @@ void ServerState::finish(const std::shared_ptr<Connection>& connection) {
   }
 }
 
-void ServerState::answer_raw(Connection& c, const ErrorResponse& e, const std::string& method, const std::string& path,
-                             Clock::time_point start) {
-  const std::string body = e.body.is_null() ? std::string("{}") : dump(e.body);
-  std::string response = "HTTP/1.1 " + std::to_string(e.status) + " " + status_text(e.status) +
+bool ServerState::send_direct(Connection& c, int status, const std::string& body, const std::string& headers,
+                              bool close, const std::string& method, const std::string& path, const std::string& code,
+                              Clock::time_point start, bool head_only) {
+  std::string response = "HTTP/1.1 " + std::to_string(status) + " " + status_text(status) +
                          "\r\nContent-Type: application/json\r\nContent-Length: " + std::to_string(body.size()) +
-                         "\r\nConnection: close\r\n";
-  for (const auto& [k, v] : e.headers) response += k + ": " + v + "\r\n";
-  response += "\r\n" + body;
-  const Route* route = find_route(path);
-  metrics.record_request(metrics.route_index(route ? route->path : ""), e.status,
-                         std::chrono::duration<double>(Clock::now() - start).count(), 0, body.size());
-  metrics.record_rejection(e.code);
-  if (c.stream.is_open()) {
-    [[maybe_unused]] const ssize_t n =
-        ::send(c.stream.socket(), response.data(), response.size(), MSG_DONTWAIT | MSG_NOSIGNAL);
+                         "\r\n" + headers;
+  if (close) {
+    response += "Connection: close\r\n";
+  } else {
+    response += "Keep-Alive: timeout=" + std::to_string(std::max<long long>(1, config.keep_alive_timeout.count() / 1000)) +
+                ", max=" + std::to_string(config.keep_alive_max_count) + "\r\n";
   }
+  response += "\r\n";
+  const std::size_t out = head_only ? 0 : body.size();
+  if (out) response += body;
+  ssize_t written = -1;
+  if (c.stream.is_open()) {
+    do {
+      written = ::send(c.stream.socket(), response.data(), response.size(), MSG_DONTWAIT | MSG_NOSIGNAL);
+    } while (written < 0 && errno == EINTR);
+  }
+  const double secs = std::chrono::duration<double>(Clock::now() - start).count();
+  const Route* route = find_route(path);
+  metrics.record_request(metrics.route_index(route ? route->path : ""), status, secs, 0, out);
+  if (!code.empty()) metrics.record_rejection(code);
   std::string remote;
   int port = 0;
   if (c.stream.is_open()) c.stream.get_remote_ip_and_port(remote, port);
-  log_request(remote, method, path, e.status, std::chrono::duration<double, std::milli>(Clock::now() - start).count(),
-              0, body.size());
+  log_request(remote, method, path, status, secs * 1000.0, 0, out);
+  return written == static_cast<ssize_t>(response.size());
+}
+
+void ServerState::answer_raw(Connection& c, const ErrorResponse& e, const std::string& method, const std::string& path,
+                             Clock::time_point start) {
+  std::string headers;
+  for (const auto& [k, v] : e.headers) headers += k + ": " + v + "\r\n";
+  send_direct(c, e.status, e.body.is_null() ? std::string("{}") : dump(e.body), headers, true, method, path, e.code,
+              start);
 }
 
 void ServerState::reject(const std::shared_ptr<Connection>& connection) {
