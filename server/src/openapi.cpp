@@ -190,6 +190,8 @@ constexpr const char* document = R"json(
               "threshold": {"type": "number"},
               "source": {"type": "string", "enum": ["alpha", "gray"]},
               "boundaries": {"type": "integer", "description": "silhouette: boundary chains sampled"},
+              "smoothing": {"type": "number", "description": "silhouette: sigma (px) of the Gaussian a noisy picture (grain, pixel noise, a speckled mask) was smoothed with before thresholding; 0 for clean pictures"},
+              "specks": {"type": "integer", "description": "silhouette of a noisy picture: objects and holes too small to draw at the spacing, left unsampled; 0 for clean pictures"},
               "canny": {"type": "array", "items": {"type": "number"}, "description": "edges: [low, high]"},
               "times_ms": {"type": "object", "properties": {"decode": {"type": "number"}, "mask": {"type": "number"}, "sample": {"type": "number"}}}
             }}

@@ -7,6 +7,7 @@ add_executable(connect2d_sampling_tests
   errors_test.cpp
   comparison_test.cpp
   line_art_test.cpp
+  noisy_masks_test.cpp
 )
 target_link_libraries(connect2d_sampling_tests PRIVATE connect2d::sampling connect2d::io connect2d::warnings
                       opencv_core opencv_imgproc opencv_imgcodecs GTest::gtest_main)

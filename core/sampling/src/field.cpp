@@ -18,7 +18,8 @@ void trim_scratch() {
   Scratch& s = scratch();
   const std::size_t bytes = s.decoded.total() * s.decoded.elemSize() + s.field.total() * s.field.elemSize() +
                             s.guide.total() * s.guide.elemSize() + s.mask.total() * s.mask.elemSize() +
-                            s.opened.total() * s.opened.elemSize() + s.band.total() * s.band.elemSize();
+                            s.opened.total() * s.opened.elemSize() +
+                            s.smooth.total() * s.smooth.elemSize() + s.band.total() * s.band.elemSize();
   if (bytes > kScratchLimit) s = Scratch{};
 }
 

@@ -29,6 +29,7 @@ struct Scratch {
   cv::Mat guide;    // gray guide frame for masks
   cv::Mat mask;     // foreground mask; blurred gray for edges
   cv::Mat opened;   // clean-up; edge map
+  cv::Mat smooth;   // silhouettes of noisy pictures: the smoothed field
   cv::Mat band;     // edges: the dilated edge map, thinned to centre lines
 };
 constexpr std::size_t kScratchLimit = std::size_t{64} << 20;

@@ -82,6 +82,8 @@ void read_sampling(const Reader& r, const json& v, SampledImage& s) {
   if (const json* m = r.optional_member(v, "boundaries")) {
     s.boundaries = static_cast<std::size_t>(r.whole(*m, "sampling.boundaries"));
   }
+  if (const json* m = r.optional_member(v, "smoothing")) s.smoothing = r.number(*m, "sampling.smoothing");
+  if (const json* m = r.optional_member(v, "specks")) s.specks = static_cast<std::size_t>(r.whole(*m, "sampling.specks"));
   if (const json* m = r.optional_member(v, "canny")) {
     if (!m->is_array() || m->size() != 2) r.fail("sampling.canny", "is not a pair [low, high]");
     s.canny_low = r.number((*m)[0], "sampling.canny[0]");
@@ -128,6 +130,8 @@ nlohmann::json to_json(const ImageReconstruction& r, bool with_stages, bool with
     sampling["canny"] = {s.canny_low, s.canny_high};
   } else {
     sampling["boundaries"] = s.boundaries;
+    sampling["smoothing"] = s.smoothing;
+    sampling["specks"] = s.specks;
   }
   out["sampling"] = std::move(sampling);
   return out;

@@ -21,6 +21,51 @@ constexpr int kPatch = 3;        // smoothed values are needed within +-kPatch p
 constexpr double kSearch = 1.5;  // the level crossing is searched within +-kSearch pixels
 constexpr double kSqrt2 = 1.4142135623730950488;
 
+// Noisy pictures (see silhouette()). A boundary enclosing less than kSpeckArea spacings squared
+// is a speck; a picture is noisy with kNoisySpecks specks or more, or with a pixel noise (below) of
+// kPixelNoise or more. The mask of a noisy picture comes from the field smoothed with the first
+// kSmoothing sigma (pixels) that leaves fewer specks, and not below kSigmaPerNoise times the pixel
+// noise (white noise of relative deviation 0.2, a contrast-to-noise ratio of 2.5 per pixel: sigma
+// 2, which brings it to about 0.03).
+constexpr double kSpeckArea = 6;
+constexpr std::size_t kNoisySpecks = 8;
+constexpr std::array<double, 3> kSmoothing = {1.0, 2.0, 3.0};
+constexpr double kPixelNoise = 0.05;
+constexpr double kSigmaPerNoise = 10;
+
+// Pixel noise, relative to the contrast: the mean absolute difference between the field and its
+// 3x3 median (`median`: a buffer), over the difference between the mean levels above and below
+// `level` (0..255; 255 for masks), over every other row. About 0.01 or less for clean pictures,
+// where only edge pixels differ from their median.
+double pixel_noise(const cv::Mat& f8, double level, bool is_mask, cv::Mat& median) {
+  cv::medianBlur(f8, median, 3);
+  std::array<std::uint64_t, 256> histogram{};
+  std::uint64_t difference = 0;
+  std::uint64_t pixels = 0;
+  for (int y = 0; y < f8.rows; y += 2) {
+    pixels += static_cast<std::uint64_t>(f8.cols);
+    const std::uint8_t* row = f8.ptr<std::uint8_t>(y);
+    const std::uint8_t* m = median.ptr<std::uint8_t>(y);
+    for (int x = 0; x < f8.cols; ++x) {
+      ++histogram[row[x]];
+      difference += static_cast<std::uint64_t>(std::abs(row[x] - m[x]));
+    }
+  }
+  double contrast = 255;
+  if (!is_mask) {
+    double sum[2] = {0, 0};
+    double count[2] = {0, 0};
+    for (int v = 0; v < 256; ++v) {
+      const int side = v > level ? 1 : 0;
+      sum[side] += static_cast<double>(histogram[v]) * v;
+      count[side] += static_cast<double>(histogram[v]);
+    }
+    if (count[0] == 0 || count[1] == 0) return 0;
+    contrast = sum[1] / count[1] - sum[0] / count[0];
+  }
+  return contrast > 0 && pixels > 0 ? static_cast<double>(difference) / static_cast<double>(pixels) / contrast : 0;
+}
+
 struct Kernel {
   std::array<double, 2 * kRadius + 1> w{};
   Kernel() {
@@ -334,18 +379,54 @@ SampledImage silhouette(const Field& field, const SamplingOptions& o, bool is_ma
   }
   out.threshold = level255;
   const double level = level255 * field.scale;
+  const double nominal_spacing = o.spacing.value_or(default_spacing(values.cols, values.rows));
+  const double speck_area = kSpeckArea * nominal_spacing * nominal_spacing;
+
+  // The mask of `f` (the field or a smoothed copy), cleaned up, and its boundary chains.
   cv::Mat& mask = scratch().mask;
-  cv::threshold(values, mask, std::floor(level), 255, invert ? cv::THRESH_BINARY_INV : cv::THRESH_BINARY);
-  if (mask.depth() != CV_8U) mask.convertTo(mask, CV_8U);
-  clean_up(mask, scratch().opened);
+  std::vector<std::vector<cv::Point>> contours;
+  std::vector<cv::Vec4i> hierarchy;
+  auto find_boundaries = [&](const cv::Mat& f) {
+    cv::threshold(f, mask, std::floor(level), 255, invert ? cv::THRESH_BINARY_INV : cv::THRESH_BINARY);
+    if (mask.depth() != CV_8U) mask.convertTo(mask, CV_8U);
+    clean_up(mask, scratch().opened);
+    contours.clear();
+    hierarchy.clear();
+    cv::findContours(mask, contours, hierarchy, cv::RETR_CCOMP, cv::CHAIN_APPROX_NONE);
+  };
+
+  // Noise: when the mask breaks up into many specks (objects or holes too small to be drawn at the
+  // spacing), grain or pixel noise is larger than the clean-up removes; strong pixel noise also
+  // makes every boundary ragged. Then the mask comes from the field smoothed with the smallest
+  // Gaussian that leaves few specks, and the specks left are not sampled. The samples are still
+  // refined on the field itself, near the smoothed mask's boundary: smoothing moves the level
+  // crossings inward on curved and thin parts.
+  auto specks = [&] {
+    std::size_t small = 0;
+    for (const auto& c : contours) small += chain_area(c) < speck_area ? 1 : 0;
+    return small;
+  };
+  find_boundaries(values);
+  std::size_t small = specks();
+  const double eta = pixel_noise(field_8bit(field), level255, is_mask, scratch().smooth);
+  const double min_sigma = eta >= kPixelNoise ? kSigmaPerNoise * eta : 0;
+  const bool noisy = small >= kNoisySpecks || min_sigma > 0;
+  if (noisy) {
+    cv::Mat& smooth = scratch().smooth;
+    for (const double sigma : kSmoothing) {
+      if (sigma < min_sigma && sigma != kSmoothing.back()) continue;
+      cv::GaussianBlur(values, smooth, {0, 0}, sigma, sigma, cv::BORDER_REPLICATE);
+      find_boundaries(smooth);
+      out.smoothing = sigma;
+      small = specks();
+      if (small < kNoisySpecks) break;
+    }
+  }
   const auto t1 = clock::now();
   out.times.mask_ms = std::chrono::duration<double, std::milli>(t1 - t0).count();
 
-  std::vector<std::vector<cv::Point>> contours;
-  std::vector<cv::Vec4i> hierarchy;
-  cv::findContours(mask, contours, hierarchy, cv::RETR_CCOMP, cv::CHAIN_APPROX_NONE);
-
-  // Which chains to sample: all, or the largest object (outer boundary minus holes) and its holes.
+  // Which chains to sample: all (without specks when the picture is noisy), or the largest object
+  // (outer boundary minus holes) and its holes.
   std::vector<std::size_t> chosen;
   if (o.largest_only) {
     int best = -1;
@@ -361,12 +442,16 @@ SampledImage silhouette(const Field& field, const SamplingOptions& o, bool is_ma
     }
     if (best >= 0) {
       chosen.push_back(static_cast<std::size_t>(best));
-      for (int h = hierarchy[best][2]; h >= 0; h = hierarchy[h][0])
-        chosen.push_back(static_cast<std::size_t>(h));
+      for (int h = hierarchy[best][2]; h >= 0; h = hierarchy[h][0]) {
+        if (!noisy || chain_area(contours[h]) >= speck_area) chosen.push_back(static_cast<std::size_t>(h));
+      }
     }
   } else {
-    for (std::size_t i = 0; i < contours.size(); ++i) chosen.push_back(i);
+    for (std::size_t i = 0; i < contours.size(); ++i) {
+      if (!noisy || chain_area(contours[i]) >= speck_area) chosen.push_back(i);
+    }
   }
+  out.specks = noisy ? small : 0;
 
   std::vector<Chain> chains;
   chains.reserve(chosen.size());

@@ -122,6 +122,11 @@ struct SampledImage {
   double canny_low = 0;     // Method::edges: the thresholds used
   double canny_high = 0;
   std::size_t boundaries = 0;  // silhouette: boundary chains sampled (objects and holes)
+  // Silhouette of a noisy picture (grain, pixel noise, a speckled mask): the sigma in pixels of the
+  // Gaussian the field was smoothed with before thresholding, and the specks (objects and holes
+  // too small to draw at the spacing) left unsampled. Both 0 for clean pictures.
+  double smoothing = 0;
+  std::size_t specks = 0;
   SamplingTimes times;
 };
 
