@@ -115,7 +115,7 @@ int run_reconstruct(const std::vector<std::string>& argv) {
   }
 
   const nlohmann::json document =
-      geojson ? io::to_geojson(points, result) : io::to_json(result, options.stages, with_times);
+      geojson ? io::to_geojson(points, result) : io::to_json(points, result, options.stages, with_times);
   // Replace invalid UTF-8 rather than throw: nothing user-controlled should reach the output, but a
   // failure here must not lose a long computation.
   std::string serialized = document.dump(indent, ' ', false, nlohmann::json::error_handler_t::replace);

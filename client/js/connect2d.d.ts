@@ -101,6 +101,13 @@ export interface Curve {
    * curve, clockwise for a hole (y up); an open curve runs from one end to the other.
    */
   indices: number[];
+  /**
+   * outer: it bounds a filled region from outside; hole: it cuts one out of the outer curve
+   * around it; open: an open curve, which bounds nothing.
+   */
+  role: 'outer' | 'hole' | 'open';
+  /** The index of the closed curve directly around this one (a hole's outer curve, an island's hole), or null. */
+  parent: number | null;
 }
 
 export interface Result {

@@ -160,10 +160,12 @@ constexpr const char* document = R"json(
         }
       },
       "Curve": {
-        "type": "object", "required": ["closed", "indices"],
+        "type": "object", "required": ["closed", "indices", "role", "parent"],
         "properties": {
           "closed": {"type": "boolean", "description": "true: a closed curve, the last index connects back to the first, interior on the left; false (curves mode only): an open curve, a stroke"},
-          "indices": {"type": "array", "items": {"type": "integer", "minimum": 0}, "minItems": 1, "description": "input indices; a closed curve lists each vertex once (at least 3), an open one from one end to the other (an isolated point is an open curve of 1 point)"}
+          "indices": {"type": "array", "items": {"type": "integer", "minimum": 0}, "minItems": 1, "description": "input indices; a closed curve lists each vertex once (at least 3), an open one from one end to the other (an isolated point is an open curve of 1 point)"},
+          "role": {"type": "string", "enum": ["outer", "hole", "open"], "description": "outer: bounds a filled region from outside; hole: cuts one out of the outer curve around it; open: an open curve"},
+          "parent": {"type": "integer", "nullable": true, "description": "the index of the closed curve directly around this one (the outer curve a hole is in, the hole an island is in), or null"}
         }
       },
       "Result": {

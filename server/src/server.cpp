@@ -424,7 +424,7 @@ void handle_reconstruct(ServerState& s, const Request& req, Response& res) {
   if (geojson) {
     set_body(res, dump(io::to_geojson(points, result)), "application/geo+json");
   } else {
-    set_body(res, dump(io::to_json(result, options.stages, request.times)), "application/json");
+    set_body(res, dump(io::to_json(points, result, options.stages, request.times)), "application/json");
   }
 }
 

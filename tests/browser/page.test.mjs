@@ -496,7 +496,7 @@ describe('page', () => {
     const r = await expectDrawnAsAnswered(page, seen);
     assert.equal(r.sent.length, 2);
     assert.equal(seen.exchanges.at(-1).request.options.mode, 'curves');
-    assert.deepEqual(r.answer.curves, [{ closed: false, indices: [0, 1] }]);
+    assert.deepEqual(r.answer.curves, [{ closed: false, indices: [0, 1], parent: null, role: 'open' }]);
     assert.deepEqual(r.drawn.curves.map((c) => c.element), ['polyline']);
     await expectClean(page, seen);
     await page.close();

@@ -54,8 +54,9 @@ std::vector<Case> cases() {
     // As the daemon does it: the body's points through the same parser, then the library.
     Options options;
     options.mode = two ? Mode::components : Mode::single;
-    const Result result = reconstruct(io::parse_points_json(c.body, "request body"), options);
-    c.expected = io::to_json(result, false, false).dump(-1, ' ', false, json::error_handler_t::replace);
+    const std::vector<Point> parsed = io::parse_points_json(c.body, "request body");
+    const Result result = reconstruct(parsed, options);
+    c.expected = io::to_json(parsed, result, false, false).dump(-1, ' ', false, json::error_handler_t::replace);
     out.push_back(std::move(c));
   }
   return out;

@@ -40,6 +40,37 @@ TEST(ResultJson, SquareRoundTrip) {
   EXPECT_TRUE(j["duplicates"].empty());
 }
 
+// With the points: every curve's role and the curve directly around it. An outer square with a
+// square hole that holds an island, a second object beside them, and an open stroke.
+TEST(ResultJson, RolesAndParentsWithThePoints) {
+  const std::vector<Point> points = {{0, 0},  {10, 0}, {10, 10}, {0, 10},  // 0: outer
+                                     {2, 2},  {2, 8},  {8, 8},   {8, 2},   // 1: hole (clockwise)
+                                     {4, 4},  {6, 4},  {6, 6},   {4, 6},   // 2: island in the hole
+                                     {20, 0}, {24, 0}, {22, 3},            // 3: another object
+                                     {30, 0}, {31, 1}};                     // 4: a stroke
+  Result r;
+  r.curves = {{{0, 1, 2, 3}, true}, {{4, 5, 6, 7}, true}, {{8, 9, 10, 11}, true}, {{12, 13, 14}, true},
+              {{15, 16}, false}};
+  r.stats.points = points.size();
+  const nlohmann::json j = nlohmann::json::parse(to_json(points, r, false, false).dump());
+  const char* roles[] = {"outer", "hole", "outer", "outer", "open"};
+  const nlohmann::json parents[] = {nullptr, 0, 1, nullptr, nullptr};
+  ASSERT_EQ(j["curves"].size(), 5u);
+  for (std::size_t c = 0; c < 5; ++c) {
+    EXPECT_EQ(j["curves"][c]["role"], roles[c]) << c;
+    EXPECT_EQ(j["curves"][c]["parent"], parents[c]) << c;
+    EXPECT_EQ(j["curves"][c]["indices"], r.curves[c].indices) << c;
+  }
+  // Everything else as without the points; read back, the same document again.
+  nlohmann::json plain = j;
+  for (nlohmann::json& c : plain["curves"]) {
+    c.erase("role");
+    c.erase("parent");
+  }
+  EXPECT_EQ(plain, to_json(r, false, false));
+  EXPECT_EQ(to_json(points, result_from_json(j, points.size()), false, false), j);
+}
+
 TEST(ResultJson, Stats) {
   const Result r = reconstruct(unit_square());
   const nlohmann::json s = to_json(r, false)["stats"];

@@ -51,8 +51,9 @@ TEST(Endpoints, ReconstructAnswersWhatTheCommandLinePrints) {
   json got = json::parse(r->body);
 
   // The same document io::to_json gives for the same points, times aside.
-  const Result direct = reconstruct(io::parse_points_json(body, "x"));
-  json want = io::to_json(direct, false);
+  const std::vector<Point> parsed = io::parse_points_json(body, "x");
+  const Result direct = reconstruct(parsed);
+  json want = io::to_json(parsed, direct, false);
   got["stats"].erase("times_ms");
   want["stats"].erase("times_ms");
   EXPECT_EQ(got, want);

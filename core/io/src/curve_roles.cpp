@@ -35,22 +35,20 @@ std::vector<std::optional<std::uint32_t>> enclosing_curves(const std::vector<Poi
     Index a;
     Index b;
   };
+  // One closed curve or none: nothing can be around anything.
+  if (std::count_if(curves.begin(), curves.end(), [](const Curve& c) { return bounds_region(c); }) < 2) return parent;
   std::vector<CurveEdge> edges;
   double ymin = std::numeric_limits<double>::infinity();
   double ymax = -std::numeric_limits<double>::infinity();
-  std::size_t closed_count = 0;
   for (std::size_t c = 0; c < curves.size(); ++c) {
     const std::vector<Index>& ix = curves[c].indices;
     if (!bounds_region(curves[c])) continue;
-    ++closed_count;
     for (std::size_t i = 0; i < ix.size(); ++i) {
       edges.push_back({static_cast<std::uint32_t>(c), ix[i], ix[(i + 1) % ix.size()]});
       ymin = std::min(ymin, points[ix[i]].y);
       ymax = std::max(ymax, points[ix[i]].y);
     }
   }
-  if (closed_count < 2) return parent;
-
   // Horizontal strips holding the edges whose y-range meets them. The strip of a y value is
   // monotone in y even in floating point, so every edge that spans a vertex's y is in its strip.
   const std::size_t strips = std::clamp<std::size_t>(edges.size() / 4, 1, std::size_t{1} << 20);

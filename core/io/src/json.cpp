@@ -1,5 +1,7 @@
 #include "connect2d/io/json.hpp"
 
+#include "connect2d/io/curve_roles.hpp"
+
 namespace connect2d::io {
 namespace {
 
@@ -73,6 +75,21 @@ nlohmann::json to_json(const Result& result, bool with_stages, bool with_times) 
         {"enclosing_boundary", edge_list(result.stages->enclosing_boundary)},
         {"inflated_boundary", edge_list(result.stages->inflated_boundary)},
     };
+  }
+  return out;
+}
+
+nlohmann::json to_json(const std::vector<Point>& points, const Result& result, bool with_stages, bool with_times) {
+  nlohmann::json out = to_json(result, with_stages, with_times);
+  const std::vector<std::optional<std::uint32_t>> parent = enclosing_curves(points, result.curves);
+  nlohmann::json& curves = out["curves"];
+  for (std::size_t c = 0; c < result.curves.size(); ++c) {
+    // As curve_roles() decides, from the chain of curves around this one.
+    bool odd = false;
+    for (std::optional<std::uint32_t> p = parent[c]; p; p = parent[*p]) odd = !odd;
+    const CurveRole role = !result.curves[c].closed ? CurveRole::open : odd ? CurveRole::hole : CurveRole::outer;
+    curves[c]["role"] = to_string(role);
+    curves[c]["parent"] = parent[c] ? nlohmann::json(*parent[c]) : nlohmann::json(nullptr);
   }
   return out;
 }

@@ -101,7 +101,7 @@ void read_sampling(const Reader& r, const json& v, SampledImage& s) {
 
 nlohmann::json to_json(const ImageReconstruction& r, bool with_stages, bool with_times) {
   const SampledImage& s = r.sampled;
-  nlohmann::json out = io::to_json(r.result, with_stages, with_times);
+  nlohmann::json out = io::to_json(s.points, r.result, with_stages, with_times);
 
   nlohmann::json image = {{"width", s.image.width},
                           {"height", s.image.height},

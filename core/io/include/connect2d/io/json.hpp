@@ -28,6 +28,15 @@ namespace connect2d::io {
 // options, so the same request gives byte-identical output on every run, machine and thread count.
 nlohmann::json to_json(const Result& result, bool with_stages, bool with_times = true);
 
+// As above, for a result of `points`, with two more members on every curve: "role", "outer" (it
+// bounds a filled region from outside), "hole" (it cuts one out of the outer curve around it) or
+// "open" (see curve_roles.hpp), and "parent", the index of the closed curve directly around it
+// (the outer curve a hole is in, the hole an island is in), or null. This is what the command
+// line and the daemon write. result_from_json ignores both, and to_json(points,
+// result_from_json(d), with_stages, with_times) == d.
+nlohmann::json to_json(const std::vector<Point>& points, const Result& result, bool with_stages,
+                       bool with_times = true);
+
 // The inverse of to_json: the Result a to_json document describes, so that a program talking to
 // connect2d-server gets the same value a local reconstruct() call returns. "curves" is required;
 // "uncovered", "duplicates", "stats" and its members, "times_ms" and "stages" may be missing (they

@@ -9,7 +9,8 @@
 
 namespace connect2d::sampling {
 
-// io::to_json(result, with_stages) (curves index "points"), plus
+// io::to_json(points, result, with_stages) (curves index "points" and carry their role and
+// parent), plus
 //   "image": {"width", "height", "channels", "bit_depth", "format" (when decoded from bytes)},
 //   "points": [[x, y], ...] (pixel coordinates, x right, y down, pixel centres at integers),
 //   "spacing": the sample spacing used, in pixels,
