@@ -1,5 +1,7 @@
 // `connect2d reconstruct`: points from a file or stdin, curves as JSON or GeoJSON, optionally a picture.
+#include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <memory>
 #include <string>
 #include <vector>
@@ -26,6 +28,10 @@ ArgParser reconstruct_parser() {
       .option("delaunay", 0, "auto|subdiv2d|cgal", "Delaunay engine (default auto)",
               {"auto", "subdiv2d", "cgal"})
       .flag("stages", 0, "include the intermediate graphs (BC0, B_e, inflated) in the JSON and SVG")
+      .option("noise", 0, "auto|off|SCALE",
+              "auto (default): stray points far from every curve are left off the curves and listed in "
+              "\"outliers\" (not in --mode curves); off: every point goes on a curve; SCALE: as auto, the "
+              "noise scale in input units, and no point within 4 times it of a curve is an outlier")
       .flag("denoise", 0, "also fit denoised positions along the curves found (\"fitted\" in the JSON; used by GeoJSON and the SVG)")
       .option("format", 0, "json|geojson", "output format (default json)", {"json", "geojson"})
       .flag("pretty", 0, "indent the output instead of one compact line")
@@ -43,7 +49,8 @@ void print_help(const ArgParser& parser) {
       "\n"
       "Reads 2D points from FILE (standard input when FILE is - or missing), reconstructs the\n"
       "closed boundary through them and prints it as JSON: curves as lists of input indices\n"
-      "(0-based, interior on the left), uncovered points, duplicates and statistics. With --mode\n"
+      "(0-based, interior on the left), uncovered points, outliers (stray points far from every\n"
+      "curve, left off the curves; see --noise), duplicates and statistics. With --mode\n"
       "curves a curve may also be open (\"closed\": false): its indices run from one end to the\n"
       "other, and an isolated point is an open curve of one point. In GeoJSON an open curve is a\n"
       "LineString (a Point when it has one point), in the SVG an unfilled stroke with marked ends.\n"
@@ -92,6 +99,17 @@ int run_reconstruct(const std::vector<std::string>& argv) {
   if (auto engine = args.value("delaunay")) options.delaunay = *parse_engine(*engine);
   options.stages = args.has("stages");
   options.denoise = args.has("denoise");
+  if (auto noise = args.value("noise")) {
+    if (*noise == "off") {
+      options.noise = NoiseHandling::off;
+    } else if (*noise != "auto") {
+      char* end = nullptr;
+      const double scale = std::strtod(noise->c_str(), &end);
+      if (noise->empty() || end != noise->c_str() + noise->size() || !(scale > 0) || !std::isfinite(scale))
+        throw UsageError("invalid value '" + *noise + "' for --noise (expected auto, off or a positive noise scale)");
+      options.noise_scale = scale;
+    }
+  }
   const bool geojson = args.value("format").value_or("json") == "geojson";
   const int indent = args.has("pretty") ? 2 : -1;
 

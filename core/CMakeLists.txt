@@ -17,6 +17,7 @@ add_library(connect2d_core
   src/open_curves.cpp
   src/reconstruct.cpp
   src/denoise.cpp
+  src/outliers.cpp
 )
 add_library(connect2d::core ALIAS connect2d_core)
 target_include_directories(connect2d_core PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)

@@ -61,6 +61,12 @@ export interface ReconstructOptions {
   stages?: boolean;
   /** Add result.fitted: denoised positions fitted along the curves found (GeoJSON then uses them). */
   denoise?: boolean;
+  /**
+   * auto (default): in single and components mode, stray points far from every curve are left off
+   * the curves and listed in result.outliers; off: every point goes on a curve; a number: as auto,
+   * the noise scale in input units (no point within 4 times it of a curve is an outlier).
+   */
+  noise?: 'auto' | 'off' | number;
   /** false leaves out stats.times_ms, so that equal requests get byte-identical answers. Default true. */
   times?: boolean;
   /** geojson: the answer is a FeatureCollection. Default json. */
@@ -114,6 +120,8 @@ export interface Result {
   curves: Curve[];
   /** Points the heuristic could not put on a curve. */
   uncovered: number[];
+  /** Stray points far from every curve, left off the curves (options.noise). */
+  outliers: number[];
   /** Coinciding points as [dropped, kept]. */
   duplicates: [number, number][];
   stats: Record<string, unknown> & { times_ms?: Record<string, number> };

@@ -191,10 +191,16 @@ function reconstruct_options(options, accepted_settings) {
       case 'delaunay': check_enum('invalid_option', field, value, DELAUNAY_ENGINES); body.delaunay = value; break;
       case 'stages': check_boolean('invalid_option', field, value); body.stages = value; break;
       case 'denoise': check_boolean('invalid_option', field, value); body.denoise = value; break;
+      case 'noise':
+        if (!(value === 'auto' || value === 'off' || (typeof value === 'number' && Number.isFinite(value) && value > 0))) {
+          throw invalid_option('invalid_option', field, `${field} must be "auto", "off" or a positive noise scale, not ${describe(value)}`);
+        }
+        body.noise = value;
+        break;
       case 'times': check_boolean('invalid_option', field, value); body.times = value; break;
       case 'format': check_enum('invalid_option', field, value, FORMATS); format = value; break;
       default:
-        throw invalid_option('invalid_option', field, `${field} is not an option; known: mode, delaunay, stages, denoise, times, format, signal`);
+        throw invalid_option('invalid_option', field, `${field} is not an option; known: mode, delaunay, stages, denoise, noise, times, format, signal`);
     }
   }
   return { body, format };
@@ -528,7 +534,7 @@ export function createClient(settings = {}) {
     /**
      * The boundary through `points`.
      * @param {unknown} points [[x, y], ...], [{x, y}, ...] or {x: [...], y: [...]}
-     * @param {{mode?: string, delaunay?: string, stages?: boolean, denoise?: boolean, times?: boolean, format?: string, signal?: AbortSignal}} [options]
+     * @param {{mode?: string, delaunay?: string, stages?: boolean, denoise?: boolean, noise?: string|number, times?: boolean, format?: string, signal?: AbortSignal}} [options]
      */
     reconstruct: (points, options = {}) => reconstruct_with(s, points, options, []),
     /**

@@ -76,7 +76,7 @@ InvariantReport check_invariants(const std::vector<Point>& input, const Result& 
   InvariantReport report;
   auto fail = [&](std::string message) { report.violations.push_back(std::move(message)); };
   const std::size_t n = points.size();
-  // 0 unseen, 1 on a curve, 2 uncovered, 3 duplicate
+  // 0 unseen, 1 on a curve, 2 uncovered, 3 duplicate, 4 outlier
   std::vector<std::uint8_t> role(n, 0);
   auto claim = [&](Index i, std::uint8_t r, const char* what) {
     if (i >= n) {
@@ -99,6 +99,7 @@ InvariantReport check_invariants(const std::vector<Point>& input, const Result& 
     for (std::size_t i = 0; i < edge_count(curve); ++i) segments.push_back({curve.indices[i], curve.indices[(i + 1) % k], c});
   }
   for (Index i : result.uncovered) claim(i, 2, "uncovered");
+  for (Index i : result.outliers) claim(i, 4, "outlier");
   for (const auto& d : result.duplicates) {
     claim(d.first, 3, "duplicate");
     if (d.second >= n || role[d.second] == 3) fail("duplicate " + std::to_string(d.first) + " kept as a dropped point");

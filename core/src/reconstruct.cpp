@@ -12,6 +12,7 @@
 #include "connect2d/enclosing_boundary.hpp"
 #include "connect2d/inflate.hpp"
 #include "connect2d/open_curves.hpp"
+#include "connect2d/outliers.hpp"
 #include "connect2d/predicates.hpp"
 #include "connect2d/refine.hpp"
 #include "connect2d/sculpture.hpp"
@@ -120,8 +121,13 @@ void run_stages(const Triangulation& t, const std::vector<Point>& points, const 
 // are the small cycles that close triples of samples form. The most holes read is 16 + n / 1000.
 constexpr std::size_t hole_triangles = 4;
 
-// The closed pipeline (every mode but Mode::curves); the triangulation is left in *keep when given.
-Result reconstruct_closed(const std::vector<Point>& points, const Options& options, DelaunayResult* keep);
+// The closed pipeline (every mode but Mode::curves); the triangulation is left in *keep when given,
+// and taken from *given (moved from) instead of computed when given.
+Result reconstruct_closed(const std::vector<Point>& points, const Options& options, DelaunayResult* keep,
+                          DelaunayResult* given = nullptr);
+
+// The closed pipeline with stray points found first and left off the curves (see outliers.hpp).
+Result reconstruct_without_outliers(const std::vector<Point>& points, const Options& options);
 
 }  // namespace
 
@@ -135,7 +141,9 @@ Result reconstruct(const std::vector<Point>& input, const Options& options) {
   }
   const int exponent = rescale_exponent(input);
   if (exponent != 0) {
-    Result r = reconstruct(scaled(input, exponent), options);
+    Options scaled_options = options;
+    scaled_options.noise_scale = std::ldexp(options.noise_scale, -exponent);
+    Result r = reconstruct(scaled(input, exponent), scaled_options);
     r.stats.boundary_length = std::ldexp(r.stats.boundary_length, exponent);
     // Points near the largest doubles can have a boundary longer than any double: refused rather
     // than answered with a length that no output format can write.
@@ -171,25 +179,175 @@ Result reconstruct(const std::vector<Point>& input, const Options& options) {
     result.stats.times.total_ms += result.stats.times.curves_ms;
     return result;
   }
+  if (options.noise == NoiseHandling::automatic) return reconstruct_without_outliers(points, options);
   return reconstruct_closed(points, options, nullptr);
 }
 
 namespace {
 
-Result reconstruct_closed(const std::vector<Point>& points, const Options& options, DelaunayResult* keep) {
+DelaunayOptions delaunay_options(const Options& options) {
+  DelaunayOptions dopt;
+  dopt.engine = options.delaunay;
+  dopt.cgal_above = options.cgal_above;
+  dopt.seed = options.seed;
+  return dopt;
+}
+
+// `r`, a result for points[kept[i]], in the indices of `points`.
+void renumber(Result& r, const std::vector<Index>& kept) {
+  for (Curve& c : r.curves) {
+    for (Index& i : c.indices) i = kept[i];
+  }
+  for (Index& i : r.uncovered) i = kept[i];
+  for (auto& [dropped, kept_one] : r.duplicates) {
+    dropped = kept[dropped];
+    kept_one = kept[kept_one];
+  }
+  if (r.stages) {
+    for (std::vector<Edge>* edges :
+         {&r.stages->boundary_complex, &r.stages->enclosing_boundary, &r.stages->inflated_boundary}) {
+      for (Edge& e : *edges) e = {kept[e.a], kept[e.b]};
+    }
+  }
+}
+
+// Rounds of looking for outliers among the points left (see outliers.hpp).
+constexpr int kOutlierRounds = 3;
+
+Result reconstruct_without_outliers(const std::vector<Point>& points, const Options& options) {
+  check_cancel(options);
+  Stopwatch clock;
+  OutlierOptions oo;
+  oo.floor = 4 * options.noise_scale;
+  Options inner = options;
+  inner.noise = NoiseHandling::off;
+  // Kept to the end, not freed before the pipeline runs: a large block freed early raises
+  // glibc's threshold for serving allocations from fresh mappings, so that the pipeline's buffers
+  // would land in the heap and stay resident after it.
+  std::vector<double> scratch;
+
+  // The points without those marked, and their indices.
+  auto without = [&](const std::vector<char>& marked, std::vector<Index>& kept) {
+    std::vector<Point> subset;
+    kept.clear();
+    for (Index i = 0; i < points.size(); ++i) {
+      if (marked[i]) continue;
+      kept.push_back(i);
+      subset.push_back(points[i]);
+    }
+    return subset;
+  };
+  std::vector<char> outlier(points.size(), 0);
+  std::size_t outliers = 0;
+  std::vector<Index> current_kept(points.size());  // the input index of each point of `current`
+  for (Index i = 0; i < points.size(); ++i) current_kept[i] = i;
+  std::vector<Point> current_points;  // empty for all the points
+  DelaunayResult current = delaunay(points, delaunay_options(options));
+  double search_ms = 0;  // all but the final reconstruction
+  Result plain;             // the curves through every point
+  auto with_search_time = [&](Result r, double ms) {
+    r.stats.times.delaunay_ms += ms;
+    r.stats.times.total_ms += ms;
+    return r;
+  };
+  {
+    const std::vector<Index> suspected = suspects(current.triangulation, points, oo, scratch);
+    const double before_ms = clock.lap_ms();  // the triangulation and the suspects
+    if (suspected.empty()) return with_search_time(reconstruct_closed(points, options, nullptr, &current), before_ms);
+    // The curves through every point: where no suspect stands out of them, they are the answer.
+    // A point in a chance gap of the samples sits on the curve between its neighbours; a stray
+    // point pulls the curve out to it, or into a ladder of chords through several.
+    plain = reconstruct_closed(points, options, &current, &current);
+    clock.lap_ms();
+    const bool strays = stands_out(points, plain.curves, suspected);
+    if (!strays) return with_search_time(std::move(plain), before_ms + clock.lap_ms());
+    search_ms = before_ms + clock.lap_ms();
+  }
+  for (int round = 0; round < kOutlierRounds; ++round) {
+    const std::vector<Point>& here = round == 0 ? points : current_points;
+    const std::vector<Index> suspected = suspects(current.triangulation, here, oo, scratch);
+    if (suspected.empty()) break;
+    // The curves of the others, and the suspects far from them.
+    std::vector<char> left_out = outlier;
+    for (Index c : suspected) left_out[current_kept[c]] = 1;
+    std::vector<Index> kept;
+    const std::vector<Point> others = without(left_out, kept);
+    DelaunayResult others_dg;
+    Result first;
+    check_cancel(options);
+    try {
+      first = reconstruct_closed(others, inner, &others_dg);
+    } catch (const Error& e) {
+      if (e.code() != ErrorCode::too_few_points && e.code() != ErrorCode::collinear) throw;
+      break;  // the suspects are most of what there is
+    }
+    std::vector<Index> place(points.size(), 0);  // input index to index among `others`
+    for (Index k = 0; k < kept.size(); ++k) place[kept[k]] = k;
+    std::vector<Point> queries;
+    std::vector<Index> starts;
+    for (Index c : suspected) {
+      queries.push_back(here[c]);
+      Index start = 0;
+      current.triangulation.for_each_neighbour(c, [&](Index w) {
+        if (!left_out[current_kept[w]]) start = place[current_kept[w]];
+      });
+      starts.push_back(start);
+    }
+    const std::vector<bool> far = far_from_curves(others_dg.triangulation, others, first.curves, queries, starts, oo);
+    std::size_t found = 0;
+    for (std::size_t k = 0; k < suspected.size(); ++k) {
+      if (!far[k]) continue;
+      outlier[current_kept[suspected[k]]] = 1;
+      ++found;
+    }
+    if (found == 0) break;
+    outliers += found;
+    if (round + 1 == kOutlierRounds) break;
+    current_points = without(outlier, current_kept);
+    check_cancel(options);
+    current = delaunay(current_points, delaunay_options(options));
+  }
+  search_ms += clock.lap_ms();
+
+  // No suspect far from the curves of the others after all: the curves through every point.
+  if (outliers == 0) return with_search_time(std::move(plain), search_ms);
+  Result result;
+  {
+    current = {};
+    std::vector<Index> kept;
+    check_cancel(options);
+    result = reconstruct_closed(without(outlier, kept), inner, nullptr);
+    renumber(result, kept);
+    std::sort(result.duplicates.begin(), result.duplicates.end());
+    for (Index i = 0; i < points.size(); ++i) {
+      if (outlier[i]) result.outliers.push_back(i);
+    }
+    result.stats.outliers = outliers;
+    result.stats.points = points.size();
+    result.stats.distinct_points += outliers;
+    search_ms += plain.stats.times.total_ms;  // spent on the curves through every point
+  }
+  // The search counts as part of the Delaunay stage (with no outliers, it holds the triangulation).
+  result.stats.times.delaunay_ms += search_ms;
+  result.stats.times.total_ms += search_ms;
+  return result;
+}
+
+Result reconstruct_closed(const std::vector<Point>& points, const Options& options, DelaunayResult* keep,
+                          DelaunayResult* given) {
   check_cancel(options);
   Stopwatch clock;
   Result result;
   Stats& stats = result.stats;
   stats.points = points.size();
 
-  DelaunayOptions dopt;
-  dopt.engine = options.delaunay;
-  dopt.cgal_above = options.cgal_above;
-  dopt.seed = options.seed;
   DelaunayResult local_dg;
   DelaunayResult& dg = keep ? *keep : local_dg;
-  dg = delaunay(points, dopt);
+  if (given == nullptr) {
+    dg = delaunay(points, delaunay_options(options));
+  } else if (given != &dg) {
+    dg = std::move(*given);
+  }
   const Triangulation& t = dg.triangulation;
   result.duplicates = std::move(dg.duplicates);
   stats.engine = dg.engine;

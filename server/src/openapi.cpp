@@ -154,6 +154,7 @@ constexpr const char* document = R"json(
               "delaunay": {"type": "string", "enum": ["auto", "subdiv2d", "cgal"], "default": "auto"},
               "stages": {"type": "boolean", "default": false},
               "denoise": {"type": "boolean", "default": false, "description": "also fit denoised positions along the curves found (Result.fitted); GeoJSON then uses them"},
+              "noise": {"oneOf": [{"type": "string", "enum": ["auto", "off"]}, {"type": "number", "exclusiveMinimum": true, "minimum": 0}], "default": "auto", "description": "auto: in single and components mode, stray points far from every curve are left off the curves and listed in Result.outliers; off: every point goes on a curve; a number: as auto, the noise scale in input units, no point within 4 times it of a curve being an outlier"},
               "times": {"type": "boolean", "default": true, "description": "include stats.times_ms; without it equal requests get byte-identical answers"}
             }
           }
@@ -173,6 +174,7 @@ constexpr const char* document = R"json(
         "properties": {
           "curves": {"type": "array", "items": {"$ref": "#/components/schemas/Curve"}},
           "uncovered": {"type": "array", "items": {"type": "integer"}},
+          "outliers": {"type": "array", "items": {"type": "integer"}, "description": "stray points far from every curve, on no curve (options.noise)"},
           "duplicates": {"type": "array", "items": {"type": "array", "items": {"type": "integer"}}},
           "stats": {"type": "object"},
           "stages": {"type": "object", "description": "With options.stages"},

@@ -1,6 +1,7 @@
 #include "request.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <optional>
 #include <string>
 #include <vector>
@@ -89,11 +90,20 @@ RequestOptions parse_options(const std::string& body) {
     } else if (key == "denoise") {
       if (!value.is_boolean()) bad_option(field, field + " must be true or false");
       options.denoise = value.get<bool>();
+    } else if (key == "noise") {
+      if (value.is_string() && value.get<std::string>() == "off") {
+        options.noise = NoiseHandling::off;
+      } else if (value.is_number() && value.get<double>() > 0 && std::isfinite(value.get<double>())) {
+        options.noise_scale = value.get<double>();
+      } else if (!value.is_string() || value.get<std::string>() != "auto") {
+        bad_option(field, field + " must be \"auto\", \"off\" or a positive noise scale",
+                   {{"allowed", {"auto", "off", "a number above 0"}}});
+      }
     } else if (key == "times") {
       if (!value.is_boolean()) bad_option(field, field + " must be true or false");
       request.times = value.get<bool>();
     } else {
-      bad_option(field, field + " is not an option; known: mode, delaunay, stages, denoise, times");
+      bad_option(field, field + " is not an option; known: mode, delaunay, stages, denoise, noise, times");
     }
   }
   return request;

@@ -251,6 +251,40 @@ TEST_F(Cli, DenoiseAddsFittedPositionsAndGeoJsonUsesThem) {
   EXPECT_EQ(ring[0], j["fitted"][first]);
 }
 
+// A circle and two stray points: --noise decides whether they are outliers or on the curve.
+TEST_F(Cli, NoiseDecidesWhetherStrayPointsAreOutliers) {
+  std::string text;
+  for (int k = 0; k < 200; ++k) {
+    const double a = 2 * 3.14159265358979323846 * k / 200;
+    text += std::to_string(100 * std::cos(a)) + " " + std::to_string(100 * std::sin(a)) + "\n";
+  }
+  text += "0 0\n0 260\n";
+  for (const char* noise : {"", "auto"}) {
+    std::vector<std::string> args = {"reconstruct"};
+    if (*noise != 0) args.insert(args.end(), {"--noise", noise});
+    const Outcome out = run(args, text);
+    ASSERT_EQ(out.status, 0) << out.err;
+    EXPECT_EQ(nlohmann::json::parse(out.out)["outliers"], nlohmann::json({200, 201})) << noise;
+  }
+  for (const char* noise : {"off", "100"}) {
+    const Outcome out = run({"reconstruct", "--noise", noise}, text);
+    ASSERT_EQ(out.status, 0) << out.err;
+    const nlohmann::json j = nlohmann::json::parse(out.out);
+    EXPECT_TRUE(j["outliers"].empty()) << noise;
+    EXPECT_EQ(j["curves"][0]["indices"].size(), 202u) << noise;
+  }
+  const Outcome geo = run({"reconstruct", "--format", "geojson"}, text);
+  ASSERT_EQ(geo.status, 0) << geo.err;
+  const nlohmann::json features = nlohmann::json::parse(geo.out)["features"];
+  EXPECT_EQ(features.back()["properties"]["role"], "outliers");
+  EXPECT_EQ(features.back()["geometry"]["coordinates"], nlohmann::json::parse("[[0.0, 0.0], [0.0, 260.0]]"));
+  for (const char* bad : {"loud", "0", "-1", "1e999", ""}) {
+    const Outcome out = run({"reconstruct", "--noise", bad}, text);
+    EXPECT_EQ(out.status, 2) << bad;
+    EXPECT_NE(out.err.find("--noise"), std::string::npos) << out.err;
+  }
+}
+
 TEST_F(Cli, OptionsAreApplied) {
   const Outcome r = run({"reconstruct", "--mode=components", "--delaunay", "subdiv2d"}, kSquare);
   ASSERT_EQ(r.status, 0) << r.err;

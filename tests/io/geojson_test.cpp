@@ -145,6 +145,22 @@ TEST(GeoJson, UncoveredPointsAsMultiPoint) {
   EXPECT_EQ(u["properties"]["role"], "uncovered");
 }
 
+TEST(GeoJson, OutliersAsTheirOwnMultiPoint) {
+  const std::vector<Point> points = {{0, 0}, {4, 0}, {0, 4}, {1, 1}, {30, 40}, {-20, 5}};
+  Result r;
+  r.curves.push_back({{0, 1, 2}, true});
+  r.uncovered = {3};
+  r.outliers = {4, 5};
+  const nlohmann::json g = to_geojson(points, r);
+  ASSERT_EQ(g["features"].size(), 3u);
+  EXPECT_EQ(g["features"][1]["properties"]["role"], "uncovered");
+  const nlohmann::json& o = g["features"][2];
+  EXPECT_EQ(o["geometry"]["type"], "MultiPoint");
+  EXPECT_EQ(o["geometry"]["coordinates"], nlohmann::json::parse("[[30.0, 40.0], [-20.0, 5.0]]"));
+  EXPECT_EQ(o["properties"]["role"], "outliers");
+  EXPECT_EQ(o["properties"]["indices"], nlohmann::json::parse("[4, 5]"));
+}
+
 // A closed triangle, a stroke of three points beside it, a stroke of two and an isolated point, as
 // Mode::curves gives them.
 TEST(GeoJson, OpenCurvesAreLineStringsAndPoints) {

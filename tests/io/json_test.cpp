@@ -21,7 +21,7 @@ std::set<std::string> keys_of(const nlohmann::json& object) {
 
 TEST(ResultJson, TopLevelKeys) {
   const nlohmann::json j = to_json(reconstruct(unit_square()), false);
-  EXPECT_EQ(keys_of(j), (std::set<std::string>{"curves", "uncovered", "duplicates", "stats"}));
+  EXPECT_EQ(keys_of(j), (std::set<std::string>{"curves", "uncovered", "outliers", "duplicates", "stats"}));
 }
 
 TEST(ResultJson, SquareRoundTrip) {
@@ -78,7 +78,7 @@ TEST(ResultJson, Stats) {
             (std::set<std::string>{"points", "distinct_points", "triangles", "hull_points", "delaunay_flips",
                                    "boundary_complex_edges", "boundary_complex_components", "pruned_edges",
                                    "closing_edges", "enclosing_triangles", "inflated_triangles",
-                                   "sculptured_triangles", "repairs", "inserted", "joined_holes", "open_curves",
+                                   "sculptured_triangles", "repairs", "inserted", "joined_holes", "outliers", "open_curves",
                                    "replaced_curves", "boundary_length", "engine", "times_ms"}));
   EXPECT_EQ(s["points"], 4);
   EXPECT_EQ(s["triangles"], 2);
@@ -146,6 +146,25 @@ TEST(ResultJson, OpenCurvesRoundTrip) {
     EXPECT_EQ(back.curves[c].indices, r.curves[c].indices) << c;
   }
   EXPECT_EQ(to_json(back, false, false), j);
+}
+
+// Stray points left off the curves: listed, counted in the stats, read back.
+TEST(ResultJson, OutliersRoundTrip) {
+  Result r;
+  r.curves.push_back({{0, 2, 3}, true});
+  r.outliers = {1, 4};
+  r.stats.outliers = 2;
+  r.stats.points = 5;
+  const nlohmann::json j = nlohmann::json::parse(to_json(r, false, false).dump());
+  EXPECT_EQ(j["outliers"], nlohmann::json::parse("[1, 4]"));
+  EXPECT_EQ(j["stats"]["outliers"], 2);
+  const Result back = result_from_json(j, 5);
+  EXPECT_EQ(back.outliers, r.outliers);
+  EXPECT_EQ(back.stats.outliers, 2u);
+  EXPECT_EQ(to_json(back, false, false), j);
+  nlohmann::json bad = j;
+  bad["outliers"][1] = 5;
+  EXPECT_THROW(result_from_json(bad, 5), ParseError);
 }
 
 // Options::denoise: one fitted position per point, written after the curves and read back.

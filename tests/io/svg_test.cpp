@@ -114,6 +114,21 @@ TEST(Svg, UncoveredAndDuplicatesMarked) {
   EXPECT_TRUE(tags_balanced(svg));
 }
 
+TEST(Svg, OutliersRingedInTheirOwnLayerAndCounted) {
+  const std::vector<Point> points = {{0, 0}, {4, 0}, {0, 4}, {30, 40}, {-20, 5}};
+  Result r;
+  r.curves.push_back({{0, 1, 2}, true});
+  r.outliers = {3, 4};
+  r.stats.points = 5;
+  const std::string svg = to_svg(points, r);
+  const std::size_t layer = svg.find("<g id=\"outliers\"");
+  ASSERT_NE(layer, std::string::npos);
+  EXPECT_EQ(count(svg.substr(layer, svg.find("</g>", layer) - layer), "<circle"), 2u);
+  EXPECT_NE(svg.find("2 outliers"), std::string::npos);
+  EXPECT_EQ(svg.find("id=\"uncovered\""), std::string::npos);
+  EXPECT_TRUE(tags_balanced(svg));
+}
+
 TEST(Svg, YAxisPointsUp) {
   // The point with the larger y must be drawn higher, that is with a smaller SVG y.
   const std::vector<Point> points = {{0, 0}, {1, 0}, {0, 100}};

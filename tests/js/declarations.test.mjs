@@ -87,7 +87,7 @@ test('the module accepts every declared option, parameter and setting', async ()
   const square = [[0, 0], [1, 0], [1, 1], [0, 1]];
   const settings = { baseUrl: 'http://a.invalid', token: 't', timeoutMs: 1000, retries: 1, fetch };
   assert.deepEqual(sorted(members('ClientSettings')), sorted(Object.keys(settings)));
-  const options = { mode: 'components', delaunay: 'subdiv2d', stages: true, denoise: true, times: false, format: 'json', signal: new AbortController().signal };
+  const options = { mode: 'components', delaunay: 'subdiv2d', stages: true, denoise: true, noise: 'off', times: false, format: 'json', signal: new AbortController().signal };
   assert.deepEqual(sorted(members('ReconstructOptions')), sorted(Object.keys(options)));
   const params = {
     method: 'edges', mode: 'single', threshold: 10, invert: true, largest_only: true, spacing: 2, max_points: 10,
@@ -102,6 +102,23 @@ test('the module accepts every declared option, parameter and setting', async ()
   assert.equal(calls.length, 4);
   const query = new URL(calls[2].url).searchParams;
   assert.deepEqual(sorted(query.keys()), sorted(Object.keys(params).filter((k) => k !== 'signal')));
+});
+
+test('noise is "auto", "off" or a positive number, and goes in the body as given', async () => {
+  const bodies = [];
+  const { reconstruct } = connect2d.createClient({
+    fetch: async (url, init) => {
+      bodies.push(JSON.parse(init.body));
+      return new Response('{"curves": []}');
+    },
+  });
+  const square = [[0, 0], [1, 0], [1, 1], [0, 1]];
+  for (const noise of ['auto', 'off', 2.5]) await reconstruct(square, { noise });
+  assert.deepEqual(bodies.map((b) => b.options.noise), ['auto', 'off', 2.5]);
+  for (const noise of ['loud', 0, -1, Infinity, true]) {
+    await assert.rejects(reconstruct(square, { noise }), (e) => e.code === 'invalid_option' && /noise/.test(e.message));
+  }
+  assert.equal(bodies.length, 3);
 });
 
 test('the module accepts exactly the declared values of each option and parameter', async () => {

@@ -19,3 +19,9 @@ if(CONNECT2D_SANITIZE)
   target_compile_definitions(connect2d_open_curves_tests PRIVATE CONNECT2D_SANITIZED=1)
 endif()
 gtest_discover_tests(connect2d_open_curves_tests TEST_PREFIX "quality." DISCOVERY_MODE PRE_TEST PROPERTIES LABELS quality)
+
+# Stray points: found on generated curves with stray points added, never on the public sets.
+add_executable(connect2d_outliers_tests outliers_test.cpp)
+target_link_libraries(connect2d_outliers_tests PRIVATE connect2d::test_support connect2d::warnings GTest::gtest_main)
+target_compile_definitions(connect2d_outliers_tests PRIVATE CONNECT2D_SHARED_DATA="${CONNECT2D_SHARED_DATA}")
+gtest_discover_tests(connect2d_outliers_tests TEST_PREFIX "quality." DISCOVERY_MODE PRE_TEST PROPERTIES LABELS quality)

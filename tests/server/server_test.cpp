@@ -263,6 +263,36 @@ TEST(Errors, MalformedJsonAndWrongTypesName400TheField) {
                "invalid_option");
 }
 
+// Stray points: listed in "outliers" by default, on the curve with "noise": "off", kept within four
+// noise scales of the curve with a number; anything else is refused, naming the field.
+TEST(Endpoints, NoiseOptionAndOutliers) {
+  Running s;
+  auto c = s.client();
+  std::vector<std::vector<double>> pts = circle(200);
+  pts.push_back({0, 0});
+  pts.push_back({0, 260});
+  auto by_default = post_json(c, "/v1/reconstruct", points_body(pts));
+  ASSERT_TRUE(by_default);
+  ASSERT_EQ(by_default->status, 200) << by_default->body;
+  const json listed = json::parse(by_default->body);
+  EXPECT_EQ(listed["outliers"], json({200, 201}));
+  EXPECT_EQ(listed["stats"]["outliers"], 2);
+  EXPECT_EQ(listed["curves"][0]["indices"].size(), 200u);
+  for (const json& noise : {json("off"), json(100)}) {
+    auto kept = post_json(c, "/v1/reconstruct", points_body(pts, {{"noise", noise}}));
+    ASSERT_EQ(kept->status, 200) << kept->body;
+    EXPECT_EQ(json::parse(kept->body)["outliers"], json::array()) << noise;
+    EXPECT_EQ(json::parse(kept->body)["curves"][0]["indices"].size(), 202u) << noise;
+  }
+  auto same = post_json(c, "/v1/reconstruct", points_body(pts, {{"noise", "auto"}}));
+  EXPECT_EQ(json::parse(same->body)["outliers"], listed["outliers"]);
+  for (const json& bad : {json("loud"), json(0), json(-2), json(true), json::array()}) {
+    auto refused = post_json(c, "/v1/reconstruct", points_body(pts, {{"noise", bad}}));
+    expect_error(refused, 400, "invalid_option");
+    EXPECT_EQ(json::parse(refused->body)["error"]["details"]["field"], "options.noise") << bad;
+  }
+}
+
 TEST(Errors, DegenerateGeometryIs422) {
   Running s;
   auto c = s.client();

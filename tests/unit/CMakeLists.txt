@@ -9,6 +9,7 @@ add_executable(connect2d_unit_tests
   repair_test.cpp
   denoise_test.cpp
   open_curves_test.cpp
+  outliers_test.cpp
 )
 target_link_libraries(connect2d_unit_tests PRIVATE connect2d::test_support connect2d::warnings GTest::gtest_main)
 gtest_discover_tests(connect2d_unit_tests TEST_PREFIX "unit." DISCOVERY_MODE PRE_TEST PROPERTIES LABELS unit)

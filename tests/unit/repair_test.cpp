@@ -54,7 +54,7 @@ TEST(Repair, RoundedRandomFlowersFollowTheCurve) {
     Options plain;
     plain.repair = false;
     const Result p = reconstruct(s.points, plain);
-    ASSERT_TRUE(check_invariants(s.points, p).ok()) << "seed " << seed;
+    ASSERT_TRUE(check_invariants(s.points, p).ok()) << "seed " << seed << ": " << check_invariants(s.points, p).summary();
     wrong_without += t::length_ratio(s, p) > 1.02 || !p.uncovered.empty();
     EXPECT_LE(r.stats.boundary_length, p.stats.boundary_length * (1 + 1e-12)) << "seed " << seed;
   }

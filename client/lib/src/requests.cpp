@@ -31,7 +31,7 @@ std::string points_request(const std::vector<Point>& points, const Options& opti
   if (options.prune != defaults.prune || options.repair != defaults.repair || options.cgal_above != defaults.cgal_above ||
       options.seed != defaults.seed) {
     throw std::invalid_argument(
-        "the server takes only the mode, the Delaunay engine, the stages and denoise; prune, repair, cgal_above and seed must "
+        "the server takes only the mode, the Delaunay engine, the stages, denoise and noise; prune, repair, cgal_above and seed must "
         "keep their defaults");
   }
   std::string out;
@@ -56,6 +56,12 @@ std::string points_request(const std::vector<Point>& points, const Options& opti
   out += to_string(options.delaunay);
   out += options.stages ? "\",\"stages\":true" : "\",\"stages\":false";
   if (options.denoise) out += ",\"denoise\":true";
+  if (options.noise == NoiseHandling::off) {
+    out += ",\"noise\":\"off\"";
+  } else if (options.noise_scale > 0) {
+    out += ",\"noise\":";
+    put_number(out, options.noise_scale);
+  }
   out += with_times ? ",\"times\":true}}" : ",\"times\":false}}";
   return out;
 }

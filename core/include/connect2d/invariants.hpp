@@ -18,7 +18,7 @@ struct InvariantReport {
 // 1, every vertex lies on exactly one curve (degree 2 on closed curves, 1 at the ends of open ones),
 // no two curve edges cross or touch except consecutive ones at their shared vertex (exact
 // predicates, O(n log n) sweep), closed curves have their interior on the left (outer loops
-// counter-clockwise), and every input point is on a curve, uncovered, or a duplicate.
+// counter-clockwise), and every input point is on a curve, uncovered, an outlier, or a duplicate.
 InvariantReport check_invariants(const std::vector<Point>& points, const Result& result);
 
 }  // namespace connect2d

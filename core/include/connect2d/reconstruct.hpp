@@ -17,6 +17,12 @@
 
 namespace connect2d {
 
+// Stray points (see outliers.hpp).
+enum class NoiseHandling {
+  automatic,  // points far from every curve are left off the curves and listed as outliers
+  off,        // every point goes on a curve
+};
+
 struct Options {
   Mode mode = Mode::single;
   DelaunayEngine delaunay = DelaunayEngine::automatic;
@@ -31,6 +37,14 @@ struct Options {
   // Also fit denoised positions for the points with the connectivity found (see denoise.hpp), in
   // Result::fitted. The curves themselves do not change.
   bool denoise = false;
+  // In Mode::single and Mode::components: stray points far from every curve end in
+  // Result::outliers instead of pulling a curve out to them (Mode::curves keeps every point: a
+  // lone point is a curve of its own there). Samples without stray points give the same result
+  // either way.
+  NoiseHandling noise = NoiseHandling::automatic;
+  // The scale of the noise, in input units, when known: no point within 4 times it of a curve is
+  // an outlier. 0: decided from the points alone.
+  double noise_scale = 0;
   // With DelaunayEngine::automatic, inputs larger than this use CGAL directly (see DelaunayOptions).
   std::size_t cgal_above = 5000;
   // Seeds the insertion order of the subdiv2d engine. Results do not depend on it for inputs in
@@ -70,7 +84,8 @@ struct Stats {
   std::size_t sculptured_triangles = 0;
   std::size_t repairs = 0;   // edge exchanges that shortened the sculptured boundary (see refine.hpp)
   std::size_t inserted = 0;  // points sculpturing left interior that the repair put on the curve
-  std::size_t joined_holes = 0;  // holes in BC0 joined to the curve by a channel (see refine.hpp, join_loops)
+  std::size_t joined_holes = 0;
+  std::size_t outliers = 0;  // stray points left off the curves (see Options::noise)  // holes in BC0 joined to the curve by a channel (see refine.hpp, join_loops)
   std::size_t open_curves = 0;      // Mode::curves: curves that are open
   std::size_t replaced_curves = 0;  // Mode::curves: closed curves that became open ones
   double boundary_length = 0;  // of all curves (open ones without a closing edge)
@@ -90,6 +105,7 @@ struct Stages {
 struct Result {
   std::vector<Curve> curves;
   std::vector<Index> uncovered;                     // points on no curve (ascending)
+  std::vector<Index> outliers;                      // stray points far from every curve (ascending)
   std::vector<std::pair<Index, Index>> duplicates;  // (dropped, kept)
   Stats stats;
   std::optional<Stages> stages;

@@ -85,11 +85,14 @@ nlohmann::json to_geojson(const std::vector<Point>& input, const Result& result)
                           {"holes", std::move(hole_properties)},
                           {"parent", parent[c] ? nlohmann::json(*parent[c]) : nlohmann::json(nullptr)}}}});
   }
-  if (!result.uncovered.empty()) {
+  // Points on no curve: one MultiPoint for the uncovered ones, one for the outliers.
+  for (const auto& [role, indices] : {std::pair<const char*, const std::vector<Index>*>{"uncovered", &result.uncovered},
+                                      {"outliers", &result.outliers}}) {
+    if (indices->empty()) continue;
     features.push_back({
         {"type", "Feature"},
-        {"geometry", {{"type", "MultiPoint"}, {"coordinates", positions(points, result.uncovered, false)}}},
-        {"properties", {{"role", "uncovered"}, {"indices", result.uncovered}}},
+        {"geometry", {{"type", "MultiPoint"}, {"coordinates", positions(points, *indices, false)}}},
+        {"properties", {{"role", role}, {"indices", *indices}}},
     });
   }
   return {{"type", "FeatureCollection"}, {"features", std::move(features)}};

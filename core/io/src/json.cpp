@@ -29,6 +29,7 @@ nlohmann::json stats_json(const Stats& s, bool with_times) {
       {"repairs", s.repairs},
       {"inserted", s.inserted},
       {"joined_holes", s.joined_holes},
+      {"outliers", s.outliers},
       {"open_curves", s.open_curves},
       {"replaced_curves", s.replaced_curves},
       {"boundary_length", s.boundary_length},
@@ -61,6 +62,7 @@ nlohmann::json to_json(const Result& result, bool with_stages, bool with_times) 
   nlohmann::json out = {
       {"curves", std::move(curves)},
       {"uncovered", result.uncovered},
+      {"outliers", result.outliers},
       {"duplicates", std::move(duplicates)},
       {"stats", stats_json(result.stats, with_times)},
   };

@@ -133,6 +133,7 @@ Stats read_stats(const Reader& r, const json& v) {
   count_of("repairs", s.repairs);
   count_of("inserted", s.inserted);
   count_of("joined_holes", s.joined_holes);
+  count_of("outliers", s.outliers);
   count_of("open_curves", s.open_curves);
   count_of("replaced_curves", s.replaced_curves);
   if (const json* m = r.optional_member(v, "boundary_length")) s.boundary_length = r.number(*m, "stats.boundary_length");
@@ -183,6 +184,7 @@ Result result_from_json(const nlohmann::json& document, std::optional<std::size_
     result.curves.push_back(std::move(out));
   }
   if (const json* u = r.optional_member(document, "uncovered")) result.uncovered = r.indices(*u, "uncovered");
+  if (const json* o = r.optional_member(document, "outliers")) result.outliers = r.indices(*o, "outliers");
   if (const json* d = r.optional_member(document, "duplicates")) {
     r.array(*d, "duplicates");
     result.duplicates.reserve(d->size());

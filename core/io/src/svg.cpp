@@ -17,6 +17,7 @@ const char* const kFillColour = "#9ec5fe";
 const char* const kPointColour = "#222222";
 const char* const kUncoveredColour = "#d62728";
 const char* const kDuplicateColour = "#ff7f0e";
+const char* const kOutlierColour = "#7f7f7f";
 
 struct StageLayer {
   const char* id;
@@ -214,7 +215,8 @@ std::string to_svg(const std::vector<Point>& points, const Result& result, const
 
   std::string out;
   std::size_t estimate = 4096 + points.size() * 16 + curve_vertices * 30 + open_curves * 40 +
-                         result.uncovered.size() * 64 + result.duplicates.size() * 48;
+                         (result.uncovered.size() + result.outliers.size()) * 64 +
+                         result.duplicates.size() * 48;
   for (const StageLayer& s : stages) estimate += s.edges->size() * 30;
   if (background) estimate += options.background_href.size() + 256;
   out.reserve(estimate);
@@ -368,11 +370,13 @@ std::string to_svg(const std::vector<Point>& points, const Result& result, const
     out += "\"/>\n</g>\n";
   }
 
-  if (!result.uncovered.empty()) {
+  // Points on no curve, each in a ring: uncovered ones, and stray points left off the curves.
+  auto rings = [&](const char* id, const char* title, const char* colour, const std::vector<Index>& indices) {
+    if (indices.empty()) return;
     const double r = std::max(2.0 * dot_d, 2.0);
-    open_stroked_layer(out, "uncovered", "uncovered points", kUncoveredColour, std::max(0.4 * dot_d, 0.4));
+    open_stroked_layer(out, id, title, colour, std::max(0.4 * dot_d, 0.4));
     out += ">\n";
-    for (Index i : result.uncovered) {
+    for (Index i : indices) {
       out += "<circle";
       put_attr(out, "cx", f.x(points[i]));
       put_attr(out, "cy", f.y(points[i]));
@@ -380,7 +384,9 @@ std::string to_svg(const std::vector<Point>& points, const Result& result, const
       out += "/>\n";
     }
     out += "</g>\n";
-  }
+  };
+  rings("uncovered", "uncovered points", kUncoveredColour, result.uncovered);
+  rings("outliers", "outliers (stray points left off the curves)", kOutlierColour, result.outliers);
 
   // Legend, top left, listing what is drawn.
   struct Entry {
@@ -394,6 +400,7 @@ std::string to_svg(const std::vector<Point>& points, const Result& result, const
   for (const StageLayer& s : stages) entries.push_back({s.label, s.colour, 'l'});
   if (options.draw_points) entries.push_back({"points", kPointColour, 'd'});
   if (!result.uncovered.empty()) entries.push_back({"uncovered", kUncoveredColour, 'r'});
+  if (!result.outliers.empty()) entries.push_back({"outlier", kOutlierColour, 'r'});
   if (!result.duplicates.empty()) entries.push_back({"duplicate", kDuplicateColour, 'x'});
   const double row = kFont * 1.35;
   out += "<g id=\"legend\" font-size=\"";
@@ -442,6 +449,9 @@ std::string to_svg(const std::vector<Point>& points, const Result& result, const
   if (open_curves > 0) caption += " (" + with_thousands(open_curves) + " open)";
   if (!result.uncovered.empty())
     caption += " \u00b7 " + with_thousands(result.uncovered.size()) + " uncovered";
+  if (!result.outliers.empty())
+    caption += " \u00b7 " + with_thousands(result.outliers.size()) +
+               (result.outliers.size() == 1 ? " outlier" : " outliers");
   caption += " \u00b7 engine " + std::string(to_string(result.stats.engine));
   if (options.show_time) caption += " \u00b7 " + format_ms(result.stats.times.total_ms);
   out += "<text id=\"caption\" x=\"10\"";

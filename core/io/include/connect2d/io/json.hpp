@@ -12,7 +12,7 @@
 
 namespace connect2d::io {
 
-// {"curves": [{"closed": true, "indices": [...]}, ...], "uncovered": [...],
+// {"curves": [{"closed": true, "indices": [...]}, ...], "uncovered": [...], "outliers": [...],
 //  "duplicates": [[dropped, kept], ...], "stats": {...}}, plus, when `with_stages` and the result
 // kept them, "stages": {"boundary_complex": [[a, b], ...], "enclosing_boundary": [...],
 // "inflated_boundary": [...]}. Indices refer to the input order. A closed curve lists each vertex
@@ -20,7 +20,7 @@ namespace connect2d::io {
 // lists its vertices from one end to the other and may have a single point. "stats" holds the counts of
 // connect2d::Stats under the same names (points, distinct_points, triangles, hull_points, delaunay_flips,
 // boundary_complex_edges, boundary_complex_components, pruned_edges, closing_edges,
-// enclosing_triangles, inflated_triangles, sculptured_triangles, repairs, inserted, joined_holes,
+// enclosing_triangles, inflated_triangles, sculptured_triangles, repairs, inserted, joined_holes, outliers,
 // open_curves, replaced_curves, boundary_length), "engine", "fallback_reason" (only when there is one) and
 // "times_ms": {"delaunay", "boundary_complex", "enclosing_boundary", "inflate", "sculpture", "repair",
 // "curves", "total"}. Keys come out in alphabetical order (nlohmann::json objects).
@@ -39,7 +39,7 @@ nlohmann::json to_json(const std::vector<Point>& points, const Result& result, b
 
 // The inverse of to_json: the Result a to_json document describes, so that a program talking to
 // connect2d-server gets the same value a local reconstruct() call returns. "curves" is required;
-// "uncovered", "duplicates", "stats" and its members, "times_ms" and "stages" may be missing (they
+// "uncovered", "outliers", "duplicates", "stats" and its members, "times_ms" and "stages" may be missing (they
 // are then empty or zero); other members are ignored, so an image answer parses too. Curves are
 // taken as given, open ones of any length included (the writers cope with any). Every index
 // is checked: below `point_count` when given, else below stats.points when present. For documents

@@ -1,0 +1,238 @@
+#include "connect2d/outliers.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <limits>
+
+namespace connect2d {
+
+namespace {
+
+double distance2(const Point& a, const Point& b) {
+  const double dx = a.x - b.x;
+  const double dy = a.y - b.y;
+  return dx * dx + dy * dy;
+}
+
+// Squared distance from q to the segment ab.
+double segment_distance2(const Point& q, const Point& a, const Point& b) {
+  const double ex = b.x - a.x;
+  const double ey = b.y - a.y;
+  const double len2 = ex * ex + ey * ey;
+  const double u = len2 > 0 ? std::clamp(((q.x - a.x) * ex + (q.y - a.y) * ey) / len2, 0.0, 1.0) : 0.0;
+  return distance2(q, {a.x + u * ex, a.y + u * ey});
+}
+
+}  // namespace
+
+std::vector<Index> suspects(const Triangulation& t, const std::vector<Point>& points, const OutlierOptions& options,
+                            std::vector<double>& second) {
+  const std::size_t n = t.vertex_count();
+  // f(u, v) once for every vertex u and each of its Delaunay neighbours v, in one sweep over the
+  // triangles (every neighbour is the target of one half-edge out of u, but across a hull edge,
+  // whose only half-edge runs the other way).
+  auto each_neighbour_pair = [&](auto&& f) {
+    const std::size_t half_edges = 3 * t.triangle_count();
+    for (std::size_t h = 0; h < half_edges; ++h) {
+      const auto e = static_cast<Triangulation::HalfEdge>(h);
+      const Index u = t.origin(e);
+      const Index v = t.target(e);
+      f(u, v);
+      if (t.twin[h] == Triangulation::none) f(v, u);
+    }
+  };
+  // The two smallest of the values offered to each vertex.
+  constexpr double inf = std::numeric_limits<double>::infinity();
+  std::vector<double> smallest(n, inf);
+  auto offer = [&](std::vector<double>& second_smallest, Index u, double d) {
+    if (d < smallest[u]) {
+      second_smallest[u] = smallest[u];
+      smallest[u] = d;
+    } else if (d < second_smallest[u]) {
+      second_smallest[u] = d;
+    }
+  };
+  // Squared distance to the second-nearest Delaunay neighbour (the nearest neighbour always is
+  // one, the second-nearest nearly always; either way an upper bound).
+  second.assign(n, inf);
+  each_neighbour_pair([&](Index u, Index v) { offer(second, u, distance2(points[u], points[v])); });
+
+  // 1. Candidates: against the second smallest of the same distance over the Delaunay neighbours
+  // (the lower quartile of six): a stray point's neighbours are partly other stray points, or
+  // points of sparse parts; two of them on a curve are enough.
+  std::fill(smallest.begin(), smallest.end(), inf);
+  std::vector<double> usual(n, inf);
+  each_neighbour_pair([&](Index u, Index v) { offer(usual, u, second[v]); });
+  const double ratio2 = options.ratio * options.ratio;
+  std::vector<Index> candidates;
+  for (Index v = 0; v < n; ++v) {
+    if (std::isfinite(second[v]) && std::isfinite(usual[v]) && second[v] > ratio2 * usual[v]) candidates.push_back(v);
+  }
+  if (candidates.empty()) return candidates;
+
+  // 2. The detour through each candidate from its two nearest neighbours that are not candidates.
+  std::vector<char> candidate(n, 0);
+  for (Index c : candidates) candidate[c] = 1;
+  std::vector<Index> out;
+  for (Index c : candidates) {
+    Index a = 0;
+    Index b = 0;
+    double da = inf;
+    double db = inf;
+    t.for_each_neighbour(c, [&](Index w) {
+      if (candidate[w]) return;
+      const double d = distance2(points[w], points[c]);
+      if (d < da) {
+        b = a;
+        db = da;
+        a = w;
+        da = d;
+      } else if (d < db) {
+        b = w;
+        db = d;
+      }
+    });
+    if (!std::isfinite(db)) {  // among other candidates only
+      out.push_back(c);
+      continue;
+    }
+    const double ab = std::sqrt(distance2(points[a], points[b]));
+    const double detour = std::sqrt(da) + std::sqrt(db) - ab;
+    const double spacing = std::max({ab, std::sqrt(second[a]), std::sqrt(second[b])});
+    if (detour > options.detour * spacing) out.push_back(c);
+  }
+  return out;
+}
+
+std::vector<bool> far_from_curves(const Triangulation& t, const std::vector<Point>& points,
+                                  const std::vector<Curve>& curves, const std::vector<Point>& queries,
+                                  const std::vector<Index>& starts, const OutlierOptions& options) {
+  // The local spacing at every curve point: the median length of the curve edges within
+  // kWindow places of it (fewer near the ends of an open curve).
+  constexpr std::size_t kWindow = 8;
+  std::vector<double> spacing(points.size(), 0);
+  constexpr Index none = std::numeric_limits<Index>::max();
+  std::vector<Index> before(points.size(), none);  // the curve neighbours of each point
+  std::vector<Index> after(points.size(), none);
+  std::vector<double> lengths;
+  std::vector<double> window;
+  for (const Curve& c : curves) {
+    const std::size_t m = c.indices.size();
+    if (m < 2) continue;
+    for (std::size_t i = 0; i < m; ++i) {
+      if (c.closed || i > 0) before[c.indices[i]] = c.indices[(i + m - 1) % m];
+      if (c.closed || i + 1 < m) after[c.indices[i]] = c.indices[(i + 1) % m];
+    }
+    const std::size_t edges = c.closed ? m : m - 1;
+    lengths.resize(edges);
+    for (std::size_t i = 0; i < edges; ++i) {
+      lengths[i] = std::sqrt(distance2(points[c.indices[i]], points[c.indices[(i + 1) % m]]));
+    }
+    const auto e = static_cast<std::ptrdiff_t>(edges);
+    for (std::size_t i = 0; i < m; ++i) {
+      window.clear();
+      // Edges i - kWindow .. i + kWindow - 1 (edge j joins places j and j + 1).
+      for (std::ptrdiff_t d = -static_cast<std::ptrdiff_t>(kWindow); d < static_cast<std::ptrdiff_t>(kWindow); ++d) {
+        if (window.size() == edges) break;
+        const std::ptrdiff_t j = static_cast<std::ptrdiff_t>(i) + d;
+        if (c.closed) {
+          window.push_back(lengths[static_cast<std::size_t>(((j % e) + e) % e)]);
+        } else if (j >= 0 && j < e) {
+          window.push_back(lengths[static_cast<std::size_t>(j)]);
+        }
+      }
+      if (window.empty()) continue;
+      const auto mid = window.begin() + static_cast<std::ptrdiff_t>(window.size() / 2);
+      std::nth_element(window.begin(), mid, window.end());
+      spacing[c.indices[i]] = *mid;
+    }
+  }
+  std::vector<bool> out(queries.size(), false);
+  for (std::size_t k = 0; k < queries.size(); ++k) {
+    const Point& q = queries[k];
+    // Greedy walk: in a Delaunay triangulation a point that is not the nearest to q has a
+    // neighbour nearer to q.
+    Index v = starts[k];
+    double best = distance2(points[v], q);
+    for (Index next = v;; v = next) {
+      t.for_each_neighbour(v, [&](Index w) {
+        const double d = distance2(points[w], q);
+        if (d < best) {
+          best = d;
+          next = w;
+        }
+      });
+      if (next == v) break;
+    }
+    // The distance to the curve near v: to its edges at v and at its two neighbours (a point in a
+    // gap of the samples is as near to the edge across the gap as the curve is curved there).
+    double near = best;
+    for (const Index u : {v, before[v], after[v]}) {
+      if (u == none) continue;
+      for (const Index w : {before[u], after[u]}) {
+        if (w != none) near = std::min(near, segment_distance2(q, points[u], points[w]));
+      }
+    }
+    best = near;
+    double local = spacing[v];
+    if (!(local > 0)) {
+      double nearest = std::numeric_limits<double>::infinity();
+      t.for_each_neighbour(v, [&](Index w) { nearest = std::min(nearest, distance2(points[w], points[v])); });
+      local = 2 * std::sqrt(nearest);
+    }
+    out[k] = std::sqrt(best) > std::max(options.reach * local, options.floor);
+  }
+  return out;
+}
+
+bool stands_out(const std::vector<Point>& points, const std::vector<Curve>& curves, const std::vector<Index>& suspected) {
+  constexpr std::size_t kWindow = 8;
+  constexpr double kSpacings = 3;
+  constexpr double kTurn = 0.7071067811865476;  // cos 45 degrees
+  // Where each point is on the curves.
+  constexpr std::uint32_t none = std::numeric_limits<std::uint32_t>::max();
+  std::vector<std::uint32_t> curve_of(points.size(), none);
+  std::vector<std::uint32_t> place(points.size(), 0);
+  for (std::size_t c = 0; c < curves.size(); ++c) {
+    for (std::size_t i = 0; i < curves[c].indices.size(); ++i) {
+      curve_of[curves[c].indices[i]] = static_cast<std::uint32_t>(c);
+      place[curves[c].indices[i]] = static_cast<std::uint32_t>(i);
+    }
+  }
+  std::vector<double> window;
+  for (Index s : suspected) {
+    if (curve_of[s] == none) return true;  // left off the curves
+    const Curve& curve = curves[curve_of[s]];
+    const std::size_t m = curve.indices.size();
+    if (!curve.closed || m < 2 * kWindow + 5) continue;
+    auto at = [&](std::ptrdiff_t d) {
+      const auto i = static_cast<std::ptrdiff_t>(place[s]) + d;
+      const auto mm = static_cast<std::ptrdiff_t>(m);
+      return points[curve.indices[static_cast<std::size_t>(((i % mm) + mm) % mm)]];
+    };
+    auto length = [](const Point& a, const Point& b) { return std::hypot(a.x - b.x, a.y - b.y); };
+    window.clear();
+    for (std::ptrdiff_t d = 1; d <= static_cast<std::ptrdiff_t>(kWindow); ++d) {
+      window.push_back(length(at(d), at(d + 1)));
+      window.push_back(length(at(-d), at(-d - 1)));
+    }
+    const auto mid = window.begin() + static_cast<std::ptrdiff_t>(window.size() / 2);
+    std::nth_element(window.begin(), mid, window.end());
+    const double spacing = *mid;
+    const Point p = at(-1), q = at(0), n = at(1);
+    const double pq = length(p, q), qn = length(q, n);
+    if (pq + qn - length(p, n) > kSpacings * spacing) return true;
+    if (std::max(pq, qn) <= kSpacings * spacing) continue;
+    // The turn from the curve before p into p -> q, and from q -> n into the curve after n.
+    auto cosine = [&](const Point& a, const Point& b, const Point& c) {
+      const double ux = b.x - a.x, uy = b.y - a.y, vx = c.x - b.x, vy = c.y - b.y;
+      const double l = std::hypot(ux, uy) * std::hypot(vx, vy);
+      return l > 0 ? (ux * vx + uy * vy) / l : 1.0;
+    };
+    if (cosine(at(-2), p, q) < kTurn || cosine(q, n, at(2)) < kTurn) return true;
+  }
+  return false;
+}
+
+}  // namespace connect2d
