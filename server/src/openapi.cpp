@@ -18,6 +18,7 @@ constexpr const char* document = R"json(
       "post": {
         "operationId": "reconstruct",
         "summary": "Reconstruct the boundary through a point set",
+        "description": "The options travel in the body; format is the only query parameter, and any other (or one without a value) gets 400 invalid_parameter with the accepted names in details.accepted.",
         "security": [{"bearer": []}, {}],
         "parameters": [
           {"name": "format", "in": "query", "required": false,

@@ -407,6 +407,7 @@ bool wants_geojson(const Request& req) {
 }
 
 void handle_reconstruct(ServerState& s, const Request& req, Response& res) {
+  check_param_names(req, {"format"});  // the options travel in the body
   const bool geojson = wants_geojson(req);
   const std::vector<Point> points = io::parse_points_json(req.body, "request body");
   if (points.size() > s.config.max_points) {

@@ -170,6 +170,13 @@ TEST(Endpoints, GeoJsonByQueryOrAccept) {
   ASSERT_TRUE(j);
   EXPECT_EQ(j->get_header_value("Content-Type"), "application/json");
   expect_error(post_json(c, "/v1/reconstruct?format=xml", body), 400, "invalid_parameter");
+  // Only format goes in the query; a misspelt parameter, or an option put there, is refused rather
+  // than ignored.
+  for (const char* query : {"?formatt=geojson", "?mode=components", "?format="}) {
+    auto refused = post_json(c, std::string("/v1/reconstruct") + query, body);
+    expect_error(refused, 400, "invalid_parameter");
+    EXPECT_EQ(json::parse(refused->body)["error"]["details"]["accepted"], json({"format"})) << query;
+  }
 }
 
 TEST(Endpoints, OpenApiDescribesExactlyTheRegisteredRoutes) {
