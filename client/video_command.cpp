@@ -68,6 +68,7 @@ void on_interrupt(int) {
 ArgParser video_parser() {
   ArgParser p;
   p.option("out", 0, "FILE", "write one JSON line per frame to FILE (- for standard output)")
+      .option("format", 0, "json|geojson", "what each line is (default json)", {"json", "geojson"})
       .option("overlay", 0, "FILE",
               "also write the video with the boundaries drawn (mp4v; MJPG .avi if not available)")
       .option("threads", 0, "N",
@@ -88,7 +89,10 @@ ArgParser video_parser() {
       .option("background", 0, "median|none|FILE",
               "what the background model starts from: the per-pixel median of frames spread over the video "
               "(median, the default), nothing (none: it learns from the first frames), or an image of the "
-              "empty scene");
+              "empty scene")
+      .option("save-background", 0, "FILE.png",
+              "also write the median estimate to FILE.png; alone (without --out), only that. Parts run with "
+              "--background FILE.png then skip the estimate and give the same lines");
   add_remote_options(p, "send every frame to the connect2d-server at URL");
   p.flag("quiet", 'q', "no progress or summary on standard error")
       .flag("help", 'h', "show this help");
@@ -107,6 +111,10 @@ void print_help(const ArgParser& parser) {
       "y down; shortest round-trip decimals) and each curve lists its points' indices, with its role\n"
       "(outer, hole, or open). A frame with nothing in it has no curves. With --mode curves a curve\n"
       "may be open (\"closed\": false, \"role\": \"open\", from one end to the other).\n"
+      "With --format geojson every line is instead an RFC 7946 FeatureCollection, as the image\n"
+      "command's --format geojson writes it (a Polygon per outer boundary with its holes as inner\n"
+      "rings, in pixel coordinates), with \"frame\", \"time_ms\", \"width\" and \"height\" beside\n"
+      "\"features\": newline-delimited GeoJSON, which GDAL reads as GeoJSONSeq.\n"
       "\n"
       "Foreground: by default a background subtractor (MOG2, shadows removed) for a static camera.\n"
       "Its model starts from the per-pixel median of up to 25 frames spread over the video (an\n"
@@ -114,7 +122,9 @@ void print_help(const ArgParser& parser) {
       "slowly; see --background. A fresh model serves each block of 250 frames (--reset-every) and\n"
       "first learns on the 50 frames before it (--warm-up), so a frame's result depends only on the\n"
       "estimate and those frames: parts run with --start/--end join into the lines of one run, byte\n"
-      "for byte. With --threshold T every frame is thresholded on its own instead\n"
+      "for byte. The estimate reads frames across the whole video, which takes seconds on a long one:\n"
+      "--save-background FILE.png writes it once, and parts started with --background FILE.png skip\n"
+      "it and still give the same lines. With --threshold T every frame is thresholded on its own instead\n"
       "(bright objects; dark ones with --invert). Frames are sampled and reconstructed in parallel.\n"
       "\n"
       "Remote mode (--server URL, or CONNECT2D_SERVER=URL,URL,...): the foreground is still found\n"
@@ -205,8 +215,9 @@ cv::Mat guided_mask(const cv::Mat& mask, const cv::Mat& frame) {
 // given, so the server samples exactly what the local path would.
 class RemoteProcessor : public FrameProcessor {
  public:
-  RemoteProcessor(const client::Client& client, const sampling::SamplingOptions& sampling, const Options& geometry)
-      : client_(client), frame_options_(sampling), mask_options_(sampling), mode_(geometry.mode) {
+  RemoteProcessor(const client::Client& client, const sampling::SamplingOptions& sampling, const Options& geometry,
+                  video::LineFormat format)
+      : client_(client), frame_options_(sampling), mask_options_(sampling), mode_(geometry.mode), format_(format) {
     mask_options_.threshold = 127.5;
     mask_options_.invert = false;
   }
@@ -239,7 +250,7 @@ class RemoteProcessor : public FrameProcessor {
     } catch (const client::ClientError& e) {
       throw IoError(where + e.what());
     }
-    return video::outcome(job, r, code, message);
+    return video::outcome(job, r, code, message, format_);
   }
 
  private:
@@ -247,6 +258,7 @@ class RemoteProcessor : public FrameProcessor {
   sampling::SamplingOptions frame_options_;
   sampling::SamplingOptions mask_options_;
   Mode mode_;
+  video::LineFormat format_;
 };
 
 // --- Progress ------------------------------------------------------------------------------
@@ -268,13 +280,8 @@ class Progress {
       : enabled_(enabled), tty_(::isatty(STDERR_FILENO) == 1), total_(total) {}
 
   void update(std::int64_t done, bool final = false) {
-    if (!enabled_) return;
-    const auto now = std::chrono::steady_clock::now();
-    const double since = std::chrono::duration<double>(now - last_).count();
-    // In a log, the first line after a second, then one every 5 s.
-    if (!final && since < (tty_ ? 0.1 : (reported_ ? 5.0 : 1.0))) return;
-    last_ = now;
-    reported_ = true;
+    if (!due(final)) return;
+    const auto now = last_;
     const double elapsed = std::chrono::duration<double>(now - start_).count();
     const double fps = elapsed > 0 ? static_cast<double>(done) / elapsed : 0;
     char stats[128];
@@ -302,11 +309,41 @@ class Progress {
     std::fflush(stderr);
   }
 
+  // The background estimate, before any frame is processed.
+  void estimate(int read, int count) {
+    const bool final = read == count;
+    if (!due(final)) return;
+    char line[96];
+    if (final) {
+      std::snprintf(line, sizeof line, "background estimated from %d frames in %.1f s", count, elapsed_seconds());
+    } else {
+      std::snprintf(line, sizeof line, "estimating the background: %d/%d frames", read, count);
+    }
+    if (tty_) {
+      std::fprintf(stderr, "\r%s\x1b[K%s", line, final ? "\n" : "");
+    } else {
+      std::fprintf(stderr, "connect2d video: %s\n", line);
+    }
+    std::fflush(stderr);
+  }
+
   double elapsed_seconds() const {
     return std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
   }
 
  private:
+  // Whether to show a line now: on a terminal every 0.1 s; in a log the first after a second,
+  // then one every 5 s; the final one always.
+  bool due(bool final) {
+    if (!enabled_) return false;
+    const auto now = std::chrono::steady_clock::now();
+    const double since = std::chrono::duration<double>(now - last_).count();
+    if (!final && since < (tty_ ? 0.1 : (reported_ ? 5.0 : 1.0))) return false;
+    last_ = now;
+    reported_ = true;
+    return true;
+  }
+
   bool enabled_;
   bool tty_;
   std::int64_t total_;
@@ -315,6 +352,22 @@ class Progress {
   std::chrono::steady_clock::time_point last_ = start_;
 };
 
+std::string lower_extension(const std::string& path) {
+  std::string extension = std::filesystem::path(path).extension().string();
+  std::transform(extension.begin(), extension.end(), extension.begin(),
+                 [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+  return extension;
+}
+
+// Refuses, before any work, an output whose directory does not exist or cannot be written.
+void check_directory_of(const std::string& path) {
+  const std::filesystem::path p(path);
+  const std::filesystem::path dir = p.parent_path().empty() ? std::filesystem::path(".") : p.parent_path();
+  std::error_code ec;
+  if (!std::filesystem::is_directory(dir, ec)) throw IoError("cannot write " + path + ": no directory " + dir.string());
+  if (::access(dir.c_str(), W_OK) != 0) throw IoError("cannot write " + path + ": " + std::strerror(errno));
+}
+
 // The containers the overlay writer can put mp4v (or, failing that, MJPG in .avi) into.
 constexpr const char* kOverlayExtensions[] = {".mp4", ".m4v", ".mov", ".mkv", ".avi"};
 
@@ -322,19 +375,46 @@ constexpr const char* kOverlayExtensions[] = {".mp4", ".m4v", ".mov", ".mkv", ".
 // has no container for (it would write something else, elsewhere) or a directory that does not
 // exist or cannot be written.
 void check_overlay_path(const std::string& path) {
-  const std::filesystem::path p(path);
-  std::string extension = p.extension().string();
-  std::transform(extension.begin(), extension.end(), extension.begin(),
-                 [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+  const std::string extension = lower_extension(path);
   if (std::find(std::begin(kOverlayExtensions), std::end(kOverlayExtensions), extension) ==
       std::end(kOverlayExtensions)) {
     throw UsageError("--overlay " + path + ": cannot write " + (extension.empty() ? "a file without extension" : extension) +
                      " videos (use .mp4, .m4v, .mov, .mkv or .avi)");
   }
-  const std::filesystem::path dir = p.parent_path().empty() ? std::filesystem::path(".") : p.parent_path();
+  check_directory_of(path);
+}
+
+// --save-background: PNG only, so that a model started from the file is the one a run estimating
+// the background starts from, bit for bit. Checked before any work, as the overlay's path is.
+void check_background_path(const std::string& path) {
+  const std::string extension = lower_extension(path);
+  if (extension != ".png") {
+    throw UsageError("--save-background " + path + ": must be a .png (lossless, so that --background " + path +
+                     " starts the same model)");
+  }
+  check_directory_of(path);
+}
+
+// Written under a temporary name and renamed, so that parts started at the same time, each
+// writing the same estimate, never read half a file.
+void write_background(const std::string& path, const cv::Mat& background) {
+  const std::string partial = path + ".partial-" + std::to_string(::getpid()) + ".png";
+  bool written = false;
+  try {
+    written = cv::imwrite(partial, background);
+  } catch (const cv::Exception&) {
+    written = false;
+  }
   std::error_code ec;
-  if (!std::filesystem::is_directory(dir, ec)) throw IoError("cannot write " + path + ": no directory " + dir.string());
-  if (::access(dir.c_str(), W_OK) != 0) throw IoError("cannot write " + path + ": " + std::strerror(errno));
+  if (!written) {
+    std::filesystem::remove(partial, ec);
+    throw IoError("cannot write " + path);
+  }
+  std::filesystem::rename(partial, path, ec);
+  if (ec) {
+    std::filesystem::remove(partial, ec);
+    throw IoError("cannot write " + path + ": " + ec.message());
+  }
 }
 
 }  // namespace
@@ -348,10 +428,15 @@ int run_video(const std::vector<std::string>& argv) {
   }
   const std::string input = sole_input(args, "input video");
   const std::optional<std::string> out_path = args.value("out");
-  if (!out_path) throw UsageError("--out FILE is required (- for standard output)");
+  const std::optional<std::string> save_background = args.value("save-background");
+  if (!out_path && !save_background) {
+    throw UsageError("--out FILE is required (- for standard output), or --save-background FILE alone");
+  }
 
   const sampling::SamplingOptions sampling_opts = sampling_options(args);
   const Options geometry = geometry_options(args, sampling_opts.method);
+  const video::LineFormat format =
+      args.value("format") == "geojson" ? video::LineFormat::geojson : video::LineFormat::json;
   const unsigned cores = std::max(1u, std::thread::hardware_concurrency());
   const auto threads = static_cast<std::size_t>(integer_option(args, "threads", cores, 1, 256));
   const std::int64_t start = integer_option(args, "start", 0, 0, std::int64_t{1} << 40);
@@ -377,6 +462,12 @@ int run_video(const std::vector<std::string>& argv) {
                         args.has("learning-rate") || args.has("reset-every") || args.has("warm-up"))) {
     throw UsageError("--threshold replaces the background subtractor; drop its options");
   }
+  const std::string start_from = args.value("background").value_or("median");
+  if (save_background && (use_threshold || start_from != "median")) {
+    throw UsageError("--save-background writes the median estimate, which " +
+                     std::string(use_threshold ? "--threshold" : "--background " + start_from) + " does not make");
+  }
+  if (save_background) check_background_path(*save_background);
   const bool quiet = args.has("quiet");
 
   const std::unique_ptr<client::Client> remote = remote_client(args);
@@ -408,27 +499,41 @@ int run_video(const std::vector<std::string>& argv) {
   if (frame_count <= 0 && end > 0) total = end - start;
 
   // Before the background estimate, so that a bad path fails at once.
-  const bool to_stdout = *out_path == "-";
-  std::FILE* out = to_stdout ? stdout : std::fopen(out_path->c_str(), "wb");
-  if (out == nullptr) throw IoError("cannot open " + *out_path + " for writing: " + std::strerror(errno));
-  const std::string out_name = to_stdout ? "standard output" : *out_path;
+  const bool to_stdout = out_path == "-";
+  std::FILE* out = !out_path ? nullptr : to_stdout ? stdout : std::fopen(out_path->c_str(), "wb");
+  if (out_path && out == nullptr) {
+    throw IoError("cannot open " + *out_path + " for writing: " + std::strerror(errno));
+  }
+  const std::string out_name = to_stdout ? "standard output" : out_path.value_or("");
 
   std::unique_ptr<BackgroundModel> subtractor;
   if (!use_threshold) {
-    const std::string start_from = args.value("background").value_or("median");
     cv::Mat background;
     if (start_from == "median") {
       // Over the whole video, not just the range: the scene is the same, and a short range may
       // hold a slow object at every sampled frame.
+      const int count = static_cast<int>(std::min<std::int64_t>(25, frame_count));
       if (!quiet) {
-        std::fprintf(stderr, "connect2d video: %s: estimating the background from %lld frames\n", input.c_str(),
-                     static_cast<long long>(std::min<std::int64_t>(25, frame_count)));
+        std::fprintf(stderr, "connect2d video: %s: estimating the background from %d frames\n", input.c_str(),
+                     count);
       }
-      if (frame_count > 0) background = video::median_background(capture, 0, frame_count, 25);
+      Progress estimate(!quiet, 0);
+      if (frame_count > 0) {
+        background = video::median_background(capture, 0, frame_count, 25,
+                                              [&estimate](int read, int n) { estimate.estimate(read, n); });
+      }
+      if (background.empty() && save_background) {
+        throw InputError(input + ": cannot estimate the background (the video does not seek)");
+      }
       if (background.empty() && !quiet) {
         std::fprintf(stderr,
                      "connect2d video: cannot estimate the background (the video does not seek); "
                      "the model learns from the first frames\n");
+      }
+      if (save_background) {
+        write_background(*save_background, background);
+        if (!quiet) std::fprintf(stderr, "connect2d video: wrote the background to %s\n", save_background->c_str());
+        if (!out_path) return exit_ok;
       }
     } else if (start_from != "none") {
       background = cv::imread(start_from, cv::IMREAD_COLOR);
@@ -466,9 +571,9 @@ int run_video(const std::vector<std::string>& argv) {
   Progress progress(!quiet, total);
   std::unique_ptr<FrameProcessor> processor;
   if (remote) {
-    processor = std::make_unique<RemoteProcessor>(*remote, sampling_opts, geometry);
+    processor = std::make_unique<RemoteProcessor>(*remote, sampling_opts, geometry, format);
   } else {
-    processor = std::make_unique<LocalProcessor>(sampling_opts, geometry);
+    processor = std::make_unique<LocalProcessor>(sampling_opts, geometry, format);
   }
   std::exception_ptr failure;
   std::int64_t written = 0;

@@ -9,7 +9,13 @@
 #
 # Set VIDEO and TOTAL_FRAMES for the video (ffprobe -count_packets gives the frame count), and keep
 # PARTS equal to spec.completions. Every part starts its background model from the median of
-# frames spread over the whole video, so the parts agree with a single run at their seams.
+# frames spread over the whole video, so the parts agree with a single run at their seams. That
+# estimate reads frames across the whole video (seconds on a long one), so it is made once and
+# shared as OUT_DIR/background.png: a pod that finds no such file makes it (written under a
+# temporary name and renamed; pods starting together write the same bytes), the others read it.
+# To spare even the first pods, make it before applying the Job:
+#
+#   connect2d video /data/in/video.mp4 --save-background /data/out/background.png
 apiVersion: batch/v1
 kind: Job
 metadata:
@@ -56,8 +62,12 @@ spec:
                 : > "$part"
                 exit 0
               fi
+              background="$OUT_DIR/background.png"
+              if [ ! -f "$background" ]; then
+                connect2d video "$VIDEO" --save-background "$background" --quiet
+              fi
               connect2d video "$VIDEO" --out "$part.partial" --start "$start" --end "$end" \
-                --threads "$THREADS" --quiet
+                --background "$background" --threads "$THREADS" --quiet
               mv "$part.partial" "$part"
           env:
             - name: VIDEO

@@ -389,18 +389,31 @@ TEST_F(Installed, VideoJobPartsCoverEveryFrameOnceInOrder) {
                                "PATH=" + (prefix() / "bin").string() + ":" + (path ? path : "/usr/bin:/bin")});
       ASSERT_EQ(pod.status, 0) << "index " << index << ": " << pod.err;
     }
+    // The parts and the background estimate they share; no .partial left behind.
     std::vector<fs::path> parts;
-    for (const auto& entry : fs::directory_iterator(out)) parts.push_back(entry.path());
+    for (const auto& entry : fs::directory_iterator(out)) {
+      if (entry.path().filename() != "background.png") parts.push_back(entry.path());
+    }
     std::sort(parts.begin(), parts.end());
-    ASSERT_EQ(parts.size(), static_cast<std::size_t>(completions));  // no .partial left behind
+    ASSERT_EQ(parts.size(), static_cast<std::size_t>(completions));
+    EXPECT_TRUE(fs::exists(out / "background.png"));
     std::vector<long long> got;
+    std::string joined;
     for (const fs::path& p : parts) {
       EXPECT_EQ(p.extension(), ".ndjson") << p;
-      for (long long f : frames_of(slurp(p))) got.push_back(f);
+      const std::string text = slurp(p);
+      joined += text;
+      for (long long f : frames_of(text)) got.push_back(f);
     }
     std::vector<long long> want(static_cast<std::size_t>(total));
     for (int f = 0; f < total; ++f) want[static_cast<std::size_t>(f)] = f;
     EXPECT_EQ(got, want);
+    // The parts, started from the shared estimate, are the lines of one run that estimates it.
+    const fs::path whole = dir / ("whole-" + std::to_string(total) + ".ndjson");
+    const Outcome single = run({(prefix() / "bin" / "connect2d").string(), "video", video, "--out", whole.string(),
+                                "--end", std::to_string(total), "--threads", "1", "--quiet"});
+    ASSERT_EQ(single.status, 0) << single.err;
+    EXPECT_EQ(joined, slurp(whole));
   }
 }
 

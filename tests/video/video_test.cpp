@@ -3,7 +3,9 @@
 #include <netinet/in.h>
 #include <sys/socket.h>
 
+#include <algorithm>
 #include <chrono>
+#include <filesystem>
 #include <cmath>
 #include <csignal>
 #include <regex>
@@ -14,6 +16,7 @@
 
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
+#include <opencv2/imgcodecs.hpp>
 #include <opencv2/videoio.hpp>
 
 #include "pictures.hpp"
@@ -399,14 +402,124 @@ TEST_F(Video, InvertNeedsThreshold) {
                  "--quiet"}).status, 0);
 }
 
-// The background estimate takes seconds on a long video: it is announced before it starts, and
-// nothing but our own lines reaches stderr.
+// The background estimate takes seconds on a long video: it is announced before it starts, its end
+// is reported, and nothing but our own lines reaches stderr.
 TEST_F(Video, BackgroundEstimateIsAnnounced) {
   const Outcome r = run({"video", video_, "--out", path("out.ndjson").string()});
   ASSERT_EQ(r.status, 0) << r.err;
   EXPECT_EQ(r.err.rfind("connect2d video: ", 0), 0u) << r.err;
-  EXPECT_NE(r.err.find("estimating the background"), std::string::npos) << r.err;
-  EXPECT_LT(r.err.find("estimating the background"), r.err.find("frames in")) << r.err;
+  std::istringstream lines(r.err);
+  for (std::string line; std::getline(lines, line);) EXPECT_EQ(line.rfind("connect2d video: ", 0), 0u) << line;
+  const std::size_t announced = r.err.find("estimating the background from 25 frames");
+  const std::size_t estimated = r.err.find("background estimated from 25 frames in ");
+  EXPECT_NE(announced, std::string::npos) << r.err;
+  EXPECT_LT(announced, estimated) << r.err;
+  EXPECT_LT(estimated, r.err.find(" 40 frames in ")) << r.err;
+}
+
+// The estimate is made once with --save-background; a run (or a part) started from it with
+// --background gives the lines of a run that estimates it, byte for byte.
+TEST_F(Video, SavedBackgroundGivesTheLinesOfARunThatEstimatesIt) {
+  const std::string whole = (run_video({}), slurp(path("out.ndjson")));
+  const std::string saved = path("background.png").string();
+  const Outcome estimate = run({"video", video_, "--save-background", saved});
+  ASSERT_EQ(estimate.status, 0) << estimate.err;
+  EXPECT_NE(estimate.err.find("wrote the background to " + saved), std::string::npos) << estimate.err;
+  const cv::Mat background = cv::imread(saved, cv::IMREAD_UNCHANGED);
+  ASSERT_EQ(background.type(), CV_8UC3);
+  EXPECT_EQ(background.size(), cv::Size(kWidth, kHeight));
+  EXPECT_FALSE(std::filesystem::exists(path("out.ndjson.partial")));
+
+  run_video({"--background", saved});
+  EXPECT_EQ(slurp(path("out.ndjson")), whole);
+  // Saving while processing gives the same file and the same lines.
+  const std::string again = path("again.png").string();
+  run_video({"--save-background", again});
+  EXPECT_EQ(slurp(path("out.ndjson")), whole);
+  EXPECT_EQ(slurp(again), slurp(saved));
+  // A part started from it, as the Kubernetes Job runs parts, is that part of the whole run.
+  const std::vector<std::string> model = {"--reset-every", "10", "--warm-up", "4"};
+  std::vector<std::string> all = model;
+  run_video(all);
+  const std::string blocks = slurp(path("out.ndjson"));
+  all.insert(all.end(), {"--start", "17", "--background", saved});
+  run_video(all);
+  const std::string part = slurp(path("out.ndjson"));
+  ASSERT_FALSE(part.empty());
+  EXPECT_EQ(blocks.substr(blocks.size() - part.size()), part);
+  EXPECT_EQ(std::count(part.begin(), part.end(), '\n'), kFrames - 17);
+}
+
+TEST_F(Video, SaveBackgroundRefusesWhatItCannotWrite) {
+  const Outcome jpeg = run({"video", video_, "--save-background", path("b.jpg").string()});
+  EXPECT_EQ(jpeg.status, 2) << jpeg.err;
+  EXPECT_NE(jpeg.err.find("must be a .png"), std::string::npos) << jpeg.err;
+  const Outcome threshold =
+      run({"video", video_, "--save-background", path("b.png").string(), "--threshold", "150"});
+  EXPECT_EQ(threshold.status, 2) << threshold.err;
+  const Outcome none = run({"video", video_, "--save-background", path("b.png").string(), "--background", "none"});
+  EXPECT_EQ(none.status, 2) << none.err;
+  const Outcome no_dir = run({"video", video_, "--save-background", path("no/dir/b.png").string()});
+  EXPECT_EQ(no_dir.status, 4) << no_dir.err;
+  EXPECT_NE(no_dir.err.find("no/dir"), std::string::npos) << no_dir.err;
+  const Outcome neither = run({"video", video_});
+  EXPECT_EQ(neither.status, 2) << neither.err;
+  EXPECT_NE(neither.err.find("--out FILE is required"), std::string::npos) << neither.err;
+  EXPECT_FALSE(std::filesystem::exists(path("b.png")));
+}
+
+// --format geojson: every line an RFC 7946 FeatureCollection with the frame's members, a Polygon
+// per outer boundary through the same points as the JSON line's curve, closed and
+// counter-clockwise as written.
+TEST_F(Video, GeoJsonLinesAreFeatureCollectionsOfTheSameCurves) {
+  const std::vector<std::string> args = {"--threshold", "150", "--end", "8"};
+  run_video(args);
+  const std::string json_text = slurp(path("out.ndjson"));
+  std::vector<std::string> geo_args = {"video", video_, "--out", path("geo.ndjson").string(), "--quiet",
+                                       "--format", "geojson"};
+  geo_args.insert(geo_args.end(), args.begin(), args.end());
+  const Outcome geo = run(geo_args);
+  ASSERT_EQ(geo.status, 0) << geo.err;
+  const std::string geo_text = slurp(path("geo.ndjson"));
+  std::istringstream json_lines(json_text);
+  std::istringstream geo_lines(geo_text);
+  std::string json_line;
+  std::string geo_line;
+  int frames = 0;
+  while (std::getline(json_lines, json_line)) {
+    ASSERT_TRUE(std::getline(geo_lines, geo_line));
+    const nlohmann::json j = nlohmann::json::parse(json_line);
+    const nlohmann::json g = nlohmann::json::parse(geo_line);
+    SCOPED_TRACE("frame " + std::to_string(frames));
+    EXPECT_EQ(g.at("type"), "FeatureCollection");
+    for (const char* key : {"frame", "time_ms", "width", "height"}) EXPECT_EQ(g.at(key), j.at(key)) << key;
+    ASSERT_EQ(g.at("features").size(), j.at("curves").size());
+    for (std::size_t k = 0; k < j.at("curves").size(); ++k) {
+      const nlohmann::json& curve = j.at("curves")[k];
+      const nlohmann::json& feature = g.at("features")[k];
+      EXPECT_EQ(feature.at("type"), "Feature");
+      EXPECT_EQ(feature.at("geometry").at("type"), "Polygon");
+      const nlohmann::json& ring = feature.at("geometry").at("coordinates").at(0);
+      ASSERT_EQ(ring.size(), curve.at("indices").size() + 1);
+      EXPECT_EQ(ring.front(), ring.back());
+      double twice_area = 0;
+      for (std::size_t i = 0; i + 1 < ring.size(); ++i) {
+        twice_area += ring[i][0].get<double>() * ring[i + 1][1].get<double>() -
+                      ring[i + 1][0].get<double>() * ring[i][1].get<double>();
+      }
+      EXPECT_GT(twice_area, 0);
+      // The same points, each ring position one of the curve's.
+      std::vector<nlohmann::json> expected;
+      for (const nlohmann::json& i : curve.at("indices")) expected.push_back(j.at("points")[i.get<std::size_t>()]);
+      std::vector<nlohmann::json> written(ring.begin(), ring.end() - 1);
+      std::sort(expected.begin(), expected.end());
+      std::sort(written.begin(), written.end());
+      EXPECT_EQ(written, expected);
+    }
+    ++frames;
+  }
+  EXPECT_EQ(frames, 8);
+  EXPECT_FALSE(std::getline(geo_lines, geo_line));
 }
 
 #ifdef CONNECT2D_SERVER_BIN

@@ -6,7 +6,8 @@
 
 namespace connect2d::video {
 
-cv::Mat median_background(cv::VideoCapture& capture, std::int64_t start, std::int64_t end, int count) {
+cv::Mat median_background(cv::VideoCapture& capture, std::int64_t start, std::int64_t end, int count,
+                          const std::function<void(int read, int count)>& progress) {
   if (end - start < 3) return {};
   const std::int64_t n = std::min<std::int64_t>(count, end - start);
   std::vector<cv::Mat> frames;
@@ -19,6 +20,7 @@ cv::Mat median_background(cv::VideoCapture& capture, std::int64_t start, std::in
       return {};
     }
     frames.push_back(std::move(image));
+    if (progress) progress(static_cast<int>(frames.size()), static_cast<int>(n));
   }
   const cv::Size size = frames.front().size();
   cv::Mat median(size, CV_8UC3);

@@ -3,12 +3,13 @@
 #include <nlohmann/json.hpp>
 
 #include "connect2d/io/curve_roles.hpp"
+#include "connect2d/io/geojson.hpp"
 #include "connect2d/sampling/opencv.hpp"
 
 namespace connect2d::video {
 
 FrameOutcome outcome(const FrameJob& job, const sampling::ImageReconstruction& r, const std::string& code,
-                     const std::string& message) {
+                     const std::string& message, LineFormat format) {
   FrameOutcome out;
   for (const Curve& c : r.result.curves) {
     std::vector<cv::Point2d> pts;
@@ -17,14 +18,33 @@ FrameOutcome outcome(const FrameJob& job, const sampling::ImageReconstruction& r
     out.curves.push_back(std::move(pts));
     out.closed.push_back(c.closed);
   }
-  out.line = frame_line(job, r.sampled.points, r.result.curves, code, message);
+  out.line = format == LineFormat::geojson ? frame_geojson_line(job, r.sampled.points, r.result, code, message)
+                                           : frame_line(job, r.sampled.points, r.result.curves, code, message);
   return out;
 }
 
+namespace {
+
+// The members every line starts with, and the frame's error when there is one.
+void frame_members(nlohmann::json& line, const FrameJob& job, const std::string& error_code,
+                   const std::string& error_message) {
+  line["frame"] = job.frame;
+  line["time_ms"] = job.time_ms;
+  line["width"] = job.image.cols;
+  line["height"] = job.image.rows;
+  if (!error_code.empty()) line["error"] = {{"code", error_code}, {"message", error_message}};
+}
+
+std::string dump_line(const nlohmann::json& line) {
+  return line.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace) + '\n';
+}
+
+}  // namespace
+
 std::string frame_line(const FrameJob& job, const std::vector<Point>& points, const std::vector<Curve>& curves,
                        const std::string& error_code, const std::string& error_message) {
-  nlohmann::json line = {{"frame", job.frame}, {"time_ms", job.time_ms}, {"width", job.image.cols},
-                         {"height", job.image.rows}};
+  nlohmann::json line = nlohmann::json::object();
+  frame_members(line, job, error_code, error_message);
   nlohmann::json coordinates = nlohmann::json::array();
   for (const Point& p : points) coordinates.push_back({p.x, p.y});
   const std::vector<io::CurveRole> roles = io::curve_roles(points, curves);
@@ -35,8 +55,14 @@ std::string frame_line(const FrameJob& job, const std::vector<Point>& points, co
   }
   line["points"] = std::move(coordinates);
   line["curves"] = std::move(curve_list);
-  if (!error_code.empty()) line["error"] = {{"code", error_code}, {"message", error_message}};
-  return line.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace) + '\n';
+  return dump_line(line);
+}
+
+std::string frame_geojson_line(const FrameJob& job, const std::vector<Point>& points, const Result& result,
+                               const std::string& error_code, const std::string& error_message) {
+  nlohmann::json line = io::to_geojson(points, result);
+  frame_members(line, job, error_code, error_message);
+  return dump_line(line);
 }
 
 FrameOutcome LocalProcessor::process(const FrameJob& job) const {
@@ -55,7 +81,7 @@ FrameOutcome LocalProcessor::process(const FrameJob& job) const {
     code = to_string(e.code());
     message = e.what();
   }
-  return outcome(job, r, code, message);
+  return outcome(job, r, code, message, format_);
 }
 
 }  // namespace connect2d::video

@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cstdint>
+#include <functional>
 #include <string>
 #include <utility>
 
@@ -78,8 +79,11 @@ class BackgroundModel {
 
 // The per-pixel median of up to `count` frames spread evenly over [start, end): the empty scene,
 // wherever moving objects cover a pixel in fewer than half of those frames. Empty when the video
-// cannot seek. Leaves `capture` at an unspecified position.
-cv::Mat median_background(cv::VideoCapture& capture, std::int64_t start, std::int64_t end, int count);
+// cannot seek. Leaves `capture` at an unspecified position. `progress`, when given, is called with
+// the number of frames read so far and the number to read, after each frame (seeking on a long
+// video can take a second per frame).
+cv::Mat median_background(cv::VideoCapture& capture, std::int64_t start, std::int64_t end, int count,
+                          const std::function<void(int read, int count)>& progress = {});
 
 // Positions `capture` on frame `start`: a seek when the backend reports landing there, otherwise
 // reading and dropping frames from the beginning.

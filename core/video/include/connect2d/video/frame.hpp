@@ -14,6 +14,10 @@
 
 namespace connect2d::video {
 
+// How each frame's line is written: the image command's JSON, or an RFC 7946 FeatureCollection
+// (io::to_geojson) with the frame's number, time and size as foreign members.
+enum class LineFormat { json, geojson };
+
 struct FrameJob {
   std::int64_t frame = 0;
   double time_ms = 0;
@@ -38,10 +42,10 @@ class FrameProcessor {
   virtual FrameOutcome process(const FrameJob& job) const = 0;
 };
 
-// The frame's line (see frame_line) and overlay curves from a reconstruction (no curves when `code`
-// says why not).
+// The frame's line (see frame_line and frame_geojson_line) and overlay curves from a
+// reconstruction (no curves when `code` says why not).
 FrameOutcome outcome(const FrameJob& job, const sampling::ImageReconstruction& r, const std::string& code,
-                     const std::string& message);
+                     const std::string& message, LineFormat format = LineFormat::json);
 
 // One line of the output, the curves given as the image JSON gives them: "points" holds the sampled
 // points (pixel coordinates, shortest round-trip doubles) and each curve indexes them, with its
@@ -49,16 +53,25 @@ FrameOutcome outcome(const FrameJob& job, const sampling::ImageReconstruction& r
 std::string frame_line(const FrameJob& job, const std::vector<Point>& points, const std::vector<Curve>& curves,
                        const std::string& error_code, const std::string& error_message);
 
+// The same frame as one GeoJSON FeatureCollection (io::to_geojson: a Polygon per outer boundary
+// with its holes as inner rings, LineStrings for open curves, pixel coordinates with y down) and the
+// members "frame", "time_ms", "width", "height" and, when the frame failed, "error", as in
+// frame_line. A frame without curves has no features.
+std::string frame_geojson_line(const FrameJob& job, const std::vector<Point>& points, const Result& result,
+                               const std::string& error_code, const std::string& error_message);
+
 class LocalProcessor : public FrameProcessor {
  public:
-  LocalProcessor(const sampling::SamplingOptions& sampling, const Options& geometry)
-      : sampling_(sampling), geometry_(geometry) {}
+  LocalProcessor(const sampling::SamplingOptions& sampling, const Options& geometry,
+                 LineFormat format = LineFormat::json)
+      : sampling_(sampling), geometry_(geometry), format_(format) {}
 
   FrameOutcome process(const FrameJob& job) const override;
 
  private:
   sampling::SamplingOptions sampling_;
   Options geometry_;
+  LineFormat format_;
 };
 
 }  // namespace connect2d::video
