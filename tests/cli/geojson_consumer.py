@@ -9,7 +9,11 @@ shapely is missing.
 With a server binary, the same inputs also go to a connect2d-server started on a free loopback
 port, whose GeoJSON must be valid too and equal to the command line's.
 
+With --lines FILE, every line of FILE (the newline-delimited GeoJSON of `connect2d video --format
+geojson`) is checked the same way instead.
+
 usage: geojson_consumer.py CONNECT2D_BINARY DATA_DIR [CONNECT2D_SERVER_BINARY]
+       geojson_consumer.py --lines FILE
 """
 import json
 import math
@@ -135,7 +139,19 @@ class Server:
         self.process.wait(timeout=30)
 
 
+def lines(path):
+    with open(path) as f:
+        for number, line in enumerate(f, 1):
+            validate(f"{path} line {number}", json.loads(line))
+
+
 def main():
+    if sys.argv[1] == "--lines":
+        lines(sys.argv[2])
+        if failures:
+            print(f"{len(failures)} failures")
+            sys.exit(1)
+        return
     binary, data = sys.argv[1], sys.argv[2]
     server = Server(sys.argv[3]) if len(sys.argv) > 3 else None
     try:

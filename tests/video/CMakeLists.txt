@@ -9,6 +9,12 @@ target_link_libraries(connect2d_video_tests PRIVATE connect2d::core nlohmann_jso
                       opencv_core opencv_imgproc opencv_imgcodecs opencv_videoio GTest::gtest_main)
 target_compile_definitions(connect2d_video_tests PRIVATE CONNECT2D_CLI="$<TARGET_FILE:connect2d>")
 add_dependencies(connect2d_video_tests connect2d)
+# The GeoJSON lines read by shapely too (tests/cli/geojson_consumer.py), with the system python3.
+find_program(CONNECT2D_PYTHON3 NAMES python3 HINTS /usr/bin)
+if(CONNECT2D_PYTHON3)
+  target_compile_definitions(connect2d_video_tests PRIVATE
+    CONNECT2D_GEOJSON_CONSUMER="${CONNECT2D_PYTHON3} ${PROJECT_SOURCE_DIR}/tests/cli/geojson_consumer.py")
+endif()
 # `connect2d video --server` against the real daemon, when it is part of the build.
 if(TARGET connect2d-server)
   target_compile_definitions(connect2d_video_tests PRIVATE CONNECT2D_SERVER_BIN="$<TARGET_FILE:connect2d-server>")

@@ -2,12 +2,14 @@
 // without external codecs): a filled shape moving and changing shape over a static background.
 #include <netinet/in.h>
 #include <sys/socket.h>
+#include <sys/wait.h>
 
 #include <algorithm>
 #include <chrono>
 #include <filesystem>
 #include <cmath>
 #include <csignal>
+#include <cstdlib>
 #include <regex>
 #include <sstream>
 #include <string>
@@ -520,6 +522,21 @@ TEST_F(Video, GeoJsonLinesAreFeatureCollectionsOfTheSameCurves) {
   }
   EXPECT_EQ(frames, 8);
   EXPECT_FALSE(std::getline(geo_lines, geo_line));
+#ifdef CONNECT2D_GEOJSON_CONSUMER
+  // As a GIS reads them: valid geometries, windings, the union's area.
+  const std::string report = path("consumer.txt").string();
+  const int status = std::system((std::string(CONNECT2D_GEOJSON_CONSUMER) + " --lines " + path("geo.ndjson").string() +
+                                  " > " + report + " 2>&1")
+                                     .c_str());
+  const std::string said = slurp(report);
+  ASSERT_TRUE(WIFEXITED(status)) << said;
+  if (WEXITSTATUS(status) == 77) {
+    std::printf("shapely not found: the GeoJSON lines were not read by it\n");
+  } else {
+    EXPECT_EQ(WEXITSTATUS(status), 0) << said;
+    EXPECT_EQ(std::count(said.begin(), said.end(), '\n'), 8) << said;
+  }
+#endif
 }
 
 #ifdef CONNECT2D_SERVER_BIN
