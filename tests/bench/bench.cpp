@@ -2,7 +2,12 @@
 // with per-stage times and peak memory per point. A plain binary rather than a Google Benchmark
 // target because peak memory has to be measured in a fresh child process per configuration.
 //
-// Usage: connect2d_bench [--max N] [--repeat R] [--quick] [--json FILE]
+// The baseline is a bare CGAL triangulation of the same points (bare_cgal.hpp), timed in the same
+// run: reconstruct() with the cgal engine is compared with it, and so is our own triangulation
+// stage.
+//
+// Usage: connect2d_bench [--max N] [--repeat R] [--quick] [--workloads LIST] [--engines LIST]
+//                        [--json FILE]
 #include <malloc.h>
 #include <sys/resource.h>
 #include <sys/wait.h>
@@ -25,6 +30,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "bare_cgal.hpp"
 #include "connect2d/delaunay.hpp"
 #include "connect2d/reconstruct.hpp"
 #include "connect2d/testing/shapes.hpp"
@@ -41,12 +47,27 @@ struct Args {
   std::optional<int> repeat;
   bool quick = false;
   std::string json;
+  std::vector<std::string> workloads = {"curve", "uniform", "fan", "band"};
+  std::vector<std::string> engines = {"subdiv2d", "cgal", "auto"};
 };
 
+std::vector<std::string> split_list(const std::string& text) {
+  std::vector<std::string> out;
+  std::size_t from = 0;
+  while (from <= text.size()) {
+    const std::size_t comma = std::min(text.find(',', from), text.size());
+    if (comma > from) out.push_back(text.substr(from, comma - from));
+    from = comma + 1;
+  }
+  return out;
+}
+
+constexpr const char* kUsage =
+    "usage: connect2d_bench [--max N] [--repeat R] [--quick] [--workloads curve,uniform,fan,band]\n"
+    "                       [--engines subdiv2d,cgal,auto] [--json FILE]\n";
+
 [[noreturn]] void usage(const char* why) {
-  std::fprintf(stderr,
-               "connect2d_bench: %s\nusage: connect2d_bench [--max N] [--repeat R] [--quick] [--json FILE]\n",
-               why);
+  std::fprintf(stderr, "connect2d_bench: %s\n%s", why, kUsage);
   std::exit(2);
 }
 
@@ -70,6 +91,16 @@ Args parse_args(int argc, char** argv) {
       args.quick = true;
     } else if (a == "--json") {
       args.json = value();
+    } else if (a == "--workloads") {
+      args.workloads = split_list(value());
+      for (const std::string& w : args.workloads) {
+        if (w != "curve" && w != "uniform" && w != "fan" && w != "band") usage(("unknown workload " + w).c_str());
+      }
+    } else if (a == "--engines") {
+      args.engines = split_list(value());
+      for (const std::string& e : args.engines) {
+        if (e != "subdiv2d" && e != "cgal" && e != "auto") usage(("unknown engine " + e).c_str());
+      }
     } else if (a == "--help" || a == "-h") {
       usage("help");
     } else {
@@ -234,6 +265,7 @@ struct Row {
   std::string reconstruct_error;
   std::string note;  // why a configuration was skipped
   int repeats = 0;
+  double bare_cgal_ms = NAN;    // the baseline: CGAL alone on the same points, median
   double delaunay_ms = NAN;     // bare delaunay(), median
   double reconstruct_ms = NAN;  // wall time of reconstruct(), median
   StageTimes stages;            // per-stage medians from stats.times
@@ -252,6 +284,19 @@ struct Row {
            stages.sculpture_ms + stages.refine_ms;
   }
 };
+
+// The baseline, timed in the same run as the configurations compared with it.
+double time_bare_cgal(const Workload& w, int repeats) {
+  if (!connect2d::bench::bare_cgal_available()) return NAN;
+  std::vector<double> times;
+  for (int r = 0; r < repeats; ++r) {
+    const auto start = std::chrono::steady_clock::now();
+    const std::size_t faces = connect2d::bench::bare_cgal_triangulation(w.points);
+    times.push_back(ms_since(start));
+    if (faces == 0) return NAN;
+  }
+  return median(times);
+}
 
 Row run_config(const Workload& w, DelaunayEngine engine, int repeats) {
   Row row;
@@ -357,23 +402,23 @@ std::string truth_cell(const Row& r) {
 
 void print_table(const std::vector<Row>& rows) {
   std::printf(
-      "| workload | n | engine | used | delaunay() ms | reconstruct ms | DT | BC0 | B_e | inflate | "
-      "sculpture | repair | peak "
-      "B/pt | curves | uncovered | ground truth |\n");
-  std::printf("|---|---:|---|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---|\n");
+      "| workload | n | engine | used | bare CGAL ms | delaunay() ms | reconstruct ms | DT | BC0 | B_e | "
+      "inflate | sculpture | repair | peak B/pt | curves | uncovered | ground truth |\n");
+  std::printf("|---|---:|---|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---|\n");
   for (const Row& r : rows) {
     std::printf("| %s | %s | %s | ", r.workload.c_str(), fmt_n(r.n).c_str(), r.engine.c_str());
     if (!r.note.empty()) {
-      std::printf("skipped: %s | | | | | | | | | | | | |\n", r.note.c_str());
+      std::printf("skipped: %s | | | | | | | | | | | | | |\n", r.note.c_str());
       continue;
     }
     const std::string dcell = r.delaunay_error.empty() ? fmt_ms(r.delaunay_ms) : r.delaunay_error;
     if (!r.reconstruct_ok()) {
-      std::printf("- | %s | %s | | | | | | | | | | |\n", dcell.c_str(), r.reconstruct_error.c_str());
+      std::printf("- | %s | %s | %s | | | | | | | | | | |\n", fmt_ms(r.bare_cgal_ms).c_str(), dcell.c_str(),
+                  r.reconstruct_error.c_str());
       continue;
     }
-    std::printf("%s | %s | %s | %s | %s | %s | %s | %s | %s | %s | %zu | %zu | %s |\n", r.used.c_str(),
-                dcell.c_str(), fmt_ms(r.reconstruct_ms).c_str(), fmt_ms(r.stages.delaunay_ms).c_str(),
+    std::printf("%s | %s | %s | %s | %s | %s | %s | %s | %s | %s | %s | %zu | %zu | %s |\n", r.used.c_str(),
+                fmt_ms(r.bare_cgal_ms).c_str(), dcell.c_str(), fmt_ms(r.reconstruct_ms).c_str(), fmt_ms(r.stages.delaunay_ms).c_str(),
                 fmt_ms(r.stages.boundary_complex_ms).c_str(), fmt_ms(r.stages.enclosing_boundary_ms).c_str(),
                 fmt_ms(r.stages.inflate_ms).c_str(), fmt_ms(r.stages.sculpture_ms).c_str(),
                 fmt_ms(r.stages.refine_ms).c_str(),
@@ -400,6 +445,9 @@ std::string ratio_cell(double v) {
 struct StageRatios {
   std::string workload;
   std::size_t n = 0;
+  double reconstruct_over_bare_cgal = NAN;      // end-to-end reconstruct() (cgal) over the bare CGAL baseline
+  double delaunay_over_bare_cgal = NAN;         // our triangulation stage, delaunay() (cgal), over the baseline
+  double after_over_bare_cgal = NAN;            // the stages after the triangulation (cgal) over the baseline
   double reconstruct_over_delaunay_cgal = NAN;  // end-to-end reconstruct() over bare delaunay(), cgal
   double after_over_dt_subdiv2d = NAN;          // stages after triangulation over triangulation, subdiv2d
   double after_over_dt_cgal = NAN;
@@ -422,6 +470,9 @@ std::vector<StageRatios> stage_ratios(const std::vector<Row>& rows, const std::v
       r.n = n;
       if (const Row* c = find_row(rows, w, n, "cgal"); c && c->reconstruct_ok()) {
         if (c->delaunay_ok()) r.reconstruct_over_delaunay_cgal = ratio(c->reconstruct_ms, c->delaunay_ms);
+        r.reconstruct_over_bare_cgal = ratio(c->reconstruct_ms, c->bare_cgal_ms);
+        if (c->delaunay_ok()) r.delaunay_over_bare_cgal = ratio(c->delaunay_ms, c->bare_cgal_ms);
+        r.after_over_bare_cgal = ratio(c->after_triangulation_ms(), c->bare_cgal_ms);
         r.after_over_dt_cgal = ratio(c->after_triangulation_ms(), c->stages.delaunay_ms);
       }
       if (const Row* s = find_row(rows, w, n, "subdiv2d"); s && s->reconstruct_ok()) {
@@ -456,14 +507,18 @@ std::vector<Scaling> scaling(const std::vector<Row>& rows, const std::vector<std
 
 void print_ratios(const std::vector<StageRatios>& stages, const std::vector<Scaling>& scale) {
   std::printf(
-      "\nRatios: end-to-end reconstruct() over bare delaunay() with cgal; time of the stages after the\n"
-      "triangulation (BC0 + B_e + inflate + sculpture + repair) over the triangulation stage, from stats.times\n\n");
+      "\nRatios, cgal engine, against the bare CGAL triangulation of the same points timed in the same run:\n"
+      "end-to-end reconstruct(), our triangulation stage delaunay() (duplicates, copy, checks, canonical\n"
+      "flips) and the stages after it (BC0 + B_e + inflate + sculpture + repair, from stats.times); then\n"
+      "end-to-end over delaunay(), and the stages after the triangulation over the triangulation stage\n\n");
   std::printf(
-      "| workload | n | reconstruct/delaunay (cgal) | after-DT/DT (subdiv2d) | after-DT/DT (cgal) |\n");
-  std::printf("|---|---:|---:|---:|---:|\n");
+      "| workload | n | reconstruct/bare CGAL | delaunay()/bare CGAL | after-DT/bare CGAL | "
+      "reconstruct/delaunay() | after-DT/DT (subdiv2d) | after-DT/DT (cgal) |\n");
+  std::printf("|---|---:|---:|---:|---:|---:|---:|---:|\n");
   for (const StageRatios& r : stages) {
-    std::printf("| %s | %s | %s | %s | %s |\n", r.workload.c_str(), fmt_n(r.n).c_str(),
-                ratio_cell(r.reconstruct_over_delaunay_cgal).c_str(),
+    std::printf("| %s | %s | %s | %s | %s | %s | %s | %s |\n", r.workload.c_str(), fmt_n(r.n).c_str(),
+                ratio_cell(r.reconstruct_over_bare_cgal).c_str(), ratio_cell(r.delaunay_over_bare_cgal).c_str(),
+                ratio_cell(r.after_over_bare_cgal).c_str(), ratio_cell(r.reconstruct_over_delaunay_cgal).c_str(),
                 ratio_cell(r.after_over_dt_subdiv2d).c_str(), ratio_cell(r.after_over_dt_cgal).c_str());
   }
   if (scale.empty()) return;
@@ -486,6 +541,7 @@ nlohmann::json to_json(const Row& r) {
   }
   j["engine_used"] = r.used.empty() ? nlohmann::json(nullptr) : nlohmann::json(r.used);
   j["fallback_reason"] = r.fallback_reason;
+  j["bare_cgal_ms"] = num(r.bare_cgal_ms);
   j["delaunay_ms"] = num(r.delaunay_ms);
   if (!r.delaunay_error.empty()) j["delaunay_error"] = r.delaunay_error;
   if (!r.reconstruct_error.empty()) j["reconstruct_error"] = r.reconstruct_error;
@@ -522,9 +578,13 @@ int main(int argc, char** argv) {
     if (std::find(all_sizes.begin(), all_sizes.end(), args.max_n) == all_sizes.end())
       sizes.push_back(args.max_n);
   }
-  const std::vector<std::string> workloads = {"curve", "uniform", "fan", "band"};
-  const std::vector<DelaunayEngine> engines = {DelaunayEngine::subdiv2d, DelaunayEngine::cgal,
-                                               DelaunayEngine::automatic};
+  const std::vector<std::string>& workloads = args.workloads;
+  std::vector<DelaunayEngine> engines;
+  for (const std::string& e : args.engines) {
+    engines.push_back(e == "subdiv2d" ? DelaunayEngine::subdiv2d
+                      : e == "cgal"   ? DelaunayEngine::cgal
+                                      : DelaunayEngine::automatic);
+  }
 
   std::printf("# connect2d_bench\n\n");
   std::printf(
@@ -532,8 +592,10 @@ int main(int argc, char** argv) {
       "uniform = testing::uniform_random(n, 2) in the unit square; fan = n - 1 shuffled collinear points and one "
       "apex; band = a wavy curve of radius 100 with every point moved by up to 0.01 (a band from about 100k)\n");
   std::printf(
-      "times: median over repeats (5 for n <= 10k, 3 above, unless --repeat); stage columns from "
-      "Result::stats.times; peak B/pt from one reconstruct() in a forked child\n\n");
+      "times: median over repeats (5 for n <= 10k, 3 above, unless --repeat); bare CGAL = "
+      "CGAL::Delaunay_triangulation_2<Epick> built by one range insert of the points as Point_2 (the baseline, "
+      "timed in the same run); stage columns from Result::stats.times; peak B/pt from one reconstruct() in a "
+      "forked child\n\n");
 
   const auto start = std::chrono::steady_clock::now();
   std::vector<Row> rows;
@@ -541,6 +603,7 @@ int main(int argc, char** argv) {
     for (std::size_t n : sizes) {
       const Workload w = make_workload(wname, n);
       const int repeats = args.repeat ? *args.repeat : (n <= 10000 ? 5 : 3);
+      const double bare_cgal_ms = time_bare_cgal(w, repeats);
       for (DelaunayEngine e : engines) {
         const bool subdiv2d_skipped =
             (wname == "uniform" && n >= 1000000) || (wname == "fan" && n > 10000) || (wname == "band" && n > 10000);
@@ -555,6 +618,7 @@ int main(int argc, char** argv) {
         }
         const auto t0 = std::chrono::steady_clock::now();
         rows.push_back(run_config(w, e, repeats));
+        rows.back().bare_cgal_ms = bare_cgal_ms;
         std::fprintf(stderr, "  %s n=%zu %s: %.1f s\n", wname.c_str(), n, rows.back().engine.c_str(),
                      ms_since(t0) / 1000);
       }
@@ -583,6 +647,9 @@ int main(int argc, char** argv) {
       out["ratios"].push_back(
           {{"workload", r.workload},
            {"n", r.n},
+           {"reconstruct_over_bare_cgal", num(r.reconstruct_over_bare_cgal)},
+           {"delaunay_over_bare_cgal", num(r.delaunay_over_bare_cgal)},
+           {"after_triangulation_over_bare_cgal", num(r.after_over_bare_cgal)},
            {"reconstruct_over_delaunay_cgal", num(r.reconstruct_over_delaunay_cgal)},
            {"after_triangulation_over_triangulation_subdiv2d", num(r.after_over_dt_subdiv2d)},
            {"after_triangulation_over_triangulation_cgal", num(r.after_over_dt_cgal)}});
