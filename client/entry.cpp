@@ -1,5 +1,6 @@
 #include "entry.hpp"
 
+#include <malloc.h>
 #include <unistd.h>
 
 #include <cerrno>
@@ -41,6 +42,11 @@ void report(const std::string& message) {
 }
 
 }  // namespace
+
+void keep_freed_memory() {
+  mallopt(M_MMAP_THRESHOLD, 32 << 20);
+  mallopt(M_TRIM_THRESHOLD, 256 << 20);
+}
 
 int run_reporting_errors(int (*command)(const std::vector<std::string>& args), const std::vector<std::string>& args) {
   try {

@@ -7,6 +7,15 @@
 
 namespace connect2d::cli {
 
+// Makes glibc's allocator keep freed memory for reuse: blocks up to 32 MiB (the most it allows)
+// come from the heap instead of fresh mappings, and up to 256 MiB freed at its top stay. A
+// reconstruction allocates and frees buffers of a few to tens of MB stage after stage, and video
+// frames come and go at the frame rate; served from fresh mappings, each page of each of them is
+// a page fault (a quarter of the time of a 1M-point reconstruction). A fixed threshold also ends
+// glibc's own adjustment, which made the speed depend on which buffer happened to be freed first.
+// For a program that runs one job and exits, not for a long-lived daemon.
+void keep_freed_memory();
+
 // Runs `command` on `args` and maps what it throws to the documented exit statuses.
 int run_reporting_errors(int (*command)(const std::vector<std::string>& args), const std::vector<std::string>& args);
 

@@ -92,6 +92,7 @@ int run(const std::vector<std::string>& argv) {
 }  // namespace connect2d::cli
 
 int main(int argc, char** argv) {
+  connect2d::cli::keep_freed_memory();
   return connect2d::cli::run_reporting_errors(connect2d::cli::run,
                                               std::vector<std::string>(argv + 1, argv + argc));
 }

@@ -5,7 +5,6 @@
 // small pool samples and reconstructs frames in parallel; a writer thread puts the results out
 // strictly in frame order, draws the overlay video and shows progress. At most a few frames per
 // worker are between reading and writing, so memory stays bounded on long videos.
-#include <malloc.h>
 #include <unistd.h>
 
 #include <algorithm>
@@ -560,11 +559,6 @@ int run_video(const std::vector<std::string>& argv) {
 
   std::unique_ptr<Overlay> overlay;
   if (overlay_path) overlay = std::make_unique<Overlay>(*overlay_path, fps);
-
-  // Frames of a few MB are allocated and freed at the frame rate. Keeping freed memory in the heap
-  // instead of returning it to the system at once avoids a page fault per page of every frame.
-  mallopt(M_MMAP_THRESHOLD, 64 << 20);
-  mallopt(M_TRIM_THRESHOLD, 256 << 20);
 
   g_interrupted = 0;
   const auto previous_handler = std::signal(SIGINT, on_interrupt);

@@ -17,5 +17,6 @@ int main(int argc, char** argv) {
     std::puts("connect2d-video " CONNECT2D_VERSION);
     return 0;
   }
+  connect2d::cli::keep_freed_memory();
   return connect2d::cli::run_reporting_errors(connect2d::cli::run_video, args);
 }

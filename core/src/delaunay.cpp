@@ -7,6 +7,7 @@
 #include <string>
 
 #include "connect2d/predicates.hpp"
+#include "parallel.hpp"
 
 namespace connect2d {
 namespace {
@@ -23,36 +24,50 @@ Prepared prepare(const std::vector<Point>& points) {
                   "point " + std::to_string(i) + " has a non-finite coordinate", static_cast<Index>(i));
     }
   }
-  std::vector<Index> order(points.size());
-  std::iota(order.begin(), order.end(), Index{0});
-  std::sort(order.begin(), order.end(), [&](Index a, Index b) {
-    const Point& p = points[a];
-    const Point& q = points[b];
+  // Sorted by position (then index) with the coordinates next to the index, not looked up through
+  // it: the sort then reads memory in order.
+  struct Key {
+    double x;
+    double y;
+    Index i;
+  };
+  std::vector<Key> keys(points.size());
+  for (std::size_t i = 0; i < points.size(); ++i) keys[i] = {points[i].x, points[i].y, static_cast<Index>(i)};
+  detail::parallel_sort(keys.begin(), keys.end(), [](const Key& p, const Key& q) {
     if (p.x != q.x) return p.x < q.x;
     if (p.y != q.y) return p.y < q.y;
-    return a < b;
+    return p.i < q.i;
   });
   Prepared out;
-  out.distinct.reserve(points.size());
-  for (std::size_t i = 0; i < order.size();) {
+  // Each duplicate names the first of its position in index order; the others are listed.
+  std::vector<char> duplicate(points.size(), 0);
+  Index lowest = 0;
+  Index highest = 0;  // lexicographic extremes among the distinct points
+  for (std::size_t i = 0; i < keys.size();) {
     std::size_t j = i + 1;
-    while (j < order.size() && points[order[j]] == points[order[i]]) {
-      out.duplicates.emplace_back(order[j], order[i]);
+    while (j < keys.size() && keys[j].x == keys[i].x && keys[j].y == keys[i].y) {
+      out.duplicates.emplace_back(keys[j].i, keys[i].i);
+      duplicate[keys[j].i] = 1;
       ++j;
     }
-    out.distinct.push_back(order[i]);
+    if (i == 0) lowest = keys[i].i;
+    highest = keys[i].i;
     i = j;
+  }
+  keys = {};
+  out.distinct.reserve(points.size() - out.duplicates.size());
+  for (std::size_t i = 0; i < points.size(); ++i) {
+    if (!duplicate[i]) out.distinct.push_back(static_cast<Index>(i));
   }
   if (out.distinct.size() < 3) {
     throw Error(ErrorCode::too_few_points, "need at least 3 distinct points, got " +
                                                std::to_string(out.distinct.size()));
   }
-  const Point& a = points[out.distinct.front()];
-  const Point& b = points[out.distinct.back()];  // lexicographic extremes: distinct from a
+  const Point& a = points[lowest];
+  const Point& b = points[highest];  // lexicographic extremes: distinct from a
   const bool all_collinear = std::all_of(out.distinct.begin(), out.distinct.end(),
                                          [&](Index i) { return orient2d(a, b, points[i]) == 0; });
   if (all_collinear) throw Error(ErrorCode::collinear, "all points lie on one line");
-  std::sort(out.distinct.begin(), out.distinct.end());
   std::sort(out.duplicates.begin(), out.duplicates.end());
   return out;
 }
@@ -78,11 +93,6 @@ std::size_t canonical_delaunay(Triangulation& t, const std::vector<Point>& point
   }
   if (!(largest <= 0x1p200) || !(std::max(hi_x - lo_x, hi_y - lo_y) >= 0x1p-200)) return 0;
   const auto half_edges = static_cast<HalfEdge>(t.twin.size());
-  std::vector<HalfEdge> stack;
-  stack.reserve(t.twin.size() / 2);
-  for (HalfEdge h = 0; h < half_edges; ++h) {
-    if (t.twin_of(h) > h) stack.push_back(h);
-  }
   // Edge (a, b) with c and d opposite: flip when d is inside the circle of (a, b, c), or on it and
   // the lowest index of the four is a or b.
   auto illegal = [&](HalfEdge h) {
@@ -98,38 +108,95 @@ std::size_t canonical_delaunay(Triangulation& t, const std::vector<Point>& point
     t.twin[static_cast<std::size_t>(h)] = o;
     if (o != Triangulation::none) t.twin[static_cast<std::size_t>(o)] = h;
   };
+  // Every edge once (the half-edge with the larger twin), from the last: the ones illegal in the
+  // triangulation as given are found first, on all cores (the test only reads). Then the flips,
+  // each followed by the edges around it as a stack. An edge whose triangles a flip has changed
+  // is tested again when its turn comes, so the flips are those of one stack holding every edge.
+  // 0: not on the list; 1: legal in the triangulation as given; 2: illegal there.
+  std::vector<char> listed(t.twin.size(), 0);
+  detail::parallel_slices(t.twin.size(), detail::worker_count(t.twin.size()), [&](std::size_t from, std::size_t to) {
+    for (std::size_t k = from; k < to; ++k) {
+      const auto h = static_cast<HalfEdge>(k);
+      if (t.twin_of(h) > h) listed[k] = illegal(h) ? 2 : 1;
+    }
+  });
+  std::vector<char> touched(t.triangles.size(), 0);  // triangles a flip has changed
+  std::vector<HalfEdge> stack;
   std::size_t flips = 0;
   // Every flip lowers the perturbed lifted surface, so the loop ends; the bound only guards
   // against an inconsistent predicate.
   const std::size_t limit = 16 * t.twin.size() + 1024;
-  while (!stack.empty() && flips < limit) {
-    const HalfEdge h = stack.back();
-    stack.pop_back();
-    if (!illegal(h)) continue;
-    const HalfEdge o = t.twin_of(h);
-    const std::uint32_t t1 = Triangulation::triangle_of(h), t2 = Triangulation::triangle_of(o);
-    const Index a = t.origin(h), b = t.target(h);
-    const Index c = t.origin(Triangulation::prev(h)), d = t.origin(Triangulation::prev(o));
-    // A flip needs a strictly convex quadrilateral. Exact predicates always give one; the check
-    // keeps the triangulation valid even where underflow makes the incircle test unreliable.
-    if (orient2d(points[d], points[b], points[c]) <= 0 || orient2d(points[c], points[a], points[d]) <= 0) continue;
-    // Outer neighbours: b->c and c->a of t1, a->d and d->b of t2.
-    const HalfEdge bc = t.twin_of(Triangulation::next(h)), ca = t.twin_of(Triangulation::prev(h));
-    const HalfEdge ad = t.twin_of(Triangulation::next(o)), db = t.twin_of(Triangulation::prev(o));
-    // t1 becomes (d, b, c), t2 becomes (c, a, d); both stay counter-clockwise.
-    t.triangles[t1] = {d, b, c};
-    t.triangles[t2] = {c, a, d};
-    const auto e1 = static_cast<HalfEdge>(3 * t1), e2 = static_cast<HalfEdge>(3 * t2);
-    set_twin(e1, db);      // d -> b
-    set_twin(e1 + 1, bc);  // b -> c
-    set_twin(e1 + 2, e2 + 2);  // c -> d with d -> c
-    set_twin(e2, ca);      // c -> a
-    set_twin(e2 + 1, ad);  // a -> d
-    ++flips;
-    for (HalfEdge g : {e1, e1 + 1, e2, e2 + 1}) stack.push_back(g);
+  for (HalfEdge first = half_edges; first-- > 0 && flips < limit;) {
+    const char state = listed[static_cast<std::size_t>(first)];
+    if (state == 0) continue;
+    if (state == 1) {
+      // Still legal unless a flip changed its triangle or the one across it.
+      if (flips == 0) continue;
+      const HalfEdge o = t.twin_of(first);
+      if (o == Triangulation::none) continue;
+      if (!touched[Triangulation::triangle_of(first)] && !touched[Triangulation::triangle_of(o)]) continue;
+    }
+    stack.push_back(first);
+    while (!stack.empty() && flips < limit) {
+      const HalfEdge h = stack.back();
+      stack.pop_back();
+      if (!illegal(h)) continue;
+      const HalfEdge o = t.twin_of(h);
+      const std::uint32_t t1 = Triangulation::triangle_of(h), t2 = Triangulation::triangle_of(o);
+      const Index a = t.origin(h), b = t.target(h);
+      const Index c = t.origin(Triangulation::prev(h)), d = t.origin(Triangulation::prev(o));
+      // A flip needs a strictly convex quadrilateral. Exact predicates always give one; the check
+      // keeps the triangulation valid even where underflow makes the incircle test unreliable.
+      if (orient2d(points[d], points[b], points[c]) <= 0 || orient2d(points[c], points[a], points[d]) <= 0) continue;
+      // Outer neighbours: b->c and c->a of t1, a->d and d->b of t2.
+      const HalfEdge bc = t.twin_of(Triangulation::next(h)), ca = t.twin_of(Triangulation::prev(h));
+      const HalfEdge ad = t.twin_of(Triangulation::next(o)), db = t.twin_of(Triangulation::prev(o));
+      // t1 becomes (d, b, c), t2 becomes (c, a, d); both stay counter-clockwise.
+      t.triangles[t1] = {d, b, c};
+      t.triangles[t2] = {c, a, d};
+      const auto e1 = static_cast<HalfEdge>(3 * t1), e2 = static_cast<HalfEdge>(3 * t2);
+      set_twin(e1, db);      // d -> b
+      set_twin(e1 + 1, bc);  // b -> c
+      set_twin(e1 + 2, e2 + 2);  // c -> d with d -> c
+      set_twin(e2, ca);      // c -> a
+      set_twin(e2 + 1, ad);  // a -> d
+      ++flips;
+      touched[t1] = 1;
+      touched[t2] = 1;
+      for (HalfEdge g : {e1, e1 + 1, e2, e2 + 1}) stack.push_back(g);
+    }
   }
   if (flips > 0) t.index_vertices(t.vertex_count());
   return flips;
+}
+
+// The part of check_triangulation() that needs no geometry: the twin table consistent, every
+// distinct point on a triangle, and as many triangles as a triangulation of them with its hull
+// has. O(n).
+std::string check_counts(const Triangulation& t, std::size_t distinct_points) {
+  using HalfEdge = Triangulation::HalfEdge;
+  const auto half_edges = static_cast<HalfEdge>(t.twin.size());
+  if (t.twin.size() != 3 * t.triangles.size()) return "twin table size mismatch";
+  std::size_t hull_edges = 0;
+  for (HalfEdge h = 0; h < half_edges; ++h) {
+    const HalfEdge o = t.twin_of(h);
+    if (o == Triangulation::none) {
+      ++hull_edges;
+    } else if (o < 0 || o >= half_edges || t.twin_of(o) != h || t.origin(o) != t.target(h)) {
+      return "inconsistent neighbours at half-edge " + std::to_string(h);
+    }
+  }
+  std::size_t present = 0;
+  for (HalfEdge h : t.vertex_edge) present += h != Triangulation::none;
+  if (present != distinct_points) {
+    return std::to_string(distinct_points - std::min(present, distinct_points)) + " points missing";
+  }
+  if (hull_edges < 3) return "no convex hull";
+  const std::size_t expected = 2 * distinct_points - 2 - hull_edges;
+  if (t.triangles.size() != expected) {
+    return std::to_string(t.triangles.size()) + " triangles where 2n - 2 - h = " + std::to_string(expected);
+  }
+  return {};
 }
 
 // With `strict`, a triangulation valid only at the engine's precision counts as a failure.
@@ -162,7 +229,9 @@ bool run_engine(DelaunayEngine engine, const std::vector<Point>& points, const P
   const std::size_t distinct = prep.distinct.size() - merged.size();
   // Structural validity is checked exactly in the coordinates the engine used; whether the
   // triangulation also holds in the original coordinates is checked separately.
-  failure = check_triangulation(result.triangulation, grid.empty() ? points : grid, distinct);
+  failure = engine == DelaunayEngine::cgal && !options.verify
+                ? check_counts(result.triangulation, distinct)
+                : check_triangulation(result.triangulation, grid.empty() ? points : grid, distinct);
   if (!failure.empty()) {
     failure = std::string(to_string(engine)) + " triangulation rejected: " + failure;
     return false;

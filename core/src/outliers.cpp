@@ -5,6 +5,8 @@
 #include <cstdint>
 #include <limits>
 
+#include "parallel.hpp"
+
 namespace connect2d {
 
 namespace {
@@ -29,41 +31,37 @@ double segment_distance2(const Point& q, const Point& a, const Point& b) {
 std::vector<Index> suspects(const Triangulation& t, const std::vector<Point>& points, const OutlierOptions& options,
                             std::vector<double>& second) {
   const std::size_t n = t.vertex_count();
-  // f(u, v) once for every vertex u and each of its Delaunay neighbours v, in one sweep over the
-  // triangles (every neighbour is the target of one half-edge out of u, but across a hull edge,
-  // whose only half-edge runs the other way).
-  auto each_neighbour_pair = [&](auto&& f) {
-    const std::size_t half_edges = 3 * t.triangle_count();
-    for (std::size_t h = 0; h < half_edges; ++h) {
-      const auto e = static_cast<Triangulation::HalfEdge>(h);
-      const Index u = t.origin(e);
-      const Index v = t.target(e);
-      f(u, v);
-      if (t.twin[h] == Triangulation::none) f(v, u);
-    }
-  };
-  // The two smallest of the values offered to each vertex.
   constexpr double inf = std::numeric_limits<double>::infinity();
-  std::vector<double> smallest(n, inf);
-  auto offer = [&](std::vector<double>& second_smallest, Index u, double d) {
-    if (d < smallest[u]) {
-      second_smallest[u] = smallest[u];
-      smallest[u] = d;
-    } else if (d < second_smallest[u]) {
-      second_smallest[u] = d;
-    }
+  // The second smallest of value(w) over the Delaunay neighbours w of each vertex u, into out[u]:
+  // each vertex on its own, so that the vertices split over the cores.
+  auto second_smallest = [&](std::vector<double>& out, auto&& value) {
+    detail::parallel_slices(n, detail::worker_count(n), [&](std::size_t from, std::size_t to) {
+      for (std::size_t u = from; u < to; ++u) {
+        double first = inf;
+        double second_value = inf;
+        t.for_each_neighbour(static_cast<Index>(u), [&](Index w) {
+          const double d = value(static_cast<Index>(u), w);
+          if (d < first) {
+            second_value = first;
+            first = d;
+          } else if (d < second_value) {
+            second_value = d;
+          }
+        });
+        out[u] = second_value;
+      }
+    });
   };
   // Squared distance to the second-nearest Delaunay neighbour (the nearest neighbour always is
   // one, the second-nearest nearly always; either way an upper bound).
   second.assign(n, inf);
-  each_neighbour_pair([&](Index u, Index v) { offer(second, u, distance2(points[u], points[v])); });
+  second_smallest(second, [&](Index u, Index w) { return distance2(points[u], points[w]); });
 
   // 1. Candidates: against the second smallest of the same distance over the Delaunay neighbours
   // (the lower quartile of six): a stray point's neighbours are partly other stray points, or
   // points of sparse parts; two of them on a curve are enough.
-  std::fill(smallest.begin(), smallest.end(), inf);
   std::vector<double> usual(n, inf);
-  each_neighbour_pair([&](Index u, Index v) { offer(usual, u, second[v]); });
+  second_smallest(usual, [&](Index, Index w) { return second[w]; });
   const double ratio2 = options.ratio * options.ratio;
   std::vector<Index> candidates;
   for (Index v = 0; v < n; ++v) {
@@ -184,6 +182,64 @@ std::vector<bool> far_from_curves(const Triangulation& t, const std::vector<Poin
     out[k] = std::sqrt(best) > std::max(options.reach * local, options.floor);
   }
   return out;
+}
+
+bool may_be_far(const Triangulation& t, const std::vector<Point>& points, const std::vector<Curve>& curves,
+                const std::vector<Index>& suspected, const OutlierOptions& options) {
+  constexpr std::size_t kWindow = 8;  // as in far_from_curves
+  // Of `reach`: the spacing from the curves through every point can be larger than the one test 3
+  // sees where strays pull those curves out (3/8: every result on the seeded outlier suite is the
+  // same as without this test; half of it loses two strays of 7,338 there).
+  constexpr double kMargin = 0.375;
+  constexpr std::uint32_t none = std::numeric_limits<std::uint32_t>::max();
+  std::vector<std::uint32_t> curve_of(points.size(), none);
+  std::vector<std::uint32_t> place(points.size(), 0);
+  for (std::size_t c = 0; c < curves.size(); ++c) {
+    for (std::size_t i = 0; i < curves[c].indices.size(); ++i) {
+      curve_of[curves[c].indices[i]] = static_cast<std::uint32_t>(c);
+      place[curves[c].indices[i]] = static_cast<std::uint32_t>(i);
+    }
+  }
+  std::vector<char> suspect(points.size(), 0);
+  for (Index s : suspected) suspect[s] = 1;
+  std::vector<double> window;
+  for (Index s : suspected) {
+    // The nearest point that is not a suspect among the Delaunay neighbours: no nearer than the
+    // nearest of all the others, so never an underestimate of the distance to their curves' points.
+    Index v = std::numeric_limits<Index>::max();
+    double d2 = std::numeric_limits<double>::infinity();
+    t.for_each_neighbour(s, [&](Index w) {
+      if (suspect[w]) return;
+      const double d = distance2(points[w], points[s]);
+      if (d < d2) {
+        d2 = d;
+        v = w;
+      }
+    });
+    if (v == std::numeric_limits<Index>::max() || curve_of[v] == none) return true;
+    // The median length of the curve edges within kWindow places of v.
+    const Curve& curve = curves[curve_of[v]];
+    const auto m = static_cast<std::ptrdiff_t>(curve.indices.size());
+    const auto edges = curve.closed ? m : m - 1;
+    window.clear();
+    for (std::ptrdiff_t d = -static_cast<std::ptrdiff_t>(kWindow); d < static_cast<std::ptrdiff_t>(kWindow); ++d) {
+      if (static_cast<std::ptrdiff_t>(window.size()) == edges) break;
+      std::ptrdiff_t j = static_cast<std::ptrdiff_t>(place[v]) + d;
+      if (curve.closed) {
+        j = ((j % m) + m) % m;
+      } else if (j < 0 || j >= edges) {
+        continue;
+      }
+      const Point& a = points[curve.indices[static_cast<std::size_t>(j)]];
+      const Point& b = points[curve.indices[static_cast<std::size_t>((j + 1) % m)]];
+      window.push_back(std::sqrt(distance2(a, b)));
+    }
+    if (window.empty()) return true;
+    const auto mid = window.begin() + static_cast<std::ptrdiff_t>(window.size() / 2);
+    std::nth_element(window.begin(), mid, window.end());
+    if (!(*mid > 0) || std::sqrt(d2) > std::max(kMargin * options.reach * *mid, options.floor)) return true;
+  }
+  return false;
 }
 
 bool stands_out(const std::vector<Point>& points, const std::vector<Curve>& curves, const std::vector<Index>& suspected) {

@@ -259,7 +259,8 @@ Result reconstruct_without_outliers(const std::vector<Point>& points, const Opti
     // point pulls the curve out to it, or into a ladder of chords through several.
     plain = reconstruct_closed(points, options, &current, &current);
     clock.lap_ms();
-    const bool strays = stands_out(points, plain.curves, suspected);
+    const bool strays = stands_out(points, plain.curves, suspected) &&
+                        may_be_far(current.triangulation, points, plain.curves, suspected, oo);
     if (!strays) return with_search_time(std::move(plain), before_ms + clock.lap_ms());
     search_ms = before_ms + clock.lap_ms();
   }

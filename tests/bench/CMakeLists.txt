@@ -12,6 +12,10 @@ if(CONNECT2D_WITH_CGAL)
   target_link_libraries(connect2d_bench PRIVATE CGAL::CGAL)
   # CGAL headers are not clean under the project's strict warnings.
   set_source_files_properties(bare_cgal.cpp PROPERTIES COMPILE_OPTIONS "-Wno-conversion;-Wno-shadow")
+  # The whole-process baseline of scripts/bench-whole.sh.
+  add_executable(connect2d_parse_and_triangulate parse_and_triangulate.cpp)
+  target_link_libraries(connect2d_parse_and_triangulate PRIVATE CGAL::CGAL connect2d::warnings)
+  target_compile_options(connect2d_parse_and_triangulate PRIVATE -O3 -Wno-conversion -Wno-shadow)
 endif()
 
 # Keeps the binary from rotting: a fast run over the small sizes.

@@ -49,6 +49,8 @@ struct Args {
   std::string json;
   std::vector<std::string> workloads = {"curve", "uniform", "fan", "band"};
   std::vector<std::string> engines = {"subdiv2d", "cgal", "auto"};
+  // --write-points WORKLOAD N FILE: only write that workload's points to FILE ("x y" lines).
+  std::vector<std::string> write_points;
 };
 
 std::vector<std::string> split_list(const std::string& text) {
@@ -64,7 +66,8 @@ std::vector<std::string> split_list(const std::string& text) {
 
 constexpr const char* kUsage =
     "usage: connect2d_bench [--max N] [--repeat R] [--quick] [--workloads curve,uniform,fan,band]\n"
-    "                       [--engines subdiv2d,cgal,auto] [--json FILE]\n";
+    "                       [--engines subdiv2d,cgal,auto] [--json FILE]\n"
+    "       connect2d_bench --write-points WORKLOAD N FILE\n";
 
 [[noreturn]] void usage(const char* why) {
   std::fprintf(stderr, "connect2d_bench: %s\n%s", why, kUsage);
@@ -91,6 +94,10 @@ Args parse_args(int argc, char** argv) {
       args.quick = true;
     } else if (a == "--json") {
       args.json = value();
+    } else if (a == "--write-points") {
+      for (int k = 0; k < 3; ++k) args.write_points.push_back(value());
+      const std::string& w = args.write_points[0];
+      if (w != "curve" && w != "uniform" && w != "fan" && w != "band") usage(("unknown workload " + w).c_str());
     } else if (a == "--workloads") {
       args.workloads = split_list(value());
       for (const std::string& w : args.workloads) {
@@ -567,8 +574,23 @@ nlohmann::json to_json(const Row& r) {
 
 }  // namespace
 
+// The points of a workload as a text file, for whole-process comparisons (scripts/bench-whole.sh).
+int write_points(const std::vector<std::string>& what) {
+  const double n = std::strtod(what[1].c_str(), nullptr);
+  if (!(n >= 3)) usage("--write-points: N must be at least 3");
+  const Workload w = make_workload(what[0], static_cast<std::size_t>(n));
+  std::FILE* f = std::fopen(what[2].c_str(), "w");
+  if (f == nullptr) {
+    std::fprintf(stderr, "connect2d_bench: cannot write %s\n", what[2].c_str());
+    return 1;
+  }
+  for (const Point& p : w.points) std::fprintf(f, "%.17g %.17g\n", p.x, p.y);
+  return std::fclose(f) == 0 ? 0 : 1;
+}
+
 int main(int argc, char** argv) {
   const Args args = parse_args(argc, argv);
+  if (!args.write_points.empty()) return write_points(args.write_points);
   const std::vector<std::size_t> all_sizes = {1000, 10000, 100000, 300000, 1000000};
   std::vector<std::size_t> sizes;
   for (std::size_t n : all_sizes) {

@@ -2,11 +2,14 @@
 // point kept with noise handling off, in Mode::curves, and within four noise scales of a curve.
 #include <algorithm>
 #include <cmath>
+#include <random>
 #include <vector>
 
 #include <gtest/gtest.h>
 
+#include "connect2d/delaunay.hpp"
 #include "connect2d/invariants.hpp"
+#include "connect2d/outliers.hpp"
 #include "connect2d/reconstruct.hpp"
 
 namespace connect2d {
@@ -132,6 +135,38 @@ TEST(Outliers, TheNoiseScaleIsInInputUnitsAtAnyMagnitude) {
     o.noise_scale = 22 * unit;
     EXPECT_EQ(reconstruct(points, o).outliers, (std::vector<Index>{400, 404, 405})) << unit;
   }
+}
+
+// The cheap gate before test 3: a stray point far from the circle may be far; random points
+// scattered over a square have suspects (chance clusters) that stand out of the tour through them,
+// yet none is far from the others, and the answer is the tour through every point.
+TEST(Outliers, OnlyAStrayPointFarFromEveryOtherMayBeFar) {
+  const std::vector<Point> circle = circle_with(400, 100, {0, 0}, kStrays);
+  Options off;
+  off.noise = NoiseHandling::off;
+  const DelaunayResult dg = delaunay(circle);
+  std::vector<double> scratch;
+  const std::vector<Index> circle_suspects = suspects(dg.triangulation, circle, {}, scratch);
+  ASSERT_FALSE(circle_suspects.empty());
+  const Result through_all = reconstruct(circle, off);
+  EXPECT_TRUE(may_be_far(dg.triangulation, circle, through_all.curves, circle_suspects));
+  // The same circle without the strays, any of its points taken for suspects: none is far.
+  const std::vector<Point> clean = circle_with(400, 100, {0, 0}, {});
+  EXPECT_FALSE(may_be_far(delaunay(clean).triangulation, clean, reconstruct(clean, off).curves, {0, 100, 200, 300}));
+
+  std::mt19937_64 rng(11);
+  std::uniform_real_distribution<double> unit(0, 1);
+  std::vector<Point> scattered(20000);
+  for (Point& p : scattered) p = {unit(rng), unit(rng)};
+  const DelaunayResult sdg = delaunay(scattered);
+  const std::vector<Index> chance = suspects(sdg.triangulation, scattered, {}, scratch);
+  ASSERT_FALSE(chance.empty());
+  const Result tour = reconstruct(scattered, off);
+  EXPECT_FALSE(may_be_far(sdg.triangulation, scattered, tour.curves, chance));
+  const Result automatic = reconstruct(scattered);
+  EXPECT_TRUE(automatic.outliers.empty());
+  EXPECT_EQ(automatic.curves.size(), 1u);
+  EXPECT_EQ(automatic.curves[0].indices, tour.curves[0].indices);
 }
 
 }  // namespace

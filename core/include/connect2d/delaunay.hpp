@@ -22,6 +22,11 @@ struct DelaunayOptions {
   std::size_t cgal_above = 5000;
   // Seeds the biased randomised insertion order used for cv::Subdiv2D.
   std::uint64_t seed = 0x436f6e6e65637432ULL;
+  // Also check CGAL's triangulation with check_triangulation() (every triangle counter-clockwise,
+  // one convex hull, 2n - 2 - h triangles) before using it, as Subdiv2D's always is. CGAL's
+  // predicates are exact, so by default only the counts are checked (points present, twins
+  // consistent, number of triangles): the full check costs about 5% of the triangulation.
+  bool verify = false;
 };
 
 struct DelaunayResult {

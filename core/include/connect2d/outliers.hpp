@@ -54,6 +54,15 @@ std::vector<Index> suspects(const Triangulation& t, const std::vector<Point>& po
 // in a chance gap of the samples does neither. O(n).
 bool stands_out(const std::vector<Point>& points, const std::vector<Curve>& curves, const std::vector<Index>& suspected);
 
+// Whether any of `suspected` may pass test 3, judged from `curves`, the curves through every
+// point (suspects included), without the reconstruction test 3 costs: a suspect may be far when
+// its nearest Delaunay neighbour that is not a suspect is farther than 3/8 of `reach` times the
+// median curve edge within 8 places of that neighbour (and than `floor`), or has no such
+// neighbour. A stray point far from the curves is far from every point of them; in a chance cluster
+// of random samples, or points scattered over an area, none is. O(n).
+bool may_be_far(const Triangulation& t, const std::vector<Point>& points, const std::vector<Curve>& curves,
+                const std::vector<Index>& suspected, const OutlierOptions& options = {});
+
 // For each of `queries`, whether it is far from the curves of `points` (test 3): farther from its
 // nearest point (found by a greedy walk over `t`, the triangulation of `points`, from `starts`,
 // one per query) than `reach` times the local spacing there (the median length of the curve edges

@@ -1,0 +1,67 @@
+// Work split over the cores for the few steps of the pipeline that are large, independent and
+// worth it (sorting a million keys, scanning a million edges). Results never depend on the number
+// of threads: every split is followed by a deterministic merge, and the orders used are total.
+#pragma once
+
+#include <algorithm>
+#include <cstddef>
+#include <iterator>
+#include <thread>
+#include <vector>
+
+namespace connect2d::detail {
+
+// Below this many items one thread does it all: starting threads costs more than it saves.
+constexpr std::size_t kParallelFrom = 1 << 16;
+
+// Threads for one call: the cores, at most 4 (the merges are sequential).
+inline std::size_t worker_count(std::size_t items) {
+  if (items < kParallelFrom) return 1;
+  const unsigned cores = std::thread::hardware_concurrency();
+  return std::clamp<std::size_t>(cores, 1, 4);
+}
+
+// f(begin, end) over `parts` contiguous slices of [0, n), the first in this thread.
+template <typename F>
+void parallel_slices(std::size_t n, std::size_t parts, F&& f) {
+  if (parts <= 1) {
+    f(std::size_t{0}, n);
+    return;
+  }
+  std::vector<std::thread> threads;
+  threads.reserve(parts - 1);
+  for (std::size_t k = 1; k < parts; ++k) {
+    threads.emplace_back([&f, n, parts, k] { f(n * k / parts, n * (k + 1) / parts); });
+  }
+  f(std::size_t{0}, n / parts);
+  for (std::thread& t : threads) t.join();
+}
+
+// std::sort with `less` a strict total order (so the result is the one sorted order), on several
+// threads for large ranges: slices sorted in parallel, then merged pairwise.
+template <typename RandomIt, typename Less>
+void parallel_sort(RandomIt first, RandomIt last, Less less) {
+  const auto n = static_cast<std::size_t>(last - first);
+  const std::size_t parts = worker_count(n);
+  if (parts <= 1) {
+    std::sort(first, last, less);
+    return;
+  }
+  std::vector<std::size_t> bounds(parts + 1);
+  for (std::size_t k = 0; k <= parts; ++k) bounds[k] = n * k / parts;
+  parallel_slices(parts, parts, [&](std::size_t from, std::size_t to) {
+    for (std::size_t k = from; k < to; ++k) {
+      std::sort(first + static_cast<std::ptrdiff_t>(bounds[k]), first + static_cast<std::ptrdiff_t>(bounds[k + 1]), less);
+    }
+  });
+  for (std::size_t width = 1; width < parts; width *= 2) {
+    for (std::size_t k = 0; k + width < parts; k += 2 * width) {
+      const std::size_t end = std::min(k + 2 * width, parts);
+      std::inplace_merge(first + static_cast<std::ptrdiff_t>(bounds[k]),
+                         first + static_cast<std::ptrdiff_t>(bounds[k + width]),
+                         first + static_cast<std::ptrdiff_t>(bounds[end]), less);
+    }
+  }
+}
+
+}  // namespace connect2d::detail
