@@ -26,6 +26,24 @@ double segment_distance2(const Point& q, const Point& a, const Point& b) {
   return distance2(q, {a.x + u * ex, a.y + u * ey});
 }
 
+// Where each point is on the curves: its curve (kNoCurve when on none) and its place along it.
+constexpr std::uint32_t kNoCurve = std::numeric_limits<std::uint32_t>::max();
+struct Places {
+  std::vector<std::uint32_t> curve;
+  std::vector<std::uint32_t> place;
+};
+
+Places places_on(std::size_t point_count, const std::vector<Curve>& curves) {
+  Places out{std::vector<std::uint32_t>(point_count, kNoCurve), std::vector<std::uint32_t>(point_count, 0)};
+  for (std::size_t c = 0; c < curves.size(); ++c) {
+    for (std::size_t i = 0; i < curves[c].indices.size(); ++i) {
+      out.curve[curves[c].indices[i]] = static_cast<std::uint32_t>(c);
+      out.place[curves[c].indices[i]] = static_cast<std::uint32_t>(i);
+    }
+  }
+  return out;
+}
+
 }  // namespace
 
 std::vector<Index> suspects(const Triangulation& t, const std::vector<Point>& points, const OutlierOptions& options,
@@ -191,15 +209,9 @@ bool may_be_far(const Triangulation& t, const std::vector<Point>& points, const 
   // sees where strays pull those curves out (3/8: every result on the seeded outlier suite is the
   // same as without this test; half of it loses two strays of 7,338 there).
   constexpr double kMargin = 0.375;
-  constexpr std::uint32_t none = std::numeric_limits<std::uint32_t>::max();
-  std::vector<std::uint32_t> curve_of(points.size(), none);
-  std::vector<std::uint32_t> place(points.size(), 0);
-  for (std::size_t c = 0; c < curves.size(); ++c) {
-    for (std::size_t i = 0; i < curves[c].indices.size(); ++i) {
-      curve_of[curves[c].indices[i]] = static_cast<std::uint32_t>(c);
-      place[curves[c].indices[i]] = static_cast<std::uint32_t>(i);
-    }
-  }
+  const Places where = places_on(points.size(), curves);
+  const std::vector<std::uint32_t>& curve_of = where.curve;
+  const std::vector<std::uint32_t>& place = where.place;
   std::vector<char> suspect(points.size(), 0);
   for (Index s : suspected) suspect[s] = 1;
   std::vector<double> window;
@@ -216,7 +228,7 @@ bool may_be_far(const Triangulation& t, const std::vector<Point>& points, const 
         v = w;
       }
     });
-    if (v == std::numeric_limits<Index>::max() || curve_of[v] == none) return true;
+    if (v == std::numeric_limits<Index>::max() || curve_of[v] == kNoCurve) return true;
     // The median length of the curve edges within kWindow places of v.
     const Curve& curve = curves[curve_of[v]];
     const auto m = static_cast<std::ptrdiff_t>(curve.indices.size());
@@ -246,19 +258,12 @@ bool stands_out(const std::vector<Point>& points, const std::vector<Curve>& curv
   constexpr std::size_t kWindow = 8;
   constexpr double kSpacings = 3;
   constexpr double kTurn = 0.7071067811865476;  // cos 45 degrees
-  // Where each point is on the curves.
-  constexpr std::uint32_t none = std::numeric_limits<std::uint32_t>::max();
-  std::vector<std::uint32_t> curve_of(points.size(), none);
-  std::vector<std::uint32_t> place(points.size(), 0);
-  for (std::size_t c = 0; c < curves.size(); ++c) {
-    for (std::size_t i = 0; i < curves[c].indices.size(); ++i) {
-      curve_of[curves[c].indices[i]] = static_cast<std::uint32_t>(c);
-      place[curves[c].indices[i]] = static_cast<std::uint32_t>(i);
-    }
-  }
+  const Places where = places_on(points.size(), curves);
+  const std::vector<std::uint32_t>& curve_of = where.curve;
+  const std::vector<std::uint32_t>& place = where.place;
   std::vector<double> window;
   for (Index s : suspected) {
-    if (curve_of[s] == none) return true;  // left off the curves
+    if (curve_of[s] == kNoCurve) return true;  // left off the curves
     const Curve& curve = curves[curve_of[s]];
     const std::size_t m = curve.indices.size();
     if (!curve.closed || m < 2 * kWindow + 5) continue;
