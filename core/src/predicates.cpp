@@ -178,12 +178,6 @@ bool segments_intersect(const Point& p, const Point& q, const Point& r, const Po
   return o1 * o2 < 0 && o3 * o4 < 0;
 }
 
-double distance(const Point& a, const Point& b) {
-  const double dx = a.x - b.x;
-  const double dy = a.y - b.y;
-  return std::sqrt(dx * dx + dy * dy);
-}
-
 int rescale_exponent(const std::vector<Point>& points) {
   double largest = 0;
   for (const Point& p : points) {

@@ -16,6 +16,7 @@
 
 #include "connect2d/predicates.hpp"
 #include "disjoint_sets.hpp"
+#include "parallel.hpp"
 
 namespace connect2d {
 namespace {
@@ -27,8 +28,7 @@ constexpr Index no_vertex = std::numeric_limits<Index>::max();
 // boundary that is nearly right, and a list, once built, never moves.
 class Neighbours {
  public:
-  explicit Neighbours(const Triangulation& t)
-      : t_(t), where_(t.vertex_count(), unbuilt), size_(t.vertex_count(), 0) {}
+  explicit Neighbours(const Triangulation& t) : t_(t), list_(t.vertex_count(), nullptr), size_(t.vertex_count(), 0) {}
 
   const Index* begin(Index v) const { return list(v); }
   const Index* end(Index v) const {
@@ -37,6 +37,37 @@ class Neighbours {
   }
   bool adjacent(Index a, Index b) const { return std::binary_search(begin(a), end(a), b); }
 
+  // Builds every list at once, on all cores: cheaper than one by one when most will be needed.
+  void build_all() {
+    const std::size_t n = t_.vertex_count();
+    const std::size_t parts = detail::worker_count(n);
+    detail::parallel_slices(n, parts, [&](std::size_t from, std::size_t to) {
+      for (std::size_t v = from; v < to; ++v) {
+        std::uint32_t degree = 0;
+        t_.for_each_neighbour(static_cast<Index>(v), [&](Index) { ++degree; });
+        size_[v] = degree;
+      }
+    });
+    std::size_t total = 0;
+    for (std::size_t v = 0; v < n; ++v) total += size_[v];
+    all_.reset(new Index[std::max<std::size_t>(total, 1)]);
+    std::vector<std::size_t> offset(n);
+    std::size_t at = 0;
+    for (std::size_t v = 0; v < n; ++v) {
+      offset[v] = at;
+      list_[v] = all_.get() + at;
+      at += size_[v];
+    }
+    detail::parallel_slices(n, parts, [&](std::size_t from, std::size_t to) {
+      for (std::size_t v = from; v < to; ++v) {
+        Index* out = all_.get() + offset[v];
+        std::size_t k = 0;
+        t_.for_each_neighbour(static_cast<Index>(v), [&](Index w) { out[k++] = w; });
+        std::sort(out, out + k);
+      }
+    });
+  }
+
   // Marks a Delaunay edge as crossed by an edge of the cycle that is not a Delaunay edge, so that
   // no exchange takes it while that edge is there.
   void block(Index a, Index b) { blocked_.insert(key(a, b)); }
@@ -44,18 +75,17 @@ class Neighbours {
   void unblock_all() { blocked_.clear(); }
 
  private:
-  static constexpr std::size_t unbuilt = std::numeric_limits<std::size_t>::max();
   static constexpr std::size_t chunk = 1 << 16;
   static std::uint64_t key(Index a, Index b) {
     return (static_cast<std::uint64_t>(std::min(a, b)) << 32) | std::max(a, b);
   }
 
   const Index* list(Index v) const {
-    if (where_[v] == unbuilt) build(v);
-    return chunks_[where_[v] / chunk].get() + where_[v] % chunk;
+    const Index* first = list_[v];
+    return first != nullptr ? first : build(v);
   }
 
-  void build(Index v) const {
+  const Index* build(Index v) const {
     using HalfEdge = Triangulation::HalfEdge;
     scratch_.clear();
     const HalfEdge first = t_.vertex_edge[v];
@@ -77,16 +107,18 @@ class Neighbours {
     }
     Index* out = chunks_.back().get() + used_;
     std::copy(scratch_.begin(), scratch_.end(), out);
-    where_[v] = (chunks_.size() - 1) * chunk + used_;
+    list_[v] = out;
     size_[v] = static_cast<std::uint32_t>(scratch_.size());
     used_ += scratch_.size();
     if (scratch_.size() > chunk) {  // an oversized list fills its chunk; the next list starts a new one
       used_ = chunk;
     }
+    return out;
   }
 
   const Triangulation& t_;
-  mutable std::vector<std::size_t> where_;
+  mutable std::vector<const Index*> list_;  // null until built
+  std::unique_ptr<Index[]> all_;            // every list, after build_all()
   mutable std::vector<std::uint32_t> size_;
   mutable std::vector<std::unique_ptr<Index[]>> chunks_;
   mutable std::size_t used_ = 0;
@@ -261,6 +293,12 @@ class Repair {
   Repair(const Triangulation& t, const std::vector<Point>& points)
       : t_(t), points_(points), graph_(t), vertices_(t.vertex_count()), extra_(points) {}
 
+  // When the repair starts at a large part of the points (random points rather than a boundary
+  // that is nearly right), the Delaunay neighbour lists are built in one go.
+  void expect_work_at(std::size_t points) {
+    if (points > vertices_ / 8) graph_.build_all();
+  }
+
   double d(Index a, Index b) const { return distance(points_[a], points_[b]); }
 
   // Puts the `uncovered` points on the cycle given by next/prev (no_vertex for points off it), each
@@ -416,11 +454,12 @@ class Repair {
       }
     };
     std::size_t applied = 0;
+    std::vector<Index> touched;
     while (!queue.empty() && tour.work() < budget) {
       const Index a = queue.front();
       queue.pop_front();
       queued[a] = 0;
-      std::vector<Index> touched;
+      touched.clear();
       if (!improve_at(tour, a, touched)) continue;
       ++applied;
       for (Index v : touched) wake(v);
@@ -716,8 +755,9 @@ RefineStats refine(const Triangulation& t, const std::vector<Point>& points, Cur
                    std::vector<Index>& uncovered, const std::vector<Index>& suspects) {
   RefineStats stats;
   if (curve.indices.size() < 3 || (suspects.empty() && uncovered.empty())) return stats;
-  const Repair repair(t, points);
+  Repair repair(t, points);
   const std::size_t n = t.vertex_count();
+  repair.expect_work_at(suspects.size() + uncovered.size());
   std::vector<Index> order = curve.indices;
   std::vector<Index> start = suspects;
   // Insertions and exchanges alternate: an exchange can give a stuck point the consecutive

@@ -591,6 +591,10 @@ int write_points(const std::vector<std::string>& what) {
 int main(int argc, char** argv) {
   const Args args = parse_args(argc, argv);
   if (!args.write_points.empty()) return write_points(args.write_points);
+  // As connect2d and connect2d-video run (keep_freed_memory in client/entry.hpp): buffers freed
+  // by one stage are reused by the next instead of being faulted in afresh.
+  mallopt(M_MMAP_THRESHOLD, 32 << 20);
+  mallopt(M_TRIM_THRESHOLD, 256 << 20);
   const std::vector<std::size_t> all_sizes = {1000, 10000, 100000, 300000, 1000000};
   std::vector<std::size_t> sizes;
   for (std::size_t n : all_sizes) {
@@ -617,7 +621,8 @@ int main(int argc, char** argv) {
       "times: median over repeats (5 for n <= 10k, 3 above, unless --repeat); bare CGAL = "
       "CGAL::Delaunay_triangulation_2<Epick> built by one range insert of the points as Point_2 (the baseline, "
       "timed in the same run); stage columns from Result::stats.times; peak B/pt from one reconstruct() in a "
-      "forked child\n\n");
+      "forked child; glibc's allocator set as the command-line programs set it (blocks up to 32 MiB from the heap, "
+      "256 MiB kept after free)\n\n");
 
   const auto start = std::chrono::steady_clock::now();
   std::vector<Row> rows;

@@ -6,6 +6,7 @@
 // Collinearity checks, the triangulation validity checks and the invariant checker depend on it.
 #pragma once
 
+#include <cmath>
 #include <vector>
 
 #include "connect2d/types.hpp"
@@ -22,7 +23,11 @@ int incircle(const Point& a, const Point& b, const Point& c, const Point& d);
 // Whether the closed segments pq and rs share a point. Exact.
 bool segments_intersect(const Point& p, const Point& q, const Point& r, const Point& s);
 
-double distance(const Point& a, const Point& b);
+inline double distance(const Point& a, const Point& b) {
+  const double dx = a.x - b.x;
+  const double dy = a.y - b.y;
+  return std::sqrt(dx * dx + dy * dy);
+}
 
 // The power of two that brings the largest finite coordinate magnitude near 1 when it lies outside
 // [2^-400, 2^400], else 0. Products of coordinates beyond that range overflow or underflow, which
