@@ -1,5 +1,6 @@
 // connect2d-server: flags, signals, and the Server.
 #include <fcntl.h>
+#include <malloc.h>
 #include <signal.h>
 #include <unistd.h>
 
@@ -152,6 +153,15 @@ int main(int argc, char** argv) {
     return exit_ok;
   }
   ensure_decoder_limit(argv, cmd.config.max_image_pixels);
+
+  // Buffers of up to 32 MiB (the most glibc allows) come from the heaps and are reused by the next
+  // request instead of being mapped and faulted in afresh (a 10,000-point request: about a quarter
+  // of its time), and up to 64 MiB freed at a heap's top stays there; what large requests leave
+  // behind is given back by malloc_trim after them (see memory.cpp). A fixed threshold also ends
+  // glibc's own adjustment, which made resident memory after a request depend on which buffer
+  // happened to be freed first.
+  mallopt(M_MMAP_THRESHOLD, 32 << 20);
+  mallopt(M_TRIM_THRESHOLD, 64 << 20);
 
   // Signals are taken synchronously by this thread; every thread started later inherits the mask.
   sigset_t signals;
