@@ -2,8 +2,10 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
+#include <map>
 
 #include "test_util.hpp"
 
@@ -174,4 +176,69 @@ TEST(Delaunay, Subdiv2dGridFollowsTinySetsAnywhere) {
     EXPECT_TRUE(r.duplicates.empty()) << centre;
     EXPECT_EQ(check_triangulation(r.triangulation, pts, pts.size()), "") << centre;
   }
+}
+
+// Large inputs take the paths that split work over the cores (the duplicate search's sort, the
+// first pass of the canonical flips); their answers are those of the definitions: every
+// duplicate names the lowest index at its position, and the triangulation of cocircular points
+// (a grid) is the one canonical triangulation whatever engine made it.
+TEST(Delaunay, LargeInputsFindEveryDuplicateAndTheCanonicalTriangulation) {
+  std::vector<Point> pts = random_points(150000, 5);
+  // Every 7th point again, some of them twice, shuffled in among the others.
+  const std::size_t distinct = pts.size();
+  for (std::size_t i = 0; i < distinct; i += 7) {
+    pts.push_back(pts[i]);
+    if (i % 21 == 0) pts.push_back(pts[i]);
+  }
+  std::uint64_t state = 9;
+  for (std::size_t i = pts.size() - 1; i > 0; --i) {
+    state = state * 6364136223846793005ULL + 1442695040888963407ULL;
+    std::swap(pts[i], pts[static_cast<std::size_t>(state >> 33) % (i + 1)]);
+  }
+  std::map<std::pair<double, double>, Index> first;
+  std::vector<std::pair<Index, Index>> expected;
+  for (Index i = 0; i < pts.size(); ++i) {
+    const auto [it, fresh] = first.emplace(std::make_pair(pts[i].x, pts[i].y), i);
+    if (!fresh) expected.emplace_back(i, it->second);
+  }
+  std::sort(expected.begin(), expected.end());
+  DelaunayOptions opt;
+  opt.engine = engine_available(DelaunayEngine::cgal) ? DelaunayEngine::cgal : DelaunayEngine::subdiv2d;
+  const DelaunayResult r = delaunay(pts, opt);
+  EXPECT_EQ(r.duplicates, expected);
+  EXPECT_EQ(check_triangulation(r.triangulation, pts, distinct), "");
+
+  if (!engine_available(DelaunayEngine::cgal)) return;
+  const std::vector<Point> g = grid(300, 300);
+  DelaunayOptions cgal;
+  cgal.engine = DelaunayEngine::cgal;
+  DelaunayOptions subdiv2d;
+  subdiv2d.engine = DelaunayEngine::subdiv2d;
+  const DelaunayResult a = delaunay(g, cgal);
+  const DelaunayResult b = delaunay(g, subdiv2d);
+  EXPECT_GT(b.flips, 0u);  // Subdiv2D breaks the ties differently
+  auto edges = [](const DelaunayResult& d) {
+    test::EdgeSet e;
+    for (std::size_t h = 0; h < d.triangulation.twin.size(); ++h) {
+      const auto he = static_cast<Triangulation::HalfEdge>(h);
+      e.insert(test::key(d.triangulation.origin(he), d.triangulation.target(he)));
+    }
+    return e;
+  };
+  EXPECT_EQ(edges(a), edges(b));
+}
+
+// verify: CGAL's triangulation checked as Subdiv2D's always is, with the same answer.
+TEST(Delaunay, VerifyChecksCgalsTriangulationFully) {
+  if (!engine_available(DelaunayEngine::cgal)) GTEST_SKIP() << "no CGAL in this build";
+  const std::vector<Point> pts = random_points(20000, 3);
+  DelaunayOptions plain;
+  plain.engine = DelaunayEngine::cgal;
+  DelaunayOptions checked = plain;
+  checked.verify = true;
+  const DelaunayResult a = delaunay(pts, plain);
+  const DelaunayResult b = delaunay(pts, checked);
+  EXPECT_EQ(a.triangulation.triangles, b.triangulation.triangles);
+  EXPECT_EQ(a.triangulation.twin, b.triangulation.twin);
+  EXPECT_EQ(check_triangulation(a.triangulation, pts, pts.size()), "");
 }
