@@ -13,3 +13,10 @@ add_executable(connect2d_unit_tests
 )
 target_link_libraries(connect2d_unit_tests PRIVATE connect2d::test_support connect2d::warnings GTest::gtest_main)
 gtest_discover_tests(connect2d_unit_tests TEST_PREFIX "unit." DISCOVERY_MODE PRE_TEST PROPERTIES LABELS unit)
+
+# The tests whose inputs are large enough for the steps that run on several cores; the tsan preset
+# runs them under ThreadSanitizer.
+add_test(NAME unit.parallel
+         COMMAND connect2d_unit_tests
+                 --gtest_filter=Delaunay.LargeInputs*:Reconstruct.LargeRandomInput*:Outliers.OnlyAStray*)
+set_tests_properties(unit.parallel PROPERTIES LABELS "unit;parallel" TIMEOUT 900)

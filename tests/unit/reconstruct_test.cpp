@@ -5,6 +5,7 @@
 #include <cmath>
 
 #include "connect2d/invariants.hpp"
+#include "connect2d/testing/shapes.hpp"
 #include "test_util.hpp"
 
 using namespace connect2d;
@@ -180,4 +181,19 @@ TEST(Reconstruct, CancelStopsBetweenStagesAndNeverChangesTheResult) {
       EXPECT_EQ(calls, stop_at);
     }
   }
+}
+
+// A large input takes the steps that run on several cores (the duplicate search, the canonical
+// flips, the stray-point tests, the repair's neighbour lists); uniform random points make the
+// repair work at most of them. Also run under ThreadSanitizer (label parallel).
+TEST(Reconstruct, LargeRandomInputIsOneSimpleCurveThroughEveryPoint) {
+  const std::vector<Point> pts = connect2d::testing::uniform_random(100000, 21);
+  const Result r = reconstruct(pts);
+  ASSERT_EQ(r.curves.size(), 1u);
+  EXPECT_TRUE(r.uncovered.empty());
+  EXPECT_TRUE(r.outliers.empty());
+  EXPECT_EQ(r.curves[0].indices.size(), pts.size());
+  const InvariantReport check = check_invariants(pts, r);
+  EXPECT_TRUE(check.ok()) << check.summary();
+  EXPECT_GT(r.stats.repairs, 0u);
 }
