@@ -2,7 +2,14 @@
 // each answer compared byte for byte with the reconstruction computed here, while one daemon and
 // then another is killed (SIGKILL) and restarted on its port. nginx must hide both: every request
 // is answered, correctly.
+#include <arpa/inet.h>
+#include <netinet/in.h>
+#include <sys/socket.h>
+#include <unistd.h>
+
+#include <algorithm>
 #include <atomic>
+#include <chrono>
 #include <condition_variable>
 #include <iostream>
 #include <map>
@@ -108,6 +115,7 @@ TEST(ScaleOut, EveryRequestIsAnsweredCorrectlyWhileReplicasAreKilledAndRestarted
   int completed = 0;
   std::atomic<int> wrong{0};
   std::vector<std::string> failures;
+  std::vector<double> latencies;  // seconds per request, as the clients saw them
 
   std::vector<std::thread> clients;
   for (int t = 0; t < kClients; ++t) {
@@ -119,7 +127,9 @@ TEST(ScaleOut, EveryRequestIsAnsweredCorrectlyWhileReplicasAreKilledAndRestarted
       client.set_write_timeout(120, 0);
       for (int i = 0; i < kPerClient; ++i) {
         const Case& c = work[static_cast<std::size_t>(t * 5 + i) % work.size()];
+        const auto sent = std::chrono::steady_clock::now();
         const auto res = client.Post("/v1/reconstruct", c.body, "application/json");
+        const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - sent).count();
         std::string failure;
         if (!res) {
           failure = "no answer: " + httplib::to_string(res.error());
@@ -134,6 +144,7 @@ TEST(ScaleOut, EveryRequestIsAnsweredCorrectlyWhileReplicasAreKilledAndRestarted
           ++wrong;
           if (failures.size() < 10) failures.push_back(failure);
         }
+        latencies.push_back(seconds);
         ++completed;
         progress.notify_all();
       }
@@ -175,11 +186,81 @@ TEST(ScaleOut, EveryRequestIsAnsweredCorrectlyWhileReplicasAreKilledAndRestarted
   for (const auto& [status, count] : log.attempts) summary << " " << status << "=" << count;
   summary << "; answered by:";
   for (const auto& [address, count] : log.answered_by) summary << " " << address << "=" << count;
+  std::sort(latencies.begin(), latencies.end());
+  const double worst = latencies.empty() ? 0 : latencies.back();
+  if (!latencies.empty()) {
+    summary << "\nlatency as the clients saw it: median " << latencies[latencies.size() / 2] * 1000 << " ms, worst "
+            << worst * 1000 << " ms";
+  }
   std::cout << summary.str() << std::endl;
   EXPECT_EQ(log.requests, kTotal);
+  // A request met by a kill is retried at once, not after a stall: these requests take
+  // milliseconds, and the stalls this guards against are connect timeouts of seconds.
+  EXPECT_LT(worst, 3.0);
   // A killed replica was still in the pool when the next requests came: nginx met the failure and
   // retried. Without that the kills would not have been tested at all.
   EXPECT_GE(log.retried, 1) << nginx.error_log();
+}
+
+// A dead container's address does not refuse a connection the way a closed port does: the SYN is
+// dropped and the connection only times out. A listening socket whose accept queue is full does the
+// same here. With nginx's connect timeout sized for a local network and the replica then left out
+// (max_fails), a request sent there is retried after about 100 ms, and later ones are not sent there.
+TEST(ScaleOut, AReplicaThatDropsConnectionsCostsARetriedRequestLittle) {
+  ASSERT_TRUE(fs::exists(kNginx)) << kNginx << " is missing: scripts/setup.sh installs nginx";
+  const int silent = ::socket(AF_INET, SOCK_STREAM, 0);
+  ASSERT_GE(silent, 0);
+  sockaddr_in address{};
+  address.sin_family = AF_INET;
+  address.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
+  ASSERT_EQ(::bind(silent, reinterpret_cast<sockaddr*>(&address), sizeof address), 0);
+  socklen_t length = sizeof address;
+  ASSERT_EQ(::getsockname(silent, reinterpret_cast<sockaddr*>(&address), &length), 0);
+  ASSERT_EQ(::listen(silent, 0), 0);
+  // Fill its accept queue: it is never accepted from, so further SYNs are dropped.
+  std::vector<int> fillers;
+  for (int k = 0; k < 2; ++k) {
+    const int f = ::socket(AF_INET, SOCK_STREAM | SOCK_NONBLOCK, 0);
+    ASSERT_GE(f, 0);
+    (void)::connect(f, reinterpret_cast<sockaddr*>(&address), sizeof address);
+    fillers.push_back(f);
+  }
+  std::this_thread::sleep_for(std::chrono::milliseconds(100));
+
+  const std::vector<Case> work = cases();
+  Daemon first(CONNECT2D_SERVER_BINARY, {"--threads", "2"});
+  Daemon second(CONNECT2D_SERVER_BINARY, {"--threads", "2"});
+  NginxProcess nginx(kNginx, {ntohs(address.sin_port), first.port(), second.port()});
+  constexpr int kRequests = 40;
+  std::vector<double> latencies;
+  int wrong = 0;
+  httplib::Client client("127.0.0.1", nginx.port());
+  client.set_keep_alive(true);
+  client.set_read_timeout(60, 0);
+  for (int i = 0; i < kRequests; ++i) {
+    const Case& c = work[static_cast<std::size_t>(i) % work.size()];
+    const auto sent = std::chrono::steady_clock::now();
+    const auto res = client.Post("/v1/reconstruct", c.body, "application/json");
+    latencies.push_back(std::chrono::duration<double>(std::chrono::steady_clock::now() - sent).count());
+    if (!res || res->status != 200 || res->body != c.expected) ++wrong;
+  }
+  nginx.stop();
+  for (int f : fillers) ::close(f);
+  ::close(silent);
+
+  EXPECT_EQ(wrong, 0);
+  const AccessLog log = read_access_log(nginx.access_log());
+  const int to_silent = log.attempts.count("504") ? log.attempts.at("504") : 0;
+  std::vector<double> sorted = latencies;
+  std::sort(sorted.begin(), sorted.end());
+  std::cout << "a replica that drops connections: " << kRequests << " requests, " << log.retried
+            << " retried, " << to_silent << " attempts timed out connecting; latency median "
+            << sorted[sorted.size() / 2] * 1000 << " ms, worst " << sorted.back() * 1000 << " ms" << std::endl;
+  // It was tried (least_conn sends the first requests to every replica) and then left out.
+  EXPECT_GE(log.retried, 1) << nginx.error_log();
+  EXPECT_LE(to_silent, 2) << nginx.access_log();
+  // With the former 2 s connect timeout each request sent there took over 2 s.
+  EXPECT_LT(sorted.back(), 1.0);
 }
 
 TEST(ScaleOut, ProxyAnswersItsHealthCheckAndHidesMetricsWithoutReplicas) {
