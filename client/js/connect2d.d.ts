@@ -26,7 +26,8 @@ export class Connect2DError extends Error {
     message: string,
     init?: { status?: number; code?: string; details?: Record<string, unknown>; retryAfter?: number; cause?: unknown },
   );
-  readonly name: 'Connect2DError';
+  /** AbortError for code aborted and TimeoutError for code timeout, as fetch names them; Connect2DError otherwise. */
+  readonly name: 'Connect2DError' | 'AbortError' | 'TimeoutError';
   /** HTTP status; 0 when no answer came (network error, timeout, abort) or the input was rejected before sending. */
   status: number;
   /** The server's error.code (unauthorized, parse_error, too_many_points, collinear, queue_full, ...) or a ClientErrorCode. */
@@ -116,6 +117,47 @@ export interface Curve {
   parent: number | null;
 }
 
+/** Milliseconds per stage of the reconstruction (absent with options.times false). */
+export interface StageTimes {
+  delaunay: number;
+  boundary_complex: number;
+  enclosing_boundary: number;
+  inflate: number;
+  sculpture: number;
+  repair: number;
+  curves: number;
+  total: number;
+}
+
+/** Counts and measures of a reconstruction. */
+export interface Stats {
+  points: number;
+  distinct_points: number;
+  /** The Delaunay engine used, and why auto chose it or left the other. */
+  engine: 'subdiv2d' | 'cgal';
+  fallback_reason: string;
+  triangles: number;
+  hull_points: number;
+  delaunay_flips: number;
+  boundary_complex_edges: number;
+  boundary_complex_components: number;
+  pruned_edges: number;
+  enclosing_triangles: number;
+  inflated_triangles: number;
+  sculptured_triangles: number;
+  /** Edges exchanged by the repair, points it put on the curve, BC0 edges added to close it. */
+  repairs: number;
+  inserted: number;
+  closing_edges: number;
+  joined_holes: number;
+  replaced_curves: number;
+  open_curves: number;
+  outliers: number;
+  /** The total length of the curves. */
+  boundary_length: number;
+  times_ms?: StageTimes;
+}
+
 export interface Result {
   curves: Curve[];
   /** Points the heuristic could not put on a curve. */
@@ -124,7 +166,7 @@ export interface Result {
   outliers: number[];
   /** Coinciding points as [dropped, kept]. */
   duplicates: [number, number][];
-  stats: Record<string, unknown> & { times_ms?: Record<string, number> };
+  stats: Stats;
   /** With options.stages: index pairs per stage (boundary_complex, enclosing_boundary, inflated_boundary). */
   stages?: Record<string, [number, number][]>;
   /** With options.denoise: one [x, y] per input point, fitted along its curve. */
@@ -182,9 +224,12 @@ export interface Health {
 
 export interface Client {
   reconstruct(points: Points, options: ReconstructOptions & { format: 'geojson' }): Promise<FeatureCollection>;
-  reconstruct(points: Points, options?: ReconstructOptions): Promise<Result>;
+  reconstruct(points: Points, options?: ReconstructOptions & { format?: 'json' }): Promise<Result>;
+  /** A format known only at run time: either answer. */
+  reconstruct(points: Points, options: ReconstructOptions): Promise<Result | FeatureCollection>;
   reconstructImage(image: ImageInput, params: ImageParams & { format: 'geojson' }): Promise<FeatureCollection>;
-  reconstructImage(image: ImageInput, params?: ImageParams): Promise<ImageResult>;
+  reconstructImage(image: ImageInput, params?: ImageParams & { format?: 'json' }): Promise<ImageResult>;
+  reconstructImage(image: ImageInput, params: ImageParams): Promise<ImageResult | FeatureCollection>;
   /** GET /healthz, one attempt. */
   health(options?: { signal?: AbortSignal }): Promise<Health>;
 }
@@ -195,13 +240,15 @@ export function reconstruct(
   points: Points,
   options: ReconstructOptions & ClientSettings & { format: 'geojson' },
 ): Promise<FeatureCollection>;
-export function reconstruct(points: Points, options?: ReconstructOptions & ClientSettings): Promise<Result>;
+export function reconstruct(points: Points, options?: ReconstructOptions & ClientSettings & { format?: 'json' }): Promise<Result>;
+export function reconstruct(points: Points, options: ReconstructOptions & ClientSettings): Promise<Result | FeatureCollection>;
 
 export function reconstructImage(
   image: ImageInput,
   params: ImageParams & ClientSettings & { format: 'geojson' },
 ): Promise<FeatureCollection>;
-export function reconstructImage(image: ImageInput, params?: ImageParams & ClientSettings): Promise<ImageResult>;
+export function reconstructImage(image: ImageInput, params?: ImageParams & ClientSettings & { format?: 'json' }): Promise<ImageResult>;
+export function reconstructImage(image: ImageInput, params: ImageParams & ClientSettings): Promise<ImageResult | FeatureCollection>;
 
 /**
  * The [x, y] vertices of each curve, in its order: a closed curve's without repeating the first,

@@ -40,7 +40,9 @@ export class Connect2DError extends Error {
    */
   constructor(message, { status = 0, code = BAD_RESPONSE, details = {}, retryAfter, cause } = {}) {
     super(message, cause === undefined ? undefined : { cause });
-    this.name = 'Connect2DError';
+    // As fetch names its own: code aborted is an AbortError and code timeout a TimeoutError, so
+    // that the usual e.name checks work; every one is still a Connect2DError.
+    this.name = code === ABORTED ? 'AbortError' : code === TIMEOUT ? 'TimeoutError' : 'Connect2DError';
     /** HTTP status; 0 when no answer came (network error, timeout, abort) or the input was rejected here. */
     this.status = status;
     /** The server's error.code, or network_error, timeout, aborted, bad_response, invalid_points, invalid_option, invalid_parameter. */
@@ -102,13 +104,16 @@ function describe(v) {
 
 /**
  * The JSON members of a request for `points` ({points} or {x, y}), after checking every
- * coordinate. Throws Connect2DError with code invalid_points and details {field, index}.
+ * coordinate, pausing for the event loop every SLICE points (see pause()). Throws Connect2DError
+ * with code invalid_points and details {field, index}, or the caller's abort.
  * @param {unknown} points
+ * @param {AbortSignal} [signal]
  */
-function points_body(points) {
+async function points_body(points, signal) {
   if (Array.isArray(points)) {
     let pairs = true;
     for (let i = 0; i < points.length; ++i) {
+      if (i % SLICE === SLICE - 1) await pause(signal);
       const p = points[i];
       if (is_list(p)) {
         // A typed array pair would be written by JSON.stringify as an object.
@@ -145,6 +150,7 @@ function points_body(points) {
       throw invalid_points(`x has ${x.length} numbers and y has ${y.length}; they must be as many`, { field: 'y' });
     }
     for (let i = 0; i < x.length; ++i) {
+      if (i % SLICE === SLICE - 1) await pause(signal);
       check_coordinate(x[i], `x[${i}]`, i);
       check_coordinate(y[i], `y[${i}]`, i);
     }
@@ -370,6 +376,71 @@ function error_from_answer(res, text) {
 }
 
 /**
+ * The error for a call stopped by the caller's signal: code timeout when the signal says it timed
+ * out (AbortSignal.timeout() aborts with a TimeoutError), aborted otherwise.
+ * @param {AbortSignal | undefined} signal
+ * @param {string} message
+ * @param {unknown} [cause]
+ */
+function aborted_error(signal, message, cause) {
+  const reason = signal?.reason ?? cause;
+  if (reason?.name === 'TimeoutError') {
+    return new Connect2DError(`${message}: its signal timed out`, { code: TIMEOUT, cause: reason });
+  }
+  return new Connect2DError(message, { code: ABORTED, cause: reason });
+}
+
+/**
+ * Lets the event loop run (an abort, a timer) between slices of long synchronous work, then
+ * stops with the caller's abort if one came. A message channel does not have the 4 ms minimum
+ * of nested timers in browsers.
+ * @param {AbortSignal | undefined} signal
+ */
+async function pause(signal) {
+  await new Promise((resolve) => {
+    if (typeof MessageChannel === 'function') {
+      const channel = new MessageChannel();
+      channel.port1.onmessage = () => {
+        channel.port1.close();
+        resolve();
+      };
+      channel.port2.postMessage(0);
+    } else {
+      setTimeout(resolve, 0);
+    }
+  });
+  if (signal?.aborted) throw aborted_error(signal, 'the request was aborted before it was sent');
+}
+
+// Points checked or written per slice before the event loop gets a turn.
+const SLICE = 8192;
+
+/**
+ * JSON.stringify(request), in slices of SLICE points with pause() between them, so that a large
+ * point set can be aborted while it is being written. `request` holds the point members first
+ * (points, or x and y), then anything else; the text is the one JSON.stringify gives.
+ * @param {Record<string, unknown>} request
+ * @param {AbortSignal | undefined} signal
+ */
+async function request_json(request, signal) {
+  const parts = [];
+  for (const [key, value] of Object.entries(request)) {
+    const member = `${JSON.stringify(key)}:`;
+    if ((key === 'points' || key === 'x' || key === 'y') && Array.isArray(value) && value.length > SLICE) {
+      const slices = [];
+      for (let from = 0; from < value.length; from += SLICE) {
+        slices.push(JSON.stringify(value.slice(from, from + SLICE)).slice(1, -1));
+        await pause(signal);
+      }
+      parts.push(`${member}[${slices.join(',')}]`);
+    } else {
+      parts.push(member + JSON.stringify(value));
+    }
+  }
+  return `{${parts.join(',')}}`;
+}
+
+/**
  * One call to the API: attempts, retries and one deadline for all of them.
  *
  * @param {object} settings the client's settings (baseUrl, token, timeoutMs, retries, fetch)
@@ -393,9 +464,7 @@ async function call(settings, request) {
     controller.abort(user_signal.reason);
   };
   if (user_signal) {
-    if (user_signal.aborted) {
-      throw new Connect2DError('the request was aborted before it was sent', { code: ABORTED, cause: user_signal.reason });
-    }
+    if (user_signal.aborted) throw aborted_error(user_signal, 'the request was aborted before it was sent');
     user_signal.addEventListener('abort', on_user_abort, { once: true });
   }
   const limited = Number.isFinite(settings.timeoutMs) && settings.timeoutMs > 0;
@@ -407,9 +476,12 @@ async function call(settings, request) {
     }, settings.timeoutMs)
     : undefined;
 
-  const stopped = (cause) => why === TIMEOUT
-    ? new Connect2DError(`no answer from ${url} within ${settings.timeoutMs} ms`, { code: TIMEOUT, cause })
-    : new Connect2DError('the request was aborted', { code: ABORTED, cause: user_signal?.reason ?? cause });
+  const stopped = (cause) => {
+    if (why === TIMEOUT) {
+      return new Connect2DError(`no answer from ${url} within ${settings.timeoutMs} ms`, { code: TIMEOUT, cause });
+    }
+    return aborted_error(user_signal, 'the request was aborted', cause);
+  };
 
   // Called as a plain function: browsers refuse window.fetch called as a method of another
   // object ("Illegal invocation").
@@ -472,6 +544,12 @@ async function call(settings, request) {
  */
 function client_settings({ baseUrl = '', token, timeoutMs = 30000, retries = 2, fetch = globalThis.fetch } = {}) {
   if (typeof baseUrl !== 'string') throw invalid_option('invalid_option', 'baseUrl', 'baseUrl must be a string (empty: the same origin)');
+  // Without a scheme, "127.0.0.1:8080" is no URL to fetch, and each attempt would fail as if the
+  // server were down.
+  if (baseUrl !== '' && !baseUrl.startsWith('/') && !/^https?:\/\/[^/]/i.test(baseUrl)) {
+    throw invalid_option('invalid_option', 'baseUrl',
+      `baseUrl ${JSON.stringify(baseUrl)} is not an http:// or https:// URL (nor '' for the page's own origin, or a path on it such as '/api')`);
+  }
   if (token !== undefined && token !== null && typeof token !== 'string') throw invalid_option('invalid_option', 'token', 'token must be a string');
   if (typeof timeoutMs !== 'number' || Number.isNaN(timeoutMs) || timeoutMs < 0) {
     throw invalid_option('invalid_option', 'timeoutMs', 'timeoutMs must be a number of milliseconds (0 or Infinity: no limit)');
@@ -485,8 +563,9 @@ async function reconstruct_with(settings, points, options, accepted_settings) {
   if (options === null || typeof options !== 'object') {
     throw invalid_option('invalid_option', 'options', `options is ${describe(options)}; expected an object`);
   }
-  const members = points_body(points);
+  if (options.signal?.aborted) throw aborted_error(options.signal, 'the request was aborted before it was sent');
   const { body, format } = reconstruct_options(options, accepted_settings);
+  const members = await points_body(points, options.signal);
   const request = Object.keys(body).length > 0 ? { ...members, options: body } : members;
   const query = new URLSearchParams();
   if (format === 'geojson') query.set('format', 'geojson');
@@ -498,7 +577,7 @@ async function reconstruct_with(settings, points, options, accepted_settings) {
       'Content-Type': 'application/json',
       Accept: format === 'geojson' ? 'application/geo+json' : 'application/json',
     },
-    body: JSON.stringify(request),
+    body: await request_json(request, options.signal),
     signal: options.signal,
   });
 }

@@ -227,6 +227,60 @@ test('retries: 0 makes exactly one attempt', async (t) => {
   assert.equal(server.requests.length, 1);
 });
 
+test('aborts are AbortErrors and timeouts TimeoutErrors, as fetch names them, AbortSignal.timeout() included', async (t) => {
+  const server = await fakeServer(t, silent);
+  const controller = new AbortController();
+  const pending = createClient({ baseUrl: server.url, timeoutMs: 0 }).reconstruct(square, { signal: controller.signal });
+  await waitFor(() => server.requests.length === 1);
+  controller.abort();
+  await assert.rejects(pending, isError('aborted', 0, (e) => assert.equal(e.name, 'AbortError')));
+  await assert.rejects(createClient({ baseUrl: server.url, timeoutMs: 100 }).reconstruct(square),
+    isError('timeout', 0, (e) => assert.equal(e.name, 'TimeoutError')));
+  await assert.rejects(createClient({ baseUrl: server.url, timeoutMs: 0 }).reconstruct(square, { signal: AbortSignal.timeout(100) }),
+    isError('timeout', 0, (e) => assert.equal(e.name, 'TimeoutError')));
+  await assert.rejects(createClient({ baseUrl: server.url }).reconstruct(square, { signal: AbortSignal.abort() }),
+    isError('aborted', 0, (e) => assert.equal(e.name, 'AbortError')));
+  await assert.rejects(reconstruct(square, { baseUrl: server.url, timeoutMs: 50 }), (e) => e.name === 'TimeoutError');
+});
+
+test('a large point set can be aborted while it is checked and written, before anything is sent', async () => {
+  const points = Array.from({ length: 200000 }, (_, i) => [Math.cos(i), Math.sin(i) + i * 1e-6]);
+  let sent = 0;
+  const fetch = () => {
+    ++sent;
+    return new Promise(() => {});
+  };
+  const controller = new AbortController();
+  const pending = createClient({ baseUrl: 'http://127.0.0.1:1', fetch, timeoutMs: 0 }).reconstruct(points, { signal: controller.signal });
+  // The call has run up to its first pause for the event loop: an abort now is seen there.
+  controller.abort();
+  await assert.rejects(pending, isError('aborted', 0, (e) => assert.equal(e.name, 'AbortError')));
+  assert.equal(sent, 0);
+});
+
+test('a large point set is written as JSON.stringify writes it', async () => {
+  const points = Array.from({ length: 30000 }, (_, i) => [i / 7, -i / 3]);
+  const objects = points.slice(0, 20000).map(([x, y]) => ({ x, y }));
+  const bodies = [];
+  const fetch = async (url, init) => {
+    bodies.push(init.body);
+    return new Response(JSON.stringify(ANSWER), { status: 200, headers: { 'Content-Type': 'application/json' } });
+  };
+  const client = createClient({ baseUrl: 'http://127.0.0.1:1', fetch });
+  await client.reconstruct(points, { mode: 'components', times: false });
+  await client.reconstruct(objects);
+  assert.equal(bodies[0], JSON.stringify({ points, options: { mode: 'components', times: false } }));
+  assert.equal(bodies[1], JSON.stringify({ x: objects.map((p) => p.x), y: objects.map((p) => p.y) }));
+});
+
+test('a base URL without http:// or https:// is refused when the client is made, not retried as a network error', () => {
+  for (const baseUrl of ['127.0.0.1:8080', 'localhost:8080/', 'ftp://example.org', 'http://', 'example.org']) {
+    assert.throws(() => createClient({ baseUrl }), (e) => e instanceof Connect2DError && e.code === 'invalid_option' &&
+      e.details.field === 'baseUrl' && e.message.includes(JSON.stringify(baseUrl)), baseUrl);
+  }
+  for (const baseUrl of ['', '/api', 'http://127.0.0.1:8080', 'HTTPS://example.org/connect2d/']) createClient({ baseUrl });
+});
+
 /** Resolves once `condition()` holds; the test's own timeout bounds the wait. */
 async function waitFor(condition) {
   while (!condition()) await new Promise((resolve) => setTimeout(resolve, 10));

@@ -47,6 +47,18 @@ export async function usage(file: File): Promise<void> {
     if (f.properties.role === 'outer') console.log(f.properties.holes.map((h) => h.curve), f.properties.parent);
   }
   console.log(geo.features[0]?.properties.role, rings, image.image.width, ends, used);
+  const length: number = result.stats.boundary_length;
+  const engine: 'subdiv2d' | 'cgal' = result.stats.engine;
+  const took: number | undefined = result.stats.times_ms?.total;
+  console.log(length, engine, took);
+  const format: 'json' | 'geojson' = Math.random() < 0.5 ? 'json' : 'geojson';
+  const either: Result | FeatureCollection = await client.reconstruct([[0, 0]], { format });
+  if ('features' in either) console.log(either.features.length); else console.log(either.curves.length);
+  try {
+    await client.reconstruct([[0, 0]], { signal: AbortSignal.timeout(10) });
+  } catch (e) {
+    if (e instanceof Connect2DError && (e.name === 'AbortError' || e.name === 'TimeoutError')) console.log(e.code);
+  }
 
   // @ts-expect-error not a mode
   await client.reconstruct([[0, 0]], { mode: 'all' });
@@ -54,6 +66,11 @@ export async function usage(file: File): Promise<void> {
   await client.reconstruct([[0, 0]], { baseUrl: 'http://elsewhere' });
   // @ts-expect-error not an image parameter
   await client.reconstructImage(file, { largestOnly: true });
+  // @ts-expect-error a union format is not known to give a Result
+  const notSure: Result = await client.reconstruct([[0, 0]], { format });
+  console.log(notSure);
+  // @ts-expect-error stats are declared, not any record
+  console.log(result.stats.no_such_count.toFixed());
   // @ts-expect-error points are numbers
   await client.reconstruct([['0', '0']]);
 }
