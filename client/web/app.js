@@ -18,7 +18,6 @@ const IMAGE_TYPES = /^image\/(png|jpeg|bmp|x-ms-bmp|tiff|webp)$/;
 const IMAGE_NAMES = /\.(png|jpe?g|bmp|tiff?|webp)$/i;
 
 const $ = (id) => document.getElementById(id);
-const round = (v) => Math.round(v * 1000) / 1000;
 
 const ui = {
   svg: $('canvas'),
@@ -493,11 +492,14 @@ function loadImage(file) {
   setPoints([], { flipY: false, fit: false, picture });
 }
 
+// The first line of copied picture points: pixel coordinates, y down (see copy-points).
+const Y_DOWN_COMMENT = '# pixel coordinates, y down';
+
 function loadText(text) {
   try {
     const points = parsePoints(text);
     if (points.length === 0) throw new PointFileError('no points in it');
-    setPoints(points);
+    setPoints(points, { flipY: !text.trimStart().startsWith(Y_DOWN_COMMENT) });
   } catch (error) {
     showError(error);
   }
@@ -553,8 +555,13 @@ $('points-form').addEventListener('submit', (event) => {
   loadText(ui.pointsText.value);
 });
 
+// Every coordinate as the shortest decimal that reads back as the same number (rounding them would
+// move points and change the curve); points of a picture carry the comment that says they are
+// pixel coordinates with y down, so that loading the text back does not turn them upside down.
 $('copy-points').addEventListener('click', () => {
-  ui.pointsText.value = state.points.map(([x, y]) => `${round(x)} ${round(y)}`).join('\n');
+  const lines = state.points.map(([x, y]) => `${x} ${y}`);
+  if (!state.flipY) lines.unshift(Y_DOWN_COMMENT);
+  ui.pointsText.value = lines.join('\n');
   ui.pointsText.focus();
 });
 

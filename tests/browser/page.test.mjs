@@ -706,6 +706,40 @@ describe('page', () => {
     await page.close();
   });
 
+  test('copied points are the points: every digit, and a picture\'s come back right side up', async () => {
+    const { page, seen } = await open();
+    const exact = [[0.1234567891234, 1e-7], [10.000000000001, 0], [10, 10.5], [1 / 3, 10]];
+    await paste(page, exact.map((p) => p.join(' ')).join('\n'));
+    let r = await expectDrawnAsAnswered(page, seen);
+    assert.deepEqual(r.sent, exact);
+    await page.click('details.text-entry summary');
+    await page.click('#copy-points');
+    assert.deepEqual((await page.inputValue('#points-text')).split('\n').map((l) => l.split(' ').map(Number)), exact);
+    await page.click('#points-form button[type=submit]');
+    r = await expectDrawnAsAnswered(page, seen);
+    assert.deepEqual(r.sent, exact);
+
+    await dropFile(page, { bytes: framePng(), name: 'frame.png', type: 'image/png' });
+    const sampled = await until(async () => {
+      const last = seen.exchanges.at(-1);
+      if (!last?.url.includes('/v1/reconstruct/image')) return false;
+      await expectDrawnAsAnswered(page, seen, { flipY: false, points: last.body.points });
+      return last.body.points;
+    }, 'the picture\'s boundary');
+    await page.click('#copy-points');
+    const text = await page.inputValue('#points-text');
+    assert.match(text, /^# pixel coordinates, y down\n/);
+    await page.click('#points-form button[type=submit]');
+    r = await until(async () => {
+      const last = seen.exchanges.at(-1);
+      if (!last?.url.endsWith('/v1/reconstruct')) return false;
+      return expectDrawnAsAnswered(page, seen, { flipY: false });
+    }, 'the copied picture points');
+    assert.deepEqual(r.sent, sampled);
+    await expectClean(page, seen);
+    await page.close();
+  });
+
   test('the keyboard alone adds and removes points', async () => {
     const { page, seen } = await open();
     await page.focus('#canvas');
