@@ -30,6 +30,7 @@ const ui = {
   cursor: $('cursor'),
   empty: $('empty-state'),
   busy: $('busy'),
+  hint: $('hint'),
   message: $('message'),
   messageText: $('message-text'),
   messageCode: $('message-code'),
@@ -107,7 +108,11 @@ async function run() {
   const points = state.points.slice();
   const mode = ui.mode.value;
   // One or two points are a curve only in curves mode; the other modes need three.
-  if (!state.pictureIsSource && points.length < (mode === 'curves' ? 1 : 3)) {
+  const needed = mode === 'curves' ? 1 : 3;
+  showHint(!state.pictureIsSource && points.length > 0 && points.length < needed
+    ? `${points.length === 1 ? 'One point' : 'Two points'}: add ${needed - points.length} more for a closed curve (curves mode joins one or two)`
+    : '');
+  if (!state.pictureIsSource && points.length < needed) {
     state.result = null;
     state.sentPoints = points;
     ui.busy.hidden = true;
@@ -143,6 +148,7 @@ async function run() {
     }
     state.result = result;
     state.resultMode = result.mode ?? mode;  // a picture's answer names the mode it used
+    setServerState(true);
     hideMessage();
     render();
     showNumbers(result, roundTrip);
@@ -152,6 +158,12 @@ async function run() {
     state.result = null;
     render();
     showNumbers(null, null);
+    // No answer at all: the header says so instead of the last health check's "server ok".
+    if (error instanceof Connect2DError && error.status === 0 && ['network_error', 'timeout'].includes(error.code)) {
+      setServerState(false);
+    } else if (error instanceof Connect2DError && error.status > 0) {
+      setServerState(true);
+    }
     showError(error);
   } finally {
     if (pending === controller) {
@@ -207,6 +219,16 @@ function showMessage(text, code, kind = 'error') {
 
 function hideMessage() {
   ui.message.hidden = true;
+}
+
+function showHint(text) {
+  ui.hint.textContent = text;
+  ui.hint.hidden = !text;
+}
+
+function setServerState(answering) {
+  ui.server.textContent = answering ? 'server ok' : 'server unreachable';
+  ui.server.dataset.state = answering ? 'ok' : 'down';
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -664,11 +686,9 @@ $('download-svg').addEventListener('click', async () => {
 async function checkServer() {
   try {
     const health = await client.health();
-    ui.server.textContent = `server ${health.status}`;
-    ui.server.dataset.state = 'ok';
+    setServerState(health.status === 'ok');
   } catch (error) {
-    ui.server.textContent = 'server unreachable';
-    ui.server.dataset.state = 'down';
+    setServerState(false);
     showError(error);
   }
 }

@@ -492,8 +492,12 @@ describe('page', () => {
     await until(async () => (await drawing(page)).points.length === 2, 'two points drawn');
     await page.waitForTimeout(300);  // well past the page's debounce
     assert.equal(seen.exchanges.filter((e) => e.request?.points).length, 0, 'single mode needs three points');
+    // Said over the drawing, where the user is clicking, and gone once the points make a curve.
+    assert.ok(await page.locator('#hint').isVisible());
+    assert.match(await page.locator('#hint').textContent(), /Two points: add 1 more/);
     await page.selectOption('#mode', 'curves');
     const r = await expectDrawnAsAnswered(page, seen);
+    assert.ok(await page.locator('#hint').isHidden());
     assert.equal(r.sent.length, 2);
     assert.equal(seen.exchanges.at(-1).request.options.mode, 'curves');
     assert.deepEqual(r.answer.curves, [{ closed: false, indices: [0, 1], parent: null, role: 'open' }]);
@@ -736,6 +740,26 @@ describe('page', () => {
       return expectDrawnAsAnswered(page, seen, { flipY: false });
     }, 'the copied picture points');
     assert.deepEqual(r.sent, sampled);
+    await expectClean(page, seen);
+    await page.close();
+  });
+
+  test('a server that stops answering is shown in the header, and a message never moves the drawing', async () => {
+    const { page, seen } = await open();
+    await until(async () => (await page.textContent('#server-status')) === 'server ok', 'the first health check');
+    const before = await page.locator('#canvas').boundingBox();
+    await page.route('**/v1/reconstruct', (route) => route.abort('connectionrefused'));
+    await clickPoints(page, PENTAGON);
+    await until(async () => (await page.textContent('#server-status')) === 'server unreachable', 'the header saying so');
+    assert.ok(await page.locator('#message').isVisible());
+    assert.equal(await page.textContent('#message-code'), 'network_error');
+    assert.deepEqual(await page.locator('#canvas').boundingBox(), before, 'the drawing stays where it was');
+    await page.unroute('**/v1/reconstruct');
+    await clickPoints(page, [[0.5, 0.5]]);
+    await expectDrawnAsAnswered(page, seen);
+    await until(async () => (await page.textContent('#server-status')) === 'server ok', 'the header back to ok');
+    assert.ok(await page.locator('#message').isHidden());
+    seen.errors.length = 0;  // the refused requests are logged by the browser
     await expectClean(page, seen);
     await page.close();
   });
