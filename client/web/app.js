@@ -527,9 +527,36 @@ function loadText(text) {
   }
 }
 
+// The first bytes of picture formats the server does not read, which would otherwise be read as
+// a point file and reported as garbled text.
+const OTHER_PICTURES = [
+  ['GIF', [0x47, 0x49, 0x46, 0x38]],
+  ['ICO', [0x00, 0x00, 0x01, 0x00]],
+  ['HEIC or AVIF', [null, null, null, null, 0x66, 0x74, 0x79, 0x70]],
+  ['PDF', [0x25, 0x50, 0x44, 0x46]],
+];
+
 async function loadFile(file) {
-  if (isImage(file)) loadImage(file);
-  else loadText(await file.text());
+  if (isImage(file)) {
+    loadImage(file);
+    return;
+  }
+  const head = new Uint8Array(await file.slice(0, 16).arrayBuffer());
+  const known = OTHER_PICTURES.find(([, magic]) => magic.every((b, i) => b === null || head[i] === b));
+  const name = file.name || 'the file';
+  if (known || /^image\//.test(file.type)) {
+    const what = known ? `a ${known[0]} file` : `a ${file.type} picture`;
+    showMessage(`${name} is ${what}, which is not read here: use a PNG, JPEG, BMP, TIFF or WebP picture, or a point file`,
+      'unsupported_format');
+    return;
+  }
+  // A point file is text: bytes that are not (NUL, other control characters) say it is something else.
+  if (head.some((b) => b === 0 || (b < 0x09) || (b > 0x0d && b < 0x20 && b !== 0x1b))) {
+    showMessage(`${name} is neither a point file (text or JSON) nor a picture this page reads (PNG, JPEG, BMP, TIFF, WebP)`,
+      'bad_file');
+    return;
+  }
+  loadText(await file.text());
 }
 
 ui.fileInput.addEventListener('change', () => {

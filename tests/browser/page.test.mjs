@@ -764,6 +764,22 @@ describe('page', () => {
     await page.close();
   });
 
+  test('a picture in a format the server does not read, or a binary file, is named as such, not shown as garbage', async () => {
+    const { page, seen } = await open();
+    const gif = [...new TextEncoder().encode('GIF89a'), 1, 0, 1, 0, 0x80, 0, 0, 0xff, 0xff, 0xff, 0, 0, 0, 0x21, 0xf9];
+    await dropFile(page, { bytes: gif, name: 'anim.gif', type: 'image/gif' });
+    await until(async () => page.locator('#message').isVisible(), 'the message');
+    assert.match(await page.textContent('#message-text'), /^anim\.gif is a GIF file, which is not read here: use a PNG, JPEG/);
+    assert.equal(await page.textContent('#message-code'), 'unsupported_format');
+    await dropFile(page, { bytes: gif, name: 'renamed.txt', type: 'text/plain' });
+    await until(async () => /renamed\.txt is a GIF file/.test(await page.textContent('#message-text')), 'the renamed GIF');
+    await dropFile(page, { bytes: [0x7f, 0x45, 0x4c, 0x46, 2, 1, 1, 0, 0, 0], name: 'program', type: '' });
+    await until(async () => /program is neither a point file/.test(await page.textContent('#message-text')), 'the binary');
+    assert.equal(seen.exchanges.length, 0, 'nothing was sent');
+    await expectClean(page, seen);
+    await page.close();
+  });
+
   test('the keyboard alone adds and removes points', async () => {
     const { page, seen } = await open();
     await page.focus('#canvas');
