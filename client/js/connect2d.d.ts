@@ -87,6 +87,11 @@ export interface ImageParams {
   max_points?: number;
   canny_low?: number;
   canny_high?: number;
+  /** The same as largest_only, max_points, canny_low and canny_high (one spelling or the other, not both). */
+  largestOnly?: boolean;
+  maxPoints?: number;
+  cannyLow?: number;
+  cannyHigh?: number;
   /** Up to 2^63 - 1: pass a bigint or a string of digits beyond Number.MAX_SAFE_INTEGER. */
   seed?: number | bigint | string;
   times?: boolean;

@@ -228,37 +228,45 @@ const IMAGE_PARAMETERS = {
   format: 'format',
 };
 
+// The camelCase spellings JavaScript code tends to use, for the API's snake_case names.
+const CAMEL_CASE = { largestOnly: 'largest_only', maxPoints: 'max_points', cannyLow: 'canny_low', cannyHigh: 'canny_high' };
+
 /**
  * The query string of an image request. Types are checked here; ranges (threshold within 0-255,
- * canny_low at most canny_high, ...) are the server's to judge, so that there is one rule.
+ * canny_low at most canny_high, ...) are the server's to judge, so that there is one rule. A
+ * parameter may be given in camelCase (largestOnly) as well as the API's snake_case, not both.
  */
 function image_query(params, accepted_settings) {
   const query = new URLSearchParams();
-  for (const [name, value] of Object.entries(params)) {
-    if (value === undefined || name === 'signal' || accepted_settings.includes(name)) continue;
-    const kind = IMAGE_PARAMETERS[name];
+  for (const [given, value] of Object.entries(params)) {
+    if (value === undefined || given === 'signal' || accepted_settings.includes(given)) continue;
+    const name = CAMEL_CASE[given] ?? given;
+    if (name !== given && params[name] !== undefined) {
+      throw invalid_option('invalid_parameter', given, `${given} and ${name} are the same parameter: give one of them`);
+    }
+    const kind = IMAGE_PARAMETERS[name];  // errors name the parameter as given
     const code = 'invalid_parameter';
     switch (kind) {
-      case 'method': check_enum(code, name, value, IMAGE_METHODS); break;
-      case 'mode': check_enum(code, name, value, MODES); break;
-      case 'format': check_enum(code, name, value, FORMATS); break;
-      case 'boolean': check_boolean(code, name, value); break;
+      case 'method': check_enum(code, given, value, IMAGE_METHODS); break;
+      case 'mode': check_enum(code, given, value, MODES); break;
+      case 'format': check_enum(code, given, value, FORMATS); break;
+      case 'boolean': check_boolean(code, given, value); break;
       case 'number':
-        if (typeof value !== 'number' || !Number.isFinite(value)) throw invalid_option(code, name, `${name} must be a finite number, not ${describe(value)}`);
+        if (typeof value !== 'number' || !Number.isFinite(value)) throw invalid_option(code, given, `${given} must be a finite number, not ${describe(value)}`);
         break;
       case 'integer':
-        if (!Number.isSafeInteger(value)) throw invalid_option(code, name, `${name} must be a whole number, not ${describe(value)}`);
+        if (!Number.isSafeInteger(value)) throw invalid_option(code, given, `${given} must be a whole number, not ${describe(value)}`);
         break;
       case 'seed':
         // Seeds go up to 2^63 - 1, beyond what a number holds exactly: a bigint or a decimal
         // string carries them whole.
         if (!((Number.isSafeInteger(value) && value >= 0) || (typeof value === 'bigint' && value >= 0n) ||
               (typeof value === 'string' && /^[0-9]+$/.test(value)))) {
-          throw invalid_option(code, name, `seed must be a whole number from 0, as a number, a bigint or a string of digits, not ${describe(value)}`);
+          throw invalid_option(code, given, `seed must be a whole number from 0, as a number, a bigint or a string of digits, not ${describe(value)}`);
         }
         break;
       default:
-        throw invalid_option(code, name, `${name} is not a parameter of the image endpoint; known: ${Object.keys(IMAGE_PARAMETERS).join(', ')}, signal`);
+        throw invalid_option(code, given, `${given} is not a parameter of the image endpoint; known: ${Object.keys(IMAGE_PARAMETERS).join(', ')}, signal`);
     }
     query.set(name, String(value));
   }

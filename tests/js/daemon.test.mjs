@@ -225,6 +225,12 @@ describe('against connect2d-server', () => {
     const edges = await client.reconstructImage(png, { method: 'edges', canny_low: 50, canny_high: 150, max_points: 500, times: false });
     assert.equal(edges.sampling.method, 'edges');
     assert.deepEqual(edges.sampling.canny, [50, 150]);
+    // The camelCase spellings are the same parameters.
+    const camel = await client.reconstructImage(png, { method: 'edges', cannyLow: 50, cannyHigh: 150, maxPoints: 500, times: false });
+    assert.deepEqual(camel, edges);
+    assert.deepEqual(await client.reconstructImage(png, { largestOnly: true, spacing: 4, mode: 'single', times: false }), largest);
+    await assert.rejects(client.reconstructImage(png, { largestOnly: true, largest_only: false }),
+      (e) => e.code === 'invalid_parameter' && /largestOnly and largest_only/.test(e.message));
     const thresholded = await reconstructImage(grayPng(32, 32, (x, y) => ((x - 16) ** 2 + (y - 16) ** 2 < 100 ? 200 : 40)), {
       baseUrl: daemon.url,
       threshold: 100,

@@ -61,7 +61,10 @@ test('the Client interface lists exactly the methods createClient() returns', ()
 test('ImageParams are the image endpoint\'s query parameters, plus signal', () => {
   const op = openapi.paths['/v1/reconstruct/image'].post;
   const query = op.parameters.filter((p) => p.in === 'query');
-  assert.deepEqual(sorted(members('ImageParams')), sorted([...query.map((p) => p.name), 'signal']));
+  // The snake_case names are the API's; the camelCase ones are their aliases.
+  const camel = (name) => name.replace(/_([a-z])/g, (_, c) => c.toUpperCase());
+  const aliases = query.map((p) => camel(p.name)).filter((name) => !query.some((p) => p.name === name));
+  assert.deepEqual(sorted(members('ImageParams')), sorted([...query.map((p) => p.name), ...aliases, 'signal']));
   for (const p of query) {
     if (p.schema.enum) assert.deepEqual(sorted(unionOf('ImageParams', p.name)), sorted(p.schema.enum), p.name);
   }
@@ -93,7 +96,8 @@ test('the module accepts every declared option, parameter and setting', async ()
     method: 'edges', mode: 'single', threshold: 10, invert: true, largest_only: true, spacing: 2, max_points: 10,
     canny_low: 1, canny_high: 2, seed: 5, times: false, format: 'json', signal: new AbortController().signal,
   };
-  assert.deepEqual(sorted(members('ImageParams')), sorted(Object.keys(params)));
+  const camel = { largestOnly: true, maxPoints: 10, cannyLow: 1, cannyHigh: 2 };
+  assert.deepEqual(sorted(members('ImageParams')), sorted([...Object.keys(params), ...Object.keys(camel)]));
 
   await connect2d.createClient(settings).reconstruct(square, options);
   await connect2d.reconstruct(square, { ...settings, ...options });

@@ -64,8 +64,9 @@ export async function usage(file: File): Promise<void> {
   await client.reconstruct([[0, 0]], { mode: 'all' });
   // @ts-expect-error a client setting belongs to createClient()
   await client.reconstruct([[0, 0]], { baseUrl: 'http://elsewhere' });
+  await client.reconstructImage(file, { largestOnly: true, maxPoints: 5000 });
   // @ts-expect-error not an image parameter
-  await client.reconstructImage(file, { largestOnly: true });
+  await client.reconstructImage(file, { largest: true });
   // @ts-expect-error a union format is not known to give a Result
   const notSure: Result = await client.reconstruct([[0, 0]], { format });
   console.log(notSure);

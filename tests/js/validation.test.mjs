@@ -134,7 +134,9 @@ test('image parameters are checked by name and type', async () => {
     [{ invert: 'true' }, 'invert'],
     [{ seed: -1 }, 'seed'],
     [{ seed: '12a' }, 'seed'],
-    [{ largestOnly: true }, 'largestOnly'],
+    [{ largest: true }, 'largest'],
+    [{ largestOnly: 'yes' }, 'largestOnly'],
+    [{ maxPoints: 2.5 }, 'maxPoints'],
   ];
   for (const [params, field] of cases) {
     await rejectsWith(client.reconstructImage(png, params), 'invalid_parameter', (e) => assert.equal(e.details.field, field));
