@@ -31,6 +31,7 @@ const ui = {
   empty: $('empty-state'),
   busy: $('busy'),
   hint: $('hint'),
+  stagesNote: $('stages-note'),
   message: $('message'),
   messageText: $('message-text'),
   messageCode: $('message-code'),
@@ -152,6 +153,7 @@ async function run() {
     hideMessage();
     render();
     showNumbers(result, roundTrip);
+    showHint(resultHint(result));
   } catch (error) {
     if (controller.signal.aborted || error?.code === 'aborted') return;
     if (mine !== generation) return;
@@ -221,6 +223,20 @@ function hideMessage() {
   ui.message.hidden = true;
 }
 
+// What the user should know about an answer that the drawing alone does not say.
+function resultHint(result) {
+  const parts = [];
+  const uncovered = result.uncovered?.length ?? 0;
+  const outliers = result.outliers?.length ?? 0;
+  if (uncovered > 0) {
+    parts.push(`${uncovered} point${uncovered === 1 ? '' : 's'} could not be put on a curve (ringed): the sampling may be too uneven there`);
+  }
+  if (outliers > 0) {
+    parts.push(`${outliers} stray point${outliers === 1 ? '' : 's'} far from every curve left off the curves`);
+  }
+  return parts.join('; ');
+}
+
 function showHint(text) {
   ui.hint.textContent = text;
   ui.hint.hidden = !text;
@@ -246,6 +262,9 @@ function setViewBox() {
 
 function render() {
   setViewBox();
+  // The image endpoint gives no stages: say so instead of toggles that do nothing.
+  for (const s of STAGES) ui.stageToggles[s.key].disabled = state.pictureIsSource;
+  ui.stagesNote.hidden = !state.pictureIsSource;
   const unit = 1 / pixelsPerUnit();
   const flip = state.flipY;
   const pts = state.points;

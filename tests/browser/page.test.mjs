@@ -604,6 +604,9 @@ describe('page', () => {
     assert.ok(Math.min(...xs) > 10 && Math.max(...xs) < 54, `x from ${Math.min(...xs)} to ${Math.max(...xs)}`);
     assert.equal(await page.inputValue('#mode'), 'components');
     assert.equal((await numbers(page)).points, String(r.answer.points.length));
+    // The image endpoint gives no stages: the toggles say so rather than do nothing.
+    assert.ok(await page.locator('#show-stage-bc0').isDisabled());
+    assert.ok(await page.locator('#stages-note').isVisible());
     assert.ok(await page.locator('#empty-state').isHidden());
     await page.screenshot({ path: path.join(OUT, 'picture.png') });
     await expectClean(page, seen);
@@ -776,6 +779,20 @@ describe('page', () => {
     await dropFile(page, { bytes: [0x7f, 0x45, 0x4c, 0x46, 2, 1, 1, 0, 0, 0], name: 'program', type: '' });
     await until(async () => /program is neither a point file/.test(await page.textContent('#message-text')), 'the binary');
     assert.equal(seen.exchanges.length, 0, 'nothing was sent');
+    await expectClean(page, seen);
+    await page.close();
+  });
+
+  test('stray points left off the curve are said in words over the drawing', async () => {
+    const { page, seen } = await open();
+    const ring = Array.from({ length: 60 }, (_, k) => [100 * Math.cos(k * Math.PI / 30), 100 * Math.sin(k * Math.PI / 30)]);
+    await paste(page, [...ring, [400, 400]].map((p) => p.join(' ')).join('\n'));
+    const r = await expectDrawnAsAnswered(page, seen);
+    assert.deepEqual(r.answer.outliers, [60]);
+    assert.match(await page.textContent('#hint'), /^1 stray point far from every curve left off the curves$/);
+    await paste(page, ring.map((p) => p.join(' ')).join('\n'));
+    await expectDrawnAsAnswered(page, seen);
+    await until(async () => page.locator('#hint').isHidden(), 'no hint for a clean answer');
     await expectClean(page, seen);
     await page.close();
   });
