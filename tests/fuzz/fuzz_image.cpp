@@ -9,6 +9,8 @@
 #include <cstdio>
 #include <string_view>
 
+#include <opencv2/core/utility.hpp>
+
 #include "connect2d/invariants.hpp"
 #include "connect2d/sampling/sampling.hpp"
 
@@ -44,6 +46,14 @@ void check(std::string_view bytes, const sampling::SamplingOptions& options, Hea
 }
 
 }  // namespace
+
+// OpenCV's thread pool off: one input at a time needs no workers, and worker threads alive at exit
+// can make LeakSanitizer's final check fail ("Tracer caught signal 11"), a known intermittent
+// fault of its stop-the-world step, with no leak involved.
+extern "C" int LLVMFuzzerInitialize(int*, char***) {
+  cv::setNumThreads(0);
+  return 0;
+}
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   const std::string_view bytes(reinterpret_cast<const char*>(data), size);
