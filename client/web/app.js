@@ -234,7 +234,32 @@ function resultHint(result) {
   if (outliers > 0) {
     parts.push(`${outliers} stray point${outliers === 1 ? '' : 's'} far from every curve left off the curves`);
   }
+  const long = longEdges(result);
+  if (long > 0) {
+    parts.push(`${long} edge${long === 1 ? ' is' : 's are'} over ${LONG_EDGE} times the usual length: the sampling may be too uneven there`);
+  }
   return parts.join('; ');
+}
+
+// An edge this many times the median edge of the answer is a jump over a gap in the samples.
+const LONG_EDGE = 6;
+
+// How many curve edges are that long, when there are enough points for a median to mean something.
+function longEdges(result) {
+  const points = state.sentPoints;
+  const lengths = [];
+  for (const curve of result.curves) {
+    const n = curve.indices.length;
+    for (let k = 0; k + (curve.closed ? 0 : 1) < n; ++k) {
+      const a = points[curve.indices[k]];
+      const b = points[curve.indices[(k + 1) % n]];
+      if (a && b) lengths.push(Math.hypot(a[0] - b[0], a[1] - b[1]));
+    }
+  }
+  if (lengths.length < 20) return 0;
+  const sorted = [...lengths].sort((x, y) => x - y);
+  const median = sorted[Math.floor(sorted.length / 2)];
+  return median > 0 ? lengths.filter((l) => l > LONG_EDGE * median).length : 0;
 }
 
 function showHint(text) {

@@ -793,6 +793,11 @@ describe('page', () => {
     await paste(page, ring.map((p) => p.join(' ')).join('\n'));
     await expectDrawnAsAnswered(page, seen);
     await until(async () => page.locator('#hint').isHidden(), 'no hint for a clean answer');
+    // A quarter of the ring without samples: the curve jumps the gap, and the page says so.
+    const gapped = ring.filter((_, k) => k < 45);
+    await paste(page, gapped.map((p) => p.join(' ')).join('\n'));
+    await expectDrawnAsAnswered(page, seen);
+    await until(async () => /1 edge is over 6 times the usual length/.test(await page.textContent('#hint')), 'the long edge said');
     await expectClean(page, seen);
     await page.close();
   });
