@@ -31,6 +31,8 @@ const ui = {
   empty: $('empty-state'),
   busy: $('busy'),
   hint: $('hint'),
+  undo: $('undo'),
+  redo: $('redo'),
   stagesNote: $('stages-note'),
   message: $('message'),
   messageText: $('message-text'),
@@ -425,7 +427,42 @@ function editing() {
   if (state.pictureIsSource) state.pictureIsSource = false;
 }
 
-function setPoints(points, { flipY = true, fit = true, picture = null } = {}) {
+// Undo and redo: the points (and which way y points) before each edit. A picture is not kept: undo
+// past loading one gives back the points that were there before, without it.
+const HISTORY_LIMIT = 200;
+const history = { past: [], future: [] };
+
+function snapshot() {
+  return { points: state.points.map((p) => [p[0], p[1]]), flipY: state.flipY };
+}
+
+// Before an edit: what it changes can be given back.
+function remember(before = snapshot()) {
+  history.past.push(before);
+  if (history.past.length > HISTORY_LIMIT) history.past.shift();
+  history.future.length = 0;
+  updateHistoryButtons();
+}
+
+function travel(from, to) {
+  const step = from.pop();
+  if (!step) return;
+  to.push(snapshot());
+  pending?.abort();
+  setPoints(step.points, { flipY: step.flipY, fit: false, record: false });
+  updateHistoryButtons();
+}
+
+const undo = () => travel(history.past, history.future);
+const redo = () => travel(history.future, history.past);
+
+function updateHistoryButtons() {
+  ui.undo.disabled = history.past.length === 0;
+  ui.redo.disabled = history.future.length === 0;
+}
+
+function setPoints(points, { flipY = true, fit = true, picture = null, record = true } = {}) {
+  if (record && (state.points.length > 0 || picture)) remember();
   if (state.picture && state.picture !== picture) URL.revokeObjectURL(state.picture.url);
   state.picture = picture;
   state.pictureIsSource = picture !== null;
@@ -446,21 +483,26 @@ ui.svg.addEventListener('pointerdown', (event) => {
   event.preventDefault();
   ui.svg.focus({ preventScroll: true });
   const at = eventDisplayPoint(event);
+  const before = snapshot();
   let index = nearestPoint(at);
-  if (index < 0) {
+  const added = index < 0;
+  if (added) {
     editing();
     state.points.push(toData(at));
     index = state.points.length - 1;
     render();
     schedule();
   }
-  drag = { index, pointer: event.pointerId, moved: false };
+  // An added point and the drag that may follow are one step to undo; a click on a point is none.
+  if (added) remember(before);
+  drag = { index, pointer: event.pointerId, moved: false, before: added ? null : before };
   ui.svg.setPointerCapture(event.pointerId);
 });
 
 ui.svg.addEventListener('pointermove', (event) => {
   if (!drag || event.pointerId !== drag.pointer) return;
   editing();
+  if (!drag.moved && drag.before) remember(drag.before);
   state.points[drag.index] = toData(eventDisplayPoint(event));
   drag.moved = true;
   render();
@@ -483,6 +525,7 @@ ui.svg.addEventListener('contextmenu', (event) => {
 });
 
 function removePoint(index) {
+  remember();
   editing();
   state.points.splice(index, 1);
   render();
@@ -499,6 +542,7 @@ ui.svg.addEventListener('keydown', (event) => {
   if (moves[event.key]) {
     state.cursor = [state.cursor[0] + moves[event.key][0], state.cursor[1] + moves[event.key][1]];
   } else if (event.key === 'Enter' || event.key === ' ') {
+    remember();
     editing();
     state.points.push(toData(state.cursor));
     schedule();
@@ -535,6 +579,19 @@ for (const example of examples) {
   });
   ui.examples.append(button);
 }
+
+ui.undo.addEventListener('click', undo);
+ui.redo.addEventListener('click', redo);
+// Ctrl+Z undoes, Ctrl+Shift+Z and Ctrl+Y redo (Cmd on a Mac), except while typing coordinates.
+document.addEventListener('keydown', (event) => {
+  if (!(event.ctrlKey || event.metaKey) || event.altKey) return;
+  if (event.target instanceof HTMLElement && event.target.closest('textarea, input')) return;
+  const key = event.key.toLowerCase();
+  if (key === 'z' && !event.shiftKey) undo();
+  else if ((key === 'z' && event.shiftKey) || key === 'y') redo();
+  else return;
+  event.preventDefault();
+});
 
 $('clear').addEventListener('click', () => {
   pending?.abort();

@@ -399,6 +399,35 @@ describe('page', () => {
     assert.equal(after.answer.curves[0].indices.length, 4);
     assert.ok(!after.sent.some((p) => close(p[0], moved.sent[0][0]) && close(p[1], moved.sent[0][1])));
     assert.equal((await numbers(page)).points, '4');
+
+    // Undo and redo, by keyboard and buttons: the deletion, then the drag (one step), then redone.
+    const sentNow = async (count) => until(async () => {
+      const r = await expectDrawnAsAnswered(page, seen);
+      return r.sent.length === count ? r.sent : false;
+    }, `${count} points`);
+    await page.focus('#canvas');
+    await page.keyboard.press('Control+z');
+    assert.deepEqual(await sentNow(5), moved.sent);
+    await page.keyboard.press('Control+z');
+    const unmoved = await sentNow(5);
+    await until(async () => {
+      const sent = await sentNow(5);
+      return close(sent[2][0], first.sent[2][0]) && close(sent[2][1], first.sent[2][1]);
+    }, 'the drag undone');
+    assert.ok(unmoved);
+    await page.click('#redo');
+    await until(async () => {
+      const sent = await sentNow(5);
+      return close(sent[2][0], moved.sent[2][0]) && close(sent[2][1], moved.sent[2][1]);
+    }, 'the drag redone');
+    await page.focus('#canvas');
+    await page.keyboard.press('Control+Shift+z');
+    assert.deepEqual(await sentNow(4), after.sent);
+    assert.ok(await page.locator('#redo').isDisabled());
+    // Back to no points: five clicks, a drag and a deletion are seven steps.
+    for (let k = 0; k < 7; ++k) await page.click('#undo');
+    await until(async () => (await drawing(page)).points.length === 0, 'every step undone');
+    assert.ok(await page.locator('#undo').isDisabled());
     await expectClean(page, seen);
     await page.close();
   });
