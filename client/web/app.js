@@ -103,7 +103,42 @@ function schedule(immediately = false) {
   else timer = setTimeout(run, DEBOUNCE_MS);
 }
 
+// The view in the address, so that it can be shared: the points (up to URL_POINTS of them, every
+// digit), the mode, the engine and which way y points. A picture is not put there.
+const URL_POINTS = 2000;
+
+function saveToUrl() {
+  const params = new URLSearchParams();
+  if (!state.pictureIsSource && state.points.length > 0 && state.points.length <= URL_POINTS) {
+    params.set('mode', ui.mode.value);
+    if (ui.delaunay.value !== 'auto') params.set('delaunay', ui.delaunay.value);
+    if (!state.flipY) params.set('y', 'down');
+    params.set('points', state.points.map(([x, y]) => `${x},${y}`).join(';'));
+  }
+  const hash = params.toString();
+  if (hash !== location.hash.slice(1)) history.replaceState(null, '', hash ? `#${hash}` : location.pathname + location.search);
+}
+
+// The view a shared address holds, or false when it holds none (or nothing that reads as one).
+function loadFromUrl() {
+  const params = new URLSearchParams(location.hash.slice(1));
+  const text = params.get('points');
+  if (!text) return false;
+  const points = text.split(';').map((pair) => pair.split(',').map(Number));
+  if (!points.every((p) => p.length === 2 && p.every(Number.isFinite))) {
+    showMessage('The address holds points that are not numbers; they were left out', 'bad_url');
+    return false;
+  }
+  const mode = params.get('mode');
+  if ([...ui.mode.options].some((o) => o.value === mode)) ui.mode.value = mode;
+  const engine = params.get('delaunay');
+  if ([...ui.delaunay.options].some((o) => o.value === engine)) ui.delaunay.value = engine;
+  setPoints(points, { flipY: params.get('y') !== 'down', record: false });
+  return true;
+}
+
 async function run() {
+  saveToUrl();
   pending?.abort();
   const controller = new AbortController();
   pending = controller;
@@ -430,7 +465,7 @@ function editing() {
 // Undo and redo: the points (and which way y points) before each edit. A picture is not kept: undo
 // past loading one gives back the points that were there before, without it.
 const HISTORY_LIMIT = 200;
-const history = { past: [], future: [] };
+const edits = { past: [], future: [] };
 
 function snapshot() {
   return { points: state.points.map((p) => [p[0], p[1]]), flipY: state.flipY };
@@ -438,9 +473,9 @@ function snapshot() {
 
 // Before an edit: what it changes can be given back.
 function remember(before = snapshot()) {
-  history.past.push(before);
-  if (history.past.length > HISTORY_LIMIT) history.past.shift();
-  history.future.length = 0;
+  edits.past.push(before);
+  if (edits.past.length > HISTORY_LIMIT) edits.past.shift();
+  edits.future.length = 0;
   updateHistoryButtons();
 }
 
@@ -453,12 +488,12 @@ function travel(from, to) {
   updateHistoryButtons();
 }
 
-const undo = () => travel(history.past, history.future);
-const redo = () => travel(history.future, history.past);
+const undo = () => travel(edits.past, edits.future);
+const redo = () => travel(edits.future, edits.past);
 
 function updateHistoryButtons() {
-  ui.undo.disabled = history.past.length === 0;
-  ui.redo.disabled = history.future.length === 0;
+  ui.undo.disabled = edits.past.length === 0;
+  ui.redo.disabled = edits.future.length === 0;
 }
 
 function setPoints(points, { flipY = true, fit = true, picture = null, record = true } = {}) {
@@ -822,7 +857,9 @@ async function checkServer() {
 }
 
 if (state.token) ui.tokenInput.value = state.token;
-render();
-showNumbers(null, null);
+if (!loadFromUrl()) {
+  render();
+  showNumbers(null, null);
+}
 checkServer();
 document.body.dataset.ready = 'true';

@@ -91,7 +91,7 @@ async function open(url = daemon.url) {
   // the page draws the answer to its latest request, and an earlier one may finish later.
   const order = new Map();
   page.on('request', (r) => {
-    if (!r.url().startsWith(url) && !/^(data|blob):/.test(r.url())) seen.foreign.push(r.url());
+    if (!r.url().startsWith(new URL(url).origin) && !/^(data|blob):/.test(r.url())) seen.foreign.push(r.url());
     order.set(r, order.size);
   });
   page.on('response', async (r) => {
@@ -827,6 +827,27 @@ describe('page', () => {
     await paste(page, gapped.map((p) => p.join(' ')).join('\n'));
     await expectDrawnAsAnswered(page, seen);
     await until(async () => /1 edge is over 6 times the usual length/.test(await page.textContent('#hint')), 'the long edge said');
+    await expectClean(page, seen);
+    await page.close();
+  });
+
+  test('the address holds the points and options, so that the view can be shared', async () => {
+    const { page, seen } = await open();
+    await page.selectOption('#mode', 'components');
+    await paste(page, '0.1234567891 0\n10 0\n10 10\n0 10\n5 12.5\n');
+    const r = await expectDrawnAsAnswered(page, seen);
+    const shared = page.url();
+    assert.match(shared, /#mode=components&points=/);
+    const other = await open(shared);
+    const again = await expectDrawnAsAnswered(other.page, other.seen);
+    assert.deepEqual(again.sent, r.sent);
+    assert.equal(await other.page.inputValue('#mode'), 'components');
+    assert.deepEqual(again.answer.curves, r.answer.curves);
+    await expectClean(other.page, other.seen);
+    await other.page.close();
+    // Clearing the points clears the address.
+    await page.click('#clear');
+    await until(async () => !page.url().includes('#'), 'the address cleared');
     await expectClean(page, seen);
     await page.close();
   });
