@@ -31,6 +31,7 @@ const ui = {
   empty: $('empty-state'),
   busy: $('busy'),
   hint: $('hint'),
+  readout: $('readout'),
   undo: $('undo'),
   redo: $('redo'),
   stagesNote: $('stages-note'),
@@ -544,6 +545,60 @@ ui.svg.addEventListener('pointermove', (event) => {
   schedule();
 });
 
+// Zoom and pan. The wheel zooms about the pointer; Shift+drag or the middle button pans; the keys
+// + and - zoom about the centre and 0 fits the points again. The points' coordinates never change.
+function zoom(factor, [cx, cy]) {
+  const b = state.box;
+  const width = b.width * factor;
+  const height = b.height * factor;
+  if (!(width > 1e-300 && height > 1e-300 && Number.isFinite(width) && Number.isFinite(height))) return;
+  state.box = { x: cx - (cx - b.x) * factor, y: cy - (cy - b.y) * factor, width, height };
+  render();
+}
+
+function fitView() {
+  state.box = fitBox(state.points, state.flipY) ?? state.box;
+  render();
+}
+
+ui.svg.addEventListener('wheel', (event) => {
+  event.preventDefault();
+  zoom(Math.exp(Math.max(-1, Math.min(1, event.deltaY / 300))), eventDisplayPoint(event));
+}, { passive: false });
+
+let pan = null;
+ui.svg.addEventListener('pointerdown', (event) => {
+  if (!(event.button === 1 || (event.button === 0 && event.shiftKey))) return;
+  event.preventDefault();
+  event.stopImmediatePropagation();
+  pan = { pointer: event.pointerId, from: eventDisplayPoint(event) };
+  ui.svg.setPointerCapture(event.pointerId);
+}, { capture: true });
+ui.svg.addEventListener('pointermove', (event) => {
+  if (!pan || event.pointerId !== pan.pointer) return;
+  event.stopImmediatePropagation();
+  const at = eventDisplayPoint(event);
+  state.box = { ...state.box, x: state.box.x - (at[0] - pan.from[0]), y: state.box.y - (at[1] - pan.from[1]) };
+  render();
+}, { capture: true });
+for (const type of ['pointerup', 'pointercancel']) {
+  ui.svg.addEventListener(type, (event) => {
+    if (!pan || event.pointerId !== pan.pointer) return;
+    event.stopImmediatePropagation();
+    pan = null;
+  }, { capture: true });
+}
+
+// Where the pointer is, in the points' coordinates.
+ui.svg.addEventListener('pointermove', (event) => {
+  const [x, y] = toData(eventDisplayPoint(event));
+  ui.readout.textContent = `x ${x.toPrecision(6)}, y ${y.toPrecision(6)}`;
+  ui.readout.hidden = false;
+});
+ui.svg.addEventListener('pointerleave', () => {
+  ui.readout.hidden = true;
+});
+
 function endDrag(event) {
   if (!drag || event.pointerId !== drag.pointer) return;
   drag = null;
@@ -584,6 +639,12 @@ ui.svg.addEventListener('keydown', (event) => {
   } else if (event.key === 'Delete' || event.key === 'Backspace') {
     const index = nearestPoint(state.cursor, 30);
     if (index >= 0) removePoint(index);
+  } else if (event.key === '+' || event.key === '=') {
+    zoom(1 / 1.25, [b.x + b.width / 2, b.y + b.height / 2]);
+  } else if (event.key === '-') {
+    zoom(1.25, [b.x + b.width / 2, b.y + b.height / 2]);
+  } else if (event.key === '0') {
+    fitView();
   } else if (event.key === 'Escape') {
     state.cursor = null;
   } else {

@@ -852,6 +852,47 @@ describe('page', () => {
     await page.close();
   });
 
+  test('zoom with the wheel and the keys, pan with Shift+drag, the pointer\'s coordinates shown', async () => {
+    const { page, seen } = await open();
+    await clickPoints(page, PENTAGON);
+    const before = await expectDrawnAsAnswered(page, seen);
+    const viewBox = async () => (await page.getAttribute('#canvas', 'viewBox')).split(' ').map(Number);
+    const fitted = await viewBox();
+    const box = await canvasBox(page);
+    await page.mouse.move(box.x + box.width / 2, box.y + box.height / 2);
+    await page.mouse.wheel(0, -300);
+    await until(async () => (await viewBox())[2] < fitted[2] * 0.6, 'zoomed in');
+    assert.match(await page.textContent('#readout'), /^x -?[0-9.e+-]+, y -?[0-9.e+-]+$/);
+    const zoomed = await viewBox();
+    // Shift+drag pans: the view moves, no point is added or moved.
+    await page.keyboard.down('Shift');
+    await page.mouse.down();
+    await page.mouse.move(box.x + box.width / 2 + 80, box.y + box.height / 2, { steps: 4 });
+    await page.mouse.up();
+    await page.keyboard.up('Shift');
+    const panned = await viewBox();
+    assert.ok(panned[0] < zoomed[0] && close(panned[2], zoomed[2]), `${panned} after ${zoomed}`);
+    assert.equal((await drawing(page)).points.length, 5);
+    // The keys: minus zooms out, 0 fits the points again.
+    await page.focus('#canvas');
+    await page.keyboard.press('-');
+    assert.ok((await viewBox())[2] > panned[2]);
+    await page.keyboard.press('0');
+    const refit = await viewBox();
+    const inside = (await drawing(page)).points.every(([x, y]) =>
+      x >= refit[0] && x <= refit[0] + refit[2] && y >= refit[1] && y <= refit[1] + refit[3]);
+    assert.ok(inside, `every point within ${refit}`);
+    assert.ok(refit[2] < fitted[2], 'fitted to the points, closer than the empty page\'s view');
+    // A click after zooming adds the point where it was clicked.
+    await page.mouse.wheel(0, -300);
+    await clickPoints(page, [[0.5, 0.5]]);
+    const after = await expectDrawnAsAnswered(page, seen);
+    assert.equal(after.sent.length, 6);
+    assert.deepEqual(after.sent.slice(0, 5), before.sent);
+    await expectClean(page, seen);
+    await page.close();
+  });
+
   test('the keyboard alone adds and removes points', async () => {
     const { page, seen } = await open();
     await page.focus('#canvas');
