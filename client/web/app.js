@@ -323,6 +323,22 @@ function setViewBox() {
   ui.svg.setAttribute('viewBox', `${b.x} ${b.y} ${b.width} ${b.height}`);
 }
 
+// The mean distance between points on the screen if they were spread evenly over their bounding
+// box (its longer side, for points along a line).
+function screenSpacingPx(pts) {
+  let lo = [Infinity, Infinity];
+  let hi = [-Infinity, -Infinity];
+  for (const [x, y] of pts) {
+    lo = [Math.min(lo[0], x), Math.min(lo[1], y)];
+    hi = [Math.max(hi[0], x), Math.max(hi[1], y)];
+  }
+  const px = pixelsPerUnit();
+  const w = (hi[0] - lo[0]) * px;
+  const h = (hi[1] - lo[1]) * px;
+  const area = Math.max(w * h, Math.max(w, h) ** 2 / pts.length);
+  return Math.sqrt(area / pts.length);
+}
+
 function render() {
   setViewBox();
   // The image endpoint gives no stages: say so instead of toggles that do nothing.
@@ -351,7 +367,11 @@ function render() {
 
   ui.pointLayer.replaceChildren();
   ui.pointLayer.classList.toggle('off', !ui.showPoints.checked);
-  const r = POINT_RADIUS_PX * unit * (pts.length > 2000 ? 0.5 : 1);
+  // Drawn under the curves; where they are packed tighter than about 6 px apart on the screen
+  // (estimated from the area they cover), small and grey, so that the curve stays visible.
+  const dense = pts.length > 1 && screenSpacingPx(pts) < 6;
+  ui.pointLayer.classList.toggle('dense', dense);
+  const r = POINT_RADIUS_PX * unit * (dense ? 0.3 : pts.length > 2000 ? 0.5 : 1);
   pts.forEach((p, i) => {
     const [x, y] = toDisplay(p, flip);
     ui.pointLayer.append(svgElement('circle', { cx: x, cy: y, r, 'data-index': i }));

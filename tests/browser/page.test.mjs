@@ -893,6 +893,20 @@ describe('page', () => {
     await page.close();
   });
 
+  test('points are drawn under the curve, and small and grey where they are packed too tight to see it', async () => {
+    const { page, seen } = await open();
+    const layers = await page.evaluate(() => [...document.querySelectorAll('#canvas > g')].map((g) => g.id));
+    assert.ok(layers.indexOf('layer-points') < layers.indexOf('layer-curves'), layers.join(' '));
+    await clickPoints(page, PENTAGON);
+    await expectDrawnAsAnswered(page, seen);
+    assert.ok(!(await page.getAttribute('#layer-points', 'class') ?? '').includes('dense'));
+    const dense = Array.from({ length: 3000 }, (_, k) => [Math.cos(k * 2 * Math.PI / 3000), Math.sin(k * 2 * Math.PI / 3000)]);
+    await paste(page, dense.map((p) => p.join(' ')).join('\n'));
+    await until(async () => (await page.getAttribute('#layer-points', 'class')) === 'dense', 'the dense points greyed');
+    await expectClean(page, seen);
+    await page.close();
+  });
+
   test('the keyboard alone adds and removes points', async () => {
     const { page, seen } = await open();
     await page.focus('#canvas');
