@@ -170,19 +170,22 @@ std::size_t canonical_delaunay(Triangulation& t, const std::vector<Point>& point
   return flips;
 }
 
-// The part of check_triangulation() that needs no geometry: the twin table consistent, every
-// distinct point on a triangle, and as many triangles as a triangulation of them with its hull
-// has. O(n).
-std::string check_counts(const Triangulation& t, std::size_t distinct_points) {
+// The parts of check_triangulation() that need no geometry. Twins consistent and every distinct
+// point on a triangle, counting the hull edges (and giving one) on the way:
+std::string check_links(const Triangulation& t, std::size_t distinct_points, std::size_t& hull_edges,
+                        Triangulation::HalfEdge& some_hull_edge) {
   using HalfEdge = Triangulation::HalfEdge;
   const auto half_edges = static_cast<HalfEdge>(t.twin.size());
-  if (t.twin.size() != 3 * t.triangles.size()) return "twin table size mismatch";
-  std::size_t hull_edges = 0;
+  hull_edges = 0;
+  some_hull_edge = Triangulation::none;
   for (HalfEdge h = 0; h < half_edges; ++h) {
     const HalfEdge o = t.twin_of(h);
     if (o == Triangulation::none) {
       ++hull_edges;
-    } else if (o < 0 || o >= half_edges || t.twin_of(o) != h || t.origin(o) != t.target(h)) {
+      some_hull_edge = h;
+      continue;
+    }
+    if (o < 0 || o >= half_edges || t.twin_of(o) != h || t.origin(o) != t.target(h)) {
       return "inconsistent neighbours at half-edge " + std::to_string(h);
     }
   }
@@ -191,12 +194,26 @@ std::string check_counts(const Triangulation& t, std::size_t distinct_points) {
   if (present != distinct_points) {
     return std::to_string(distinct_points - std::min(present, distinct_points)) + " points missing";
   }
-  if (hull_edges < 3) return "no convex hull";
+  if (hull_edges < 3 || some_hull_edge == Triangulation::none) return "no convex hull";
+  return {};
+}
+
+// and as many triangles as a triangulation of them with that hull has.
+std::string check_count(const Triangulation& t, std::size_t distinct_points, std::size_t hull_edges) {
   const std::size_t expected = 2 * distinct_points - 2 - hull_edges;
   if (t.triangles.size() != expected) {
     return std::to_string(t.triangles.size()) + " triangles where 2n - 2 - h = " + std::to_string(expected);
   }
   return {};
+}
+
+// Both, for a triangulation whose geometry is exact by construction (CGAL's). O(n).
+std::string check_counts(const Triangulation& t, std::size_t distinct_points) {
+  if (t.twin.size() != 3 * t.triangles.size()) return "twin table size mismatch";
+  std::size_t hull_edges = 0;
+  Triangulation::HalfEdge some_hull_edge = Triangulation::none;
+  std::string failure = check_links(t, distinct_points, hull_edges, some_hull_edge);
+  return failure.empty() ? check_count(t, distinct_points, hull_edges) : failure;
 }
 
 // With `strict`, a triangulation valid only at the engine's precision counts as a failure.
@@ -312,7 +329,6 @@ DelaunayResult delaunay(const std::vector<Point>& points, const DelaunayOptions&
 std::string check_triangulation(const Triangulation& t, const std::vector<Point>& points,
                                 std::size_t distinct_points) {
   using HalfEdge = Triangulation::HalfEdge;
-  const auto half_edges = static_cast<HalfEdge>(t.twin.size());
   if (t.twin.size() != 3 * t.triangles.size()) return "twin table size mismatch";
   for (std::size_t i = 0; i < t.triangles.size(); ++i) {
     const auto& tri = t.triangles[i];
@@ -325,23 +341,9 @@ std::string check_triangulation(const Triangulation& t, const std::vector<Point>
   }
   std::size_t hull_edges = 0;
   HalfEdge some_hull_edge = Triangulation::none;
-  for (HalfEdge h = 0; h < half_edges; ++h) {
-    const HalfEdge o = t.twin_of(h);
-    if (o == Triangulation::none) {
-      ++hull_edges;
-      some_hull_edge = h;
-      continue;
-    }
-    if (o < 0 || o >= half_edges || t.twin_of(o) != h || t.origin(o) != t.target(h)) {
-      return "inconsistent neighbours at half-edge " + std::to_string(h);
-    }
+  if (std::string failure = check_links(t, distinct_points, hull_edges, some_hull_edge); !failure.empty()) {
+    return failure;
   }
-  std::size_t present = 0;
-  for (HalfEdge h : t.vertex_edge) present += h != Triangulation::none;
-  if (present != distinct_points) {
-    return std::to_string(distinct_points - std::min(present, distinct_points)) + " points missing";
-  }
-  if (hull_edges < 3 || some_hull_edge == Triangulation::none) return "no convex hull";
   // Walk the boundary: it must be one loop through every boundary edge, turning left or straight.
   std::size_t walked = 0;
   HalfEdge h = some_hull_edge;
@@ -356,11 +358,7 @@ std::string check_triangulation(const Triangulation& t, const std::vector<Point>
     if (++walked > hull_edges) return "boundary loop does not close";
   } while (h != some_hull_edge);
   if (walked != hull_edges) return "boundary has more than one loop";
-  const std::size_t expected = 2 * distinct_points - 2 - hull_edges;
-  if (t.triangles.size() != expected) {
-    return std::to_string(t.triangles.size()) + " triangles where 2n - 2 - h = " + std::to_string(expected);
-  }
-  return {};
+  return check_count(t, distinct_points, hull_edges);
 }
 
 }  // namespace connect2d

@@ -44,6 +44,61 @@ Places places_on(std::size_t point_count, const std::vector<Curve>& curves) {
   return out;
 }
 
+// Curve edges around a place looked at for the local spacing: edges i - kWindow .. i + kWindow - 1
+// around place i (edge j joins places j and j + 1), fewer near the ends of an open curve.
+constexpr std::size_t kWindow = 8;
+
+// The median length of those edges of a curve of m places, given the length of edge j by
+// length(j); 0 when it has none. `window` is scratch.
+template <typename Length>
+double median_edge_near(std::size_t i, std::size_t m, bool closed, Length&& length, std::vector<double>& window) {
+  const auto places = static_cast<std::ptrdiff_t>(m);
+  const std::ptrdiff_t edges = closed ? places : places - 1;
+  window.clear();
+  for (std::ptrdiff_t d = -static_cast<std::ptrdiff_t>(kWindow); d < static_cast<std::ptrdiff_t>(kWindow); ++d) {
+    if (static_cast<std::ptrdiff_t>(window.size()) == edges) break;
+    std::ptrdiff_t j = static_cast<std::ptrdiff_t>(i) + d;
+    if (closed) {
+      j = ((j % edges) + edges) % edges;
+    } else if (j < 0 || j >= edges) {
+      continue;
+    }
+    window.push_back(length(static_cast<std::size_t>(j)));
+  }
+  if (window.empty()) return 0;
+  const auto mid = window.begin() + static_cast<std::ptrdiff_t>(window.size() / 2);
+  std::nth_element(window.begin(), mid, window.end());
+  return *mid;
+}
+
+// The two nearest Delaunay neighbours of c that are not marked (no_vertex and infinity where there
+// are fewer), with their squared distances.
+struct TwoNearest {
+  Index a = std::numeric_limits<Index>::max();
+  Index b = std::numeric_limits<Index>::max();
+  double da = std::numeric_limits<double>::infinity();
+  double db = std::numeric_limits<double>::infinity();
+};
+
+TwoNearest two_nearest_unmarked(const Triangulation& t, const std::vector<Point>& points, Index c,
+                                const std::vector<char>& marked) {
+  TwoNearest out;
+  t.for_each_neighbour(c, [&](Index w) {
+    if (marked[w]) return;
+    const double d = distance2(points[w], points[c]);
+    if (d < out.da) {
+      out.b = out.a;
+      out.db = out.da;
+      out.a = w;
+      out.da = d;
+    } else if (d < out.db) {
+      out.b = w;
+      out.db = d;
+    }
+  });
+  return out;
+}
+
 }  // namespace
 
 std::vector<Index> suspects(const Triangulation& t, const std::vector<Point>& points, const OutlierOptions& options,
@@ -92,23 +147,11 @@ std::vector<Index> suspects(const Triangulation& t, const std::vector<Point>& po
   for (Index c : candidates) candidate[c] = 1;
   std::vector<Index> out;
   for (Index c : candidates) {
-    Index a = 0;
-    Index b = 0;
-    double da = inf;
-    double db = inf;
-    t.for_each_neighbour(c, [&](Index w) {
-      if (candidate[w]) return;
-      const double d = distance2(points[w], points[c]);
-      if (d < da) {
-        b = a;
-        db = da;
-        a = w;
-        da = d;
-      } else if (d < db) {
-        b = w;
-        db = d;
-      }
-    });
+    const TwoNearest near = two_nearest_unmarked(t, points, c, candidate);
+    const Index a = near.a;
+    const Index b = near.b;
+    const double da = near.da;
+    const double db = near.db;
     if (!std::isfinite(db)) {  // among other candidates only
       out.push_back(c);
       continue;
@@ -126,7 +169,6 @@ std::vector<bool> far_from_curves(const Triangulation& t, const std::vector<Poin
                                   const std::vector<Index>& starts, const OutlierOptions& options) {
   // The local spacing at every curve point: the median length of the curve edges within
   // kWindow places of it (fewer near the ends of an open curve).
-  constexpr std::size_t kWindow = 8;
   std::vector<double> spacing(points.size(), 0);
   constexpr Index none = std::numeric_limits<Index>::max();
   std::vector<Index> before(points.size(), none);  // the curve neighbours of each point
@@ -145,23 +187,8 @@ std::vector<bool> far_from_curves(const Triangulation& t, const std::vector<Poin
     for (std::size_t i = 0; i < edges; ++i) {
       lengths[i] = std::sqrt(distance2(points[c.indices[i]], points[c.indices[(i + 1) % m]]));
     }
-    const auto e = static_cast<std::ptrdiff_t>(edges);
     for (std::size_t i = 0; i < m; ++i) {
-      window.clear();
-      // Edges i - kWindow .. i + kWindow - 1 (edge j joins places j and j + 1).
-      for (std::ptrdiff_t d = -static_cast<std::ptrdiff_t>(kWindow); d < static_cast<std::ptrdiff_t>(kWindow); ++d) {
-        if (window.size() == edges) break;
-        const std::ptrdiff_t j = static_cast<std::ptrdiff_t>(i) + d;
-        if (c.closed) {
-          window.push_back(lengths[static_cast<std::size_t>(((j % e) + e) % e)]);
-        } else if (j >= 0 && j < e) {
-          window.push_back(lengths[static_cast<std::size_t>(j)]);
-        }
-      }
-      if (window.empty()) continue;
-      const auto mid = window.begin() + static_cast<std::ptrdiff_t>(window.size() / 2);
-      std::nth_element(window.begin(), mid, window.end());
-      spacing[c.indices[i]] = *mid;
+      spacing[c.indices[i]] = median_edge_near(i, m, c.closed, [&](std::size_t j) { return lengths[j]; }, window);
     }
   }
   std::vector<bool> out(queries.size(), false);
@@ -204,7 +231,6 @@ std::vector<bool> far_from_curves(const Triangulation& t, const std::vector<Poin
 
 bool may_be_far(const Triangulation& t, const std::vector<Point>& points, const std::vector<Curve>& curves,
                 const std::vector<Index>& suspected, const OutlierOptions& options) {
-  constexpr std::size_t kWindow = 8;  // as in far_from_curves
   // Of `reach`: the spacing from the curves through every point can be larger than the one test 3
   // sees where strays pull those curves out (3/8: every result on the seeded outlier suite is the
   // same as without this test; half of it loses two strays of 7,338 there).
@@ -218,44 +244,20 @@ bool may_be_far(const Triangulation& t, const std::vector<Point>& points, const 
   for (Index s : suspected) {
     // The nearest point that is not a suspect among the Delaunay neighbours: no nearer than the
     // nearest of all the others, so never an underestimate of the distance to their curves' points.
-    Index v = std::numeric_limits<Index>::max();
-    double d2 = std::numeric_limits<double>::infinity();
-    t.for_each_neighbour(s, [&](Index w) {
-      if (suspect[w]) return;
-      const double d = distance2(points[w], points[s]);
-      if (d < d2) {
-        d2 = d;
-        v = w;
-      }
-    });
+    const TwoNearest near = two_nearest_unmarked(t, points, s, suspect);
+    const Index v = near.a;
     if (v == std::numeric_limits<Index>::max() || curve_of[v] == kNoCurve) return true;
-    // The median length of the curve edges within kWindow places of v.
     const Curve& curve = curves[curve_of[v]];
-    const auto m = static_cast<std::ptrdiff_t>(curve.indices.size());
-    const auto edges = curve.closed ? m : m - 1;
-    window.clear();
-    for (std::ptrdiff_t d = -static_cast<std::ptrdiff_t>(kWindow); d < static_cast<std::ptrdiff_t>(kWindow); ++d) {
-      if (static_cast<std::ptrdiff_t>(window.size()) == edges) break;
-      std::ptrdiff_t j = static_cast<std::ptrdiff_t>(place[v]) + d;
-      if (curve.closed) {
-        j = ((j % m) + m) % m;
-      } else if (j < 0 || j >= edges) {
-        continue;
-      }
-      const Point& a = points[curve.indices[static_cast<std::size_t>(j)]];
-      const Point& b = points[curve.indices[static_cast<std::size_t>((j + 1) % m)]];
-      window.push_back(std::sqrt(distance2(a, b)));
-    }
-    if (window.empty()) return true;
-    const auto mid = window.begin() + static_cast<std::ptrdiff_t>(window.size() / 2);
-    std::nth_element(window.begin(), mid, window.end());
-    if (!(*mid > 0) || std::sqrt(d2) > std::max(kMargin * options.reach * *mid, options.floor)) return true;
+    const std::size_t m = curve.indices.size();
+    const double local = median_edge_near(place[v], m, curve.closed, [&](std::size_t j) {
+      return std::sqrt(distance2(points[curve.indices[j]], points[curve.indices[(j + 1) % m]]));
+    }, window);
+    if (!(local > 0) || std::sqrt(near.da) > std::max(kMargin * options.reach * local, options.floor)) return true;
   }
   return false;
 }
 
 bool stands_out(const std::vector<Point>& points, const std::vector<Curve>& curves, const std::vector<Index>& suspected) {
-  constexpr std::size_t kWindow = 8;
   constexpr double kSpacings = 3;
   constexpr double kTurn = 0.7071067811865476;  // cos 45 degrees
   const Places where = places_on(points.size(), curves);

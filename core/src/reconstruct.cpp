@@ -250,8 +250,10 @@ Result reconstruct_without_outliers(const std::vector<Point>& points, const Opti
     r.stats.times.total_ms += ms;
     return r;
   };
+  // The suspects among all the points, which round 0 below starts from.
+  std::vector<Index> first_suspects = suspects(current.triangulation, points, oo, scratch);
   {
-    const std::vector<Index> suspected = suspects(current.triangulation, points, oo, scratch);
+    const std::vector<Index>& suspected = first_suspects;
     const double before_ms = clock.lap_ms();  // the triangulation and the suspects
     if (suspected.empty()) return with_search_time(reconstruct_closed(points, options, nullptr, &current), before_ms);
     // The curves through every point: where no suspect stands out of them, they are the answer.
@@ -266,7 +268,8 @@ Result reconstruct_without_outliers(const std::vector<Point>& points, const Opti
   }
   for (int round = 0; round < kOutlierRounds; ++round) {
     const std::vector<Point>& here = round == 0 ? points : current_points;
-    const std::vector<Index> suspected = suspects(current.triangulation, here, oo, scratch);
+    const std::vector<Index> suspected =
+        round == 0 ? std::move(first_suspects) : suspects(current.triangulation, here, oo, scratch);
     if (suspected.empty()) break;
     // The curves of the others, and the suspects far from them.
     std::vector<char> left_out = outlier;

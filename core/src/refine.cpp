@@ -86,19 +86,8 @@ class Neighbours {
   }
 
   const Index* build(Index v) const {
-    using HalfEdge = Triangulation::HalfEdge;
     scratch_.clear();
-    const HalfEdge first = t_.vertex_edge[v];
-    if (first != Triangulation::none) {
-      HalfEdge h = first, last = first;
-      do {
-        scratch_.push_back(t_.target(h));
-        last = h;
-        h = t_.next_around(h);
-      } while (h != Triangulation::none && h != first);
-      // Around a hull vertex the last neighbour counter-clockwise is only reached by an edge into v.
-      if (h == Triangulation::none) scratch_.push_back(t_.origin(Triangulation::prev(last)));
-    }
+    t_.for_each_neighbour(v, [&](Index w) { scratch_.push_back(w); });
     std::sort(scratch_.begin(), scratch_.end());
     // A list goes whole into one chunk (its own when it is longer than a chunk).
     if (chunks_.empty() || used_ + scratch_.size() > chunk) {
