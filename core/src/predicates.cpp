@@ -57,9 +57,95 @@ int exact_orient2d(const Point& a, const Point& b, const Point& c) {
   return 0;
 }
 
+// Fast-Two-Sum: a + b = s + e exactly, for |a| >= |b|.
+inline void fast_two_sum(double a, double b, double& s, double& e) {
+  s = a + b;
+  e = b - (s - a);
+}
+
+// Nonoverlapping expansions in fixed buffers: components in increasing magnitude, zeros left out
+// (Shewchuk's Scale-Expansion and Linear-Expansion-Sum, with zero elimination; both rely on
+// round-to-nearest arithmetic). `h` holds 2n and m + n components respectively.
+int scale_expansion(const double* e, int n, double b, double* h) {
+  if (n == 0 || b == 0) return 0;
+  int k = 0;
+  double q, low;
+  two_product(e[0], b, q, low);
+  if (low != 0) h[k++] = low;
+  for (int i = 1; i < n; ++i) {
+    double high, product_low, sum, err;
+    two_product(e[i], b, high, product_low);
+    two_sum(q, product_low, sum, err);
+    if (err != 0) h[k++] = err;
+    fast_two_sum(high, sum, q, err);
+    if (err != 0) h[k++] = err;
+  }
+  if (q != 0) h[k++] = q;
+  return k;
+}
+
+int expansion_sum(const double* e, int m, const double* f, int n, double* h) {
+  if (m + n < 2) {
+    if (m == 1) h[0] = e[0];
+    if (n == 1) h[0] = f[0];
+    return m + n;
+  }
+  int i = 0, j = 0;  // e and f merged by magnitude as they are read
+  auto next = [&] { return j == n || (i < m && std::fabs(e[i]) < std::fabs(f[j])) ? e[i++] : f[j++]; };
+  const double g0 = next();
+  double q, q_low;
+  fast_two_sum(next(), g0, q, q_low);
+  int k = 0;
+  while (i < m || j < n) {
+    double r, err;
+    fast_two_sum(next(), q_low, r, err);
+    if (err != 0) h[k++] = err;
+    two_sum(q, r, q, q_low);
+  }
+  if (q_low != 0) h[k++] = q_low;
+  if (q != 0) h[k++] = q;
+  return k;
+}
+
+// a * d - b * c exactly, in at most 4 components.
+int minor(double a, double d, double b, double c, double* h) {
+  double p[2], q[2], high, low;
+  int np = 0, nq = 0;
+  two_product(a, d, high, low);
+  if (low != 0) p[np++] = low;
+  if (high != 0) p[np++] = high;
+  two_product(-b, c, high, low);
+  if (low != 0) q[nq++] = low;
+  if (high != 0) q[nq++] = high;
+  return expansion_sum(p, np, q, nq, h);
+}
+
+// (dx^2 + dy^2) * m exactly, for a minor m of at most 4 components: at most 32 components.
+int lifted(double dx, double dy, const double* m, int n, double* h) {
+  double once[8], x[16], y[16];
+  const int nx = scale_expansion(once, scale_expansion(m, n, dx, once), dx, x);
+  const int ny = scale_expansion(once, scale_expansion(m, n, dy, once), dy, y);
+  return expansion_sum(x, nx, y, ny, h);
+}
+
+// The sign of the incircle determinant when the differences to d are exact doubles (as for points
+// near each other, whose coordinates agree in their leading bits), without allocating.
+int incircle_of_exact_differences(double adx, double ady, double bdx, double bdy, double cdx, double cdy) {
+  double bc[4], ca[4], ab[4];
+  const int nbc = minor(bdx, cdy, cdx, bdy, bc);
+  const int nca = minor(cdx, ady, adx, cdy, ca);
+  const int nab = minor(adx, bdy, bdx, ady, ab);
+  double a[32], b[32], c[32], partial[64], det[96];
+  const int na = lifted(adx, ady, bc, nbc, a);
+  const int nb = lifted(bdx, bdy, ca, nca, b);
+  const int nc = lifted(cdx, cdy, ab, nab, c);
+  const int n = expansion_sum(partial, expansion_sum(a, na, b, nb, partial), c, nc, det);
+  return n == 0 ? 0 : (det[n - 1] > 0) - (det[n - 1] < 0);
+}
+
 // Arbitrary-precision values as nonoverlapping expansions (Shewchuk), components in increasing
-// magnitude. Only the few operations the exact incircle needs, without the speed tricks: the fast
-// filter in incircle() decides nearly every call.
+// magnitude, for the rare incircle whose differences of coordinates are not exact doubles. Only the
+// few operations it needs, without the speed tricks.
 using Expansion = std::vector<double>;
 
 Expansion difference(double a, double b) {
@@ -108,6 +194,17 @@ int sign_of(const Expansion& e) {
 }
 
 int exact_incircle(const Point& a, const Point& b, const Point& c, const Point& d) {
+  double differences[6], tails[6];
+  two_sum(a.x, -d.x, differences[0], tails[0]);
+  two_sum(a.y, -d.y, differences[1], tails[1]);
+  two_sum(b.x, -d.x, differences[2], tails[2]);
+  two_sum(b.y, -d.y, differences[3], tails[3]);
+  two_sum(c.x, -d.x, differences[4], tails[4]);
+  two_sum(c.y, -d.y, differences[5], tails[5]);
+  if (std::all_of(tails, tails + 6, [](double t) { return t == 0; })) {
+    return incircle_of_exact_differences(differences[0], differences[1], differences[2], differences[3],
+                                         differences[4], differences[5]);
+  }
   const Expansion adx = difference(a.x, d.x), ady = difference(a.y, d.y);
   const Expansion bdx = difference(b.x, d.x), bdy = difference(b.y, d.y);
   const Expansion cdx = difference(c.x, d.x), cdy = difference(c.y, d.y);

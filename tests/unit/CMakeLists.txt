@@ -11,7 +11,11 @@ add_executable(connect2d_unit_tests
   open_curves_test.cpp
   outliers_test.cpp
 )
-target_link_libraries(connect2d_unit_tests PRIVATE connect2d::test_support connect2d::warnings GTest::gtest_main)
+# GMP's rationals are the reference of the exact predicates' tests.
+find_library(CONNECT2D_GMPXX gmpxx REQUIRED)
+find_library(CONNECT2D_GMP gmp REQUIRED)
+target_link_libraries(connect2d_unit_tests PRIVATE connect2d::test_support connect2d::warnings GTest::gtest_main
+                                                   ${CONNECT2D_GMPXX} ${CONNECT2D_GMP})
 gtest_discover_tests(connect2d_unit_tests TEST_PREFIX "unit." DISCOVERY_MODE PRE_TEST PROPERTIES LABELS unit)
 
 # The tests whose inputs are large enough for the steps that run on several cores; the tsan preset
