@@ -106,9 +106,7 @@ std::string data_uri(const std::string& bytes, const sampling::ImageInfo& info,
                      const sampling::SamplingOptions& options) {
   if (info.format == sampling::ImageFormat::png) return "data:image/png;base64," + base64(bytes);
   if (info.format == sampling::ImageFormat::jpeg) return "data:image/jpeg;base64," + base64(bytes);
-  const cv::Mat image = sampling::decode(bytes, options);
-  std::vector<unsigned char> png;
-  if (!sampling::encode(".png", image, png)) return "";
+  const std::vector<unsigned char> png = sampling::encode_png(sampling::decode(bytes, options));
   return "data:image/png;base64," +
          base64(std::string_view(reinterpret_cast<const char*>(png.data()), png.size()));
 }

@@ -1,10 +1,12 @@
-# connect2d::sampling: generated pictures with known shapes, hostile bytes, determinism, and a
-# comparison with cv::findContours + cv::approxPolyDP; plus the image benchmark.
+# connect2d::sampling: generated pictures with known shapes, hostile bytes, determinism, the
+# decoders against OpenCV's, and a comparison with cv::findContours + cv::approxPolyDP; plus the
+# image benchmark.
 find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc imgcodecs videoio)
 
 add_executable(connect2d_sampling_tests
   sampling_test.cpp
   errors_test.cpp
+  codecs_test.cpp
   comparison_test.cpp
   line_art_test.cpp
   noisy_masks_test.cpp

@@ -24,7 +24,7 @@ struct Field {
 // multi-megabyte buffers every time. trim_scratch() releases them when they add up to more than
 // kScratchLimit bytes (so a thread keeps at most that much after one very large image).
 struct Scratch {
-  cv::Mat decoded;  // imdecode output
+  cv::Mat decoded;  // the decoded picture
   cv::Mat field;    // gray or alpha (when not the frame itself), or the normalised mask
   cv::Mat guide;    // gray guide frame for masks
   cv::Mat mask;     // foreground mask; blurred gray for edges

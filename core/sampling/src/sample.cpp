@@ -2,15 +2,13 @@
 #include <chrono>
 #include <climits>
 #include <cstdint>
-#include <cstring>
 #include <string>
 
-#include <opencv2/imgcodecs.hpp>  // the flags only: the codecs are loaded at run time (codecs.hpp)
 #include <opencv2/imgproc.hpp>
 
 #include "connect2d/sampling/opencv.hpp"
 #include "connect2d/sampling/sampling.hpp"
-#include "codecs.hpp"
+#include "codecs/codecs.hpp"
 #include "internal.hpp"
 
 namespace connect2d::sampling {
@@ -62,7 +60,7 @@ ImageReconstruction reconstruct_sampled(SampledImage sampled, const Options& geo
 
 namespace {
 
-// probe(), limits, imdecode into `image` (reusing its buffer when the size and type match).
+// probe(), limits, decoding into `image` (reusing its buffer when the size and type match).
 ImageInfo decode_into(std::string_view encoded, const SamplingOptions& options, cv::Mat& image) {
   validate(options);
   const ImageInfo info = probe(encoded);
@@ -82,36 +80,15 @@ ImageInfo decode_into(std::string_view encoded, const SamplingOptions& options, 
   if (encoded.size() > static_cast<std::size_t>(INT_MAX)) {
     throw ImageError(ImageErrorCode::too_large, "image files above 2 GiB are not supported");
   }
-  // imdecode reuses `image` when the decoded size and type match, but leaves it untouched when the
-  // decoder rejects the header: a marker at both ends of the old pixels tells that case apart
-  // (decoding overwrites every pixel).
-  static constexpr char kMarker[17] = "\x9e\x3c\x51\xd2\x07\xaf\x6b\x18\xe4\x90\x2d\x75\xc3\x0e\xb9\x46";
-  constexpr std::size_t kMarkerSize = sizeof kMarker - 1;
-  const std::size_t old_bytes = image.isContinuous() ? image.total() * image.elemSize() : 0;
-  std::uint8_t* const old_data = image.data;
-  const bool marked = old_data != nullptr && old_bytes >= 2 * kMarkerSize;
-  if (marked) {
-    std::memcpy(old_data, kMarker, kMarkerSize);
-    std::memcpy(old_data + old_bytes - kMarkerSize, kMarker, kMarkerSize);
-  }
   try {
-    const cv::Mat buffer(1, static_cast<int>(encoded.size()), CV_8UC1, const_cast<char*>(encoded.data()));
-    const cv::Mat decoded = detail::imdecode(buffer, cv::IMREAD_UNCHANGED, &image);
-    if (decoded.data != image.data) image = decoded;
-  } catch (const cv::Exception& e) {
+    detail::decode(encoded, info.format, image);
+  } catch (const cv::Exception& e) {  // from cv::Mat::create: out of memory
     image.release();
     throw ImageError(ImageErrorCode::unsupported_format,
                      std::string("cannot decode this ") + to_string(info.format) + " image: " + e.err);
-  }
-  if (marked && image.data == old_data && image.total() * image.elemSize() == old_bytes &&
-      std::memcmp(old_data, kMarker, kMarkerSize) == 0 &&
-      std::memcmp(old_data + old_bytes - kMarkerSize, kMarker, kMarkerSize) == 0) {
-    image.release();  // not decoded: the previous call's pixels
-  }
-  if (image.empty()) {
-    throw ImageError(ImageErrorCode::unsupported_format,
-                     std::string("cannot decode this ") + to_string(info.format) +
-                         " image (corrupt data or an unsupported variant of the format)");
+  } catch (...) {
+    image.release();  // no half-decoded pixels left for the next call to mistake for a picture
+    throw;
   }
   if (static_cast<std::uint64_t>(image.cols) * static_cast<std::uint64_t>(image.rows) > options.max_pixels) {
     throw ImageError(ImageErrorCode::too_large,

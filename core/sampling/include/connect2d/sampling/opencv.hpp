@@ -12,14 +12,14 @@
 
 namespace connect2d::sampling {
 
-// probe(), the max_pixels check and cv::imdecode(IMREAD_UNCHANGED): 8- or 16-bit, 1 to 4 channels
-// as stored (colour as BGR). `info`, when given, receives the probed header. Throws ImageError.
+// probe(), the max_pixels and JPEG scan checks, and decoding: 8- or 16-bit, 1 to 4 channels as
+// stored (colour as BGR), the pixels cv::imdecode(IMREAD_UNCHANGED) gives. `info`, when given,
+// receives the probed header. Throws ImageError.
 cv::Mat decode(std::string_view encoded, const SamplingOptions& options = {}, ImageInfo* info = nullptr);
 
-// cv::imencode(extension, image, out, params), through OpenCV's codecs opened on first use as for
-// decode(). Throws ImageError(unsupported_format) when the codecs cannot be loaded.
-bool encode(const std::string& extension, const cv::Mat& image, std::vector<unsigned char>& out,
-            const std::vector<int>& params = {});
+// PNG of an 8- or 16-bit gray, BGR or BGRA image, through libpng opened on first use as for
+// decode(). Throws ImageError(unsupported_format) for other types or when libpng cannot be loaded.
+std::vector<unsigned char> encode_png(const cv::Mat& image);
 
 // A decoded frame: CV_8U or CV_16U with 1 (gray), 2 (gray + alpha), 3 (BGR) or 4 (BGRA) channels.
 // Other types throw ImageError(unsupported_format).
