@@ -1,7 +1,10 @@
-# connect2d-server and the connect2d command line in a slim Debian 12 image.
+# connect2d-server and the connect2d command line in a slim Debian 12 image (the last stage,
+# "runtime", about 120 MB), and the video command in an image of its own (the stage "video", with
+# FFmpeg and GStreamer):
 #
 #   docker build -f docker/Dockerfile -t connect2d:0.1.0 .
 #   docker run --rm -p 8080:8080 connect2d:0.1.0
+#   docker build -f docker/Dockerfile --target video -t connect2d-video:0.1.0 .
 #
 # The build stage runs the same scripts as continuous integration, so the image is built by exactly
 # the steps the test suite checks; tests/deploy also checks this file (stages, user, health check,
@@ -13,16 +16,41 @@ WORKDIR /src
 COPY scripts/setup.sh scripts/setup.sh
 RUN scripts/setup.sh
 COPY . .
+# The video program apart: only the video image has the libraries it links.
 RUN scripts/build.sh release \
- && scripts/install.sh /opt/connect2d build/release
+ && scripts/install.sh /opt/connect2d build/release \
+ && mkdir -p /opt/connect2d-video/bin \
+ && mv /opt/connect2d/bin/connect2d-video /opt/connect2d-video/bin/
+
+# `connect2d video` for batch jobs (docker/k8s/video-job.yaml): the runtime image's packages and
+# programs, the video program and its libraries.
+FROM debian:12-slim AS video
+COPY docker/runtime-packages.txt docker/video-packages.txt /tmp/
+COPY docker/no-gl-driver /tmp/no-gl-driver
+RUN dpkg-deb --build /tmp/no-gl-driver /tmp/no-gl-driver.deb >/dev/null && dpkg -i /tmp/no-gl-driver.deb \
+ && apt-get update -q \
+ && DEBIAN_FRONTEND=noninteractive apt-get install -y -q --no-install-recommends \
+      $(grep -hv '^#' /tmp/runtime-packages.txt /tmp/video-packages.txt) \
+ && rm -rf /var/lib/apt/lists/* /tmp/*-packages.txt /tmp/no-gl-driver* \
+ && groupadd --system --gid 10001 connect2d \
+ && useradd --system --uid 10001 --gid 10001 --no-create-home --home-dir /nonexistent \
+      --shell /usr/sbin/nologin connect2d
+COPY --from=build /opt/connect2d/ /usr/local/
+COPY --from=build /opt/connect2d-video/ /usr/local/
+USER 10001:10001
+ENTRYPOINT ["connect2d", "video"]
 
 FROM debian:12-slim AS runtime
-# Only the shared libraries the programs load, from one list that the tests check.
+# Only the shared libraries the programs load, from one list that the tests check; in place of
+# Mesa's GLX driver, which libopencv-core's libGLX depends on but never loads here, a stand-in
+# package (docker/no-gl-driver).
 COPY docker/runtime-packages.txt /tmp/runtime-packages.txt
-RUN apt-get update -q \
+COPY docker/no-gl-driver /tmp/no-gl-driver
+RUN dpkg-deb --build /tmp/no-gl-driver /tmp/no-gl-driver.deb >/dev/null && dpkg -i /tmp/no-gl-driver.deb \
+ && apt-get update -q \
  && DEBIAN_FRONTEND=noninteractive apt-get install -y -q --no-install-recommends \
       $(grep -v '^#' /tmp/runtime-packages.txt) \
- && rm -rf /var/lib/apt/lists/* /tmp/runtime-packages.txt
+ && rm -rf /var/lib/apt/lists/* /tmp/runtime-packages.txt /tmp/no-gl-driver*
 COPY --from=build /opt/connect2d/ /usr/local/
 # A fixed numeric id, so that Kubernetes can verify runAsNonRoot without resolving a name.
 RUN groupadd --system --gid 10001 connect2d \

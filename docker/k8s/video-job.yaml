@@ -7,6 +7,7 @@
 #   kubectl wait --for=condition=complete job/connect2d-video --timeout=24h
 #   cat /results/part-*.ndjson > video.ndjson     # on the results volume
 #
+# The image is the Dockerfile's video stage (docker build --target video -t connect2d-video:0.1.0).
 # Set VIDEO and TOTAL_FRAMES for the video (ffprobe -count_packets gives the frame count), and keep
 # PARTS equal to spec.completions. Every part starts its background model from the median of
 # frames spread over the whole video, so the parts agree with a single run at their seams. That
@@ -46,7 +47,7 @@ spec:
           type: RuntimeDefault
       containers:
         - name: video
-          image: connect2d:0.1.0
+          image: connect2d-video:0.1.0
           imagePullPolicy: IfNotPresent
           command: ["/bin/sh", "-c"]
           # JOB_COMPLETION_INDEX is set by Kubernetes for Indexed Jobs. A part is written under a

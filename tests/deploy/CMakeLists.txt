@@ -5,7 +5,7 @@
 find_package(yaml-cpp REQUIRED)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(HTTPLIB REQUIRED IMPORTED_TARGET cpp-httplib)
-find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc videoio)
+find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc imgcodecs videoio)
 
 add_library(connect2d_deploy_support STATIC deploy_support.cpp dockerfile.cpp nginx_config.cpp)
 target_include_directories(connect2d_deploy_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
@@ -29,10 +29,20 @@ gtest_discover_tests(connect2d_deploy_tests TEST_PREFIX "deploy." DISCOVERY_MODE
 # sanitizers): other builds link other libraries.
 add_executable(connect2d_deploy_install_tests install_test.cpp)
 target_link_libraries(connect2d_deploy_install_tests PRIVATE connect2d_deploy_support connect2d::test_support
-                      connect2d::warnings opencv_core opencv_imgproc opencv_videoio GTest::gtest_main)
+                      connect2d::warnings PkgConfig::HTTPLIB opencv_core opencv_imgproc opencv_imgcodecs
+                      opencv_videoio GTest::gtest_main)
+string(REPLACE ";" " " codec_sonames "${CONNECT2D_CODEC_SONAMES}")  # opened by the picture decoders
 target_compile_definitions(connect2d_deploy_install_tests PRIVATE
   CONNECT2D_BUILD_DIR="${CMAKE_BINARY_DIR}"
+  CONNECT2D_CODEC_SONAMES="${codec_sonames}"
   CONNECT2D_BUILT_AS_IMAGE=$<AND:$<CONFIG:Release>,$<NOT:$<BOOL:${CONNECT2D_SANITIZE}>>>)
 add_dependencies(connect2d_deploy_install_tests connect2d-server connect2d)
 gtest_discover_tests(connect2d_deploy_install_tests TEST_PREFIX "deploy." DISCOVERY_MODE PRE_TEST
                      PROPERTIES LABELS deploy TIMEOUT 300)
+
+# The images built from docker/Dockerfile and run with podman: size, health, user, read-only root,
+# HEALTHCHECK, drain on stop, three replicas behind nginx with one killed (scripts/container-test.sh).
+# Skipped (exit status 77) where podman or root is missing, as in continuous integration. Alone:
+# it builds the whole project inside the image.
+add_test(NAME container.image COMMAND ${PROJECT_SOURCE_DIR}/scripts/container-test.sh)
+set_tests_properties(container.image PROPERTIES LABELS container SKIP_RETURN_CODE 77 TIMEOUT 2400 RUN_SERIAL TRUE)

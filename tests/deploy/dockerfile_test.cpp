@@ -21,22 +21,50 @@ bool executable(const fs::path& p) {
   return ::stat(p.c_str(), &st) == 0 && S_ISREG(st.st_mode) && (st.st_mode & S_IXUSR) != 0;
 }
 
-TEST(Dockerfile, BuildsOnDebian12AndRunsOnDebian12Slim) {
-  const Dockerfile d = load_dockerfile();
-  ASSERT_EQ(d.stages.size(), 2u);
-  EXPECT_EQ(d.stages[0].base, "debian:12");
-  EXPECT_EQ(d.stages[1].base, "debian:12-slim");
-  ASSERT_FALSE(d.stages[0].name.empty());
-  // The runtime stage takes only the installed prefix from the build stage.
-  const auto copies = d.stages[1].all("COPY");
+// The programs that were built in the stage `stage` copies from the build stage (COPY --from).
+int copies_from_build(const Dockerfile& d, const Stage& stage) {
   int from_build = 0;
-  for (const Instruction* c : copies) {
+  for (const Instruction* c : stage.all("COPY")) {
     if (c->arguments.rfind("--from=", 0) == 0) {
       ++from_build;
       EXPECT_EQ(c->arguments.rfind("--from=" + d.stages[0].name + " ", 0), 0u) << c->arguments;
     }
   }
-  EXPECT_EQ(from_build, 1);
+  return from_build;
+}
+
+TEST(Dockerfile, BuildsOnDebian12AndRunsOnDebian12Slim) {
+  const Dockerfile d = load_dockerfile();
+  ASSERT_EQ(d.stages.size(), 3u);
+  EXPECT_EQ(d.stages[0].base, "debian:12");
+  ASSERT_FALSE(d.stages[0].name.empty());
+  // The daemon's image is the last stage, what `docker build` makes without --target; the video
+  // image is the stage "video".
+  EXPECT_EQ(d.stages[1].name, "video");
+  EXPECT_EQ(d.stages[2].name, "runtime");
+  for (std::size_t i = 1; i < d.stages.size(); ++i) EXPECT_EQ(d.stages[i].base, "debian:12-slim") << d.stages[i].name;
+  // The runtime stage takes only the installed prefix from the build stage; the video stage that
+  // and the video program.
+  EXPECT_EQ(copies_from_build(d, d.stages[2]), 1);
+  EXPECT_EQ(copies_from_build(d, d.stages[1]), 2);
+}
+
+TEST(Dockerfile, VideoImageAddsTheVideoListAndRunsAsTheSameUser) {
+  const Dockerfile d = load_dockerfile();
+  ASSERT_EQ(d.stages.size(), 3u);
+  const Stage& video = d.stages[1];
+  std::string runs;
+  for (const Instruction* r : video.all("RUN")) runs += r->arguments + "\n";
+  for (const char* list : {"runtime-packages.txt", "video-packages.txt", "no-gl-driver", "--no-install-recommends",
+                           "rm -rf /var/lib/apt/lists"})
+    EXPECT_NE(runs.find(list), std::string::npos) << list;
+  EXPECT_EQ(video.last("USER"), d.stages.back().last("USER"));
+  int user_line = 0;
+  for (const Instruction* u : video.all("USER")) user_line = std::max(user_line, u->line);
+  for (const Instruction* r : video.all("RUN")) EXPECT_LT(r->line, user_line);
+  EXPECT_EQ(exec_form(video.last("ENTRYPOINT")), (std::vector<std::string>{"connect2d", "video"}));
+  // The Job runs this image.
+  EXPECT_NE(slurp(source_path("docker/k8s/video-job.yaml")).find("image: connect2d-video:"), std::string::npos);
 }
 
 TEST(Dockerfile, BuildStageRunsTheScriptsContinuousIntegrationRuns) {
@@ -63,17 +91,17 @@ TEST(Dockerfile, BuildStageRunsTheScriptsContinuousIntegrationRuns) {
   std::smatch m;
   ASSERT_TRUE(std::regex_search(commands, m, install));
   const std::string prefix = m[1];
-  ASSERT_EQ(d.stages.size(), 2u);
+  ASSERT_EQ(d.stages.size(), 3u);
   bool copied = false;
-  for (const Instruction* c : d.stages[1].all("COPY"))
+  for (const Instruction* c : d.stages.back().all("COPY"))
     copied = copied || c->arguments.find(" " + prefix) != std::string::npos;
   EXPECT_TRUE(copied) << "the runtime stage does not copy " << prefix;
 }
 
 TEST(Dockerfile, RuntimeInstallsThePackageListAndRunsAsAnUnprivilegedUser) {
   const Dockerfile d = load_dockerfile();
-  ASSERT_EQ(d.stages.size(), 2u);
-  const Stage& runtime = d.stages[1];
+  ASSERT_EQ(d.stages.size(), 3u);
+  const Stage& runtime = d.stages.back();
   // The list is copied in and installed from; it exists and has no development packages.
   bool list_copied = false;
   for (const Instruction* c : runtime.all("COPY"))
@@ -101,8 +129,8 @@ TEST(Dockerfile, RuntimeInstallsThePackageListAndRunsAsAnUnprivilegedUser) {
 
 TEST(Dockerfile, ExposesTheDaemonsPortWithHealthCheckAndStopSignal) {
   const Dockerfile d = load_dockerfile();
-  ASSERT_EQ(d.stages.size(), 2u);
-  const Stage& runtime = d.stages[1];
+  ASSERT_EQ(d.stages.size(), 3u);
+  const Stage& runtime = d.stages.back();
   std::map<std::string, std::string> env;
   for (const auto& [name, value] : Dockerfile::environment(runtime)) env[name] = value;
   ASSERT_TRUE(env.count("CONNECT2D_PORT"));
@@ -125,8 +153,8 @@ TEST(Dockerfile, SetsOnlyVariablesTheDaemonReads) {
   const auto settings = daemon_settings(CONNECT2D_SERVER_BINARY);
   ASSERT_GT(settings.size(), 10u) << "could not read the daemon's --help";
   const Dockerfile d = load_dockerfile();
-  ASSERT_EQ(d.stages.size(), 2u);
-  const auto env = Dockerfile::environment(d.stages[1]);
+  ASSERT_EQ(d.stages.size(), 3u);
+  const auto env = Dockerfile::environment(d.stages.back());
   ASSERT_FALSE(env.empty());
   for (const auto& [name, value] : env) EXPECT_TRUE(settings.count(name)) << name << " is not a daemon setting";
   std::set<std::string> names;

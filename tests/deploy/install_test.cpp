@@ -1,6 +1,7 @@
 // The programs as the image gets them, installed by scripts/install.sh (as the Dockerfile does)
-// into a scratch prefix: what is installed, that docker/runtime-packages.txt covers every library
-// they load, that the daemon runs with the environment the Dockerfile, compose and Kubernetes give
+// into a scratch prefix: what is installed, that docker/runtime-packages.txt and
+// docker/video-packages.txt cover every library they load (the picture decoders opened at run time
+// included) and that the stand-in for Mesa's GLX driver replaces nothing they load, that the daemon runs with the environment the Dockerfile, compose and Kubernetes give
 // it, that the image's health check command tells a live daemon from a dead one, and that the
 // video Job's parts cover a video's frames exactly once.
 #include <algorithm>
@@ -14,6 +15,8 @@
 
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
+#include <httplib.h>
+#include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 #include <opencv2/videoio.hpp>
 
@@ -193,29 +196,70 @@ std::set<std::string> dependency_closure(const std::set<std::string>& roots) {
   return closure;
 }
 
-TEST_F(Installed, RuntimePackageListCoversEveryLibraryTheProgramsLoad) {
-  if (!CONNECT2D_BUILT_AS_IMAGE) {
-    GTEST_SKIP() << "the image is built with the release preset; this build (other type or sanitizers) "
-                    "links other libraries";
-  }
+// The packages of a list file (one a line, # comments), checked for form.
+std::set<std::string> package_list(const std::string& file) {
   std::set<std::string> listed;
-  for (const std::string& line : lines_of(slurp(source_path("docker/runtime-packages.txt")))) {
+  for (const std::string& line : lines_of(slurp(source_path(file)))) {
     if (line[0] == '#') continue;
-    EXPECT_EQ(line.find_first_of(" \t"), std::string::npos) << "one package a line: '" << line << "'";
+    EXPECT_EQ(line.find_first_of(" \t"), std::string::npos) << file << ": one package a line: '" << line << "'";
     EXPECT_FALSE(line.size() > 4 && line.compare(line.size() - 4, 4, "-dev") == 0) << line << " is a -dev package";
-    EXPECT_TRUE(listed.insert(line).second) << line << " is listed twice";
+    EXPECT_TRUE(listed.insert(line).second) << line << " is listed twice in " << file;
   }
-  ASSERT_FALSE(listed.empty());
+  EXPECT_FALSE(listed.empty()) << file;
+  return listed;
+}
 
-  // Each binary's direct dependencies: the package of every one is listed.
-  std::map<std::string, std::string> library_paths;  // every library loaded, directly or not
-  std::set<std::string> needed;
-  for (const char* program : {"connect2d-server", "connect2d", "connect2d-video"}) {
-    const auto loaded = loaded_libraries(bin(program));
-    library_paths.insert(loaded.begin(), loaded.end());
-    for (const std::string& n : needed_libraries(bin(program))) needed.insert(n);
+// The files mapped into a running process (/proc/PID/maps) that are shared libraries.
+std::map<std::string, std::string> mapped_libraries(pid_t pid) {
+  std::map<std::string, std::string> libraries;
+  for (const std::string& line : lines_of(slurp("/proc/" + std::to_string(pid) + "/maps"))) {
+    const auto slash = line.find('/');
+    if (slash == std::string::npos) continue;
+    const std::string path = line.substr(slash);
+    if (path.find(".so") != std::string::npos) libraries[fs::path(path).filename().string()] = path;
   }
-  ASSERT_FALSE(needed.empty());
+  return libraries;
+}
+
+// One picture of every accepted format.
+std::vector<std::pair<std::string, std::string>> pictures_of_every_format() {
+  cv::Mat picture(64, 80, CV_8UC3, cv::Scalar(20, 20, 20));
+  cv::circle(picture, {40, 32}, 20, cv::Scalar(230, 230, 230), cv::FILLED);
+  std::vector<std::pair<std::string, std::string>> out;
+  for (const auto& [extension, type] : std::vector<std::pair<std::string, std::string>>{
+           {".png", "image/png"}, {".jpg", "image/jpeg"}, {".bmp", "image/bmp"},
+           {".tiff", "image/tiff"}, {".webp", "image/webp"}}) {
+    std::vector<unsigned char> bytes;
+    EXPECT_TRUE(cv::imencode(extension, picture, bytes)) << extension;
+    out.emplace_back(type, std::string(bytes.begin(), bytes.end()));
+  }
+  return out;
+}
+
+// What the installed daemon has loaded once it has decoded a picture of every format: the
+// decoders are opened with dlopen(), so ldd does not see them.
+std::map<std::string, std::string> daemon_libraries_after_decoding(const std::string& server) {
+  Daemon d(server, {}, assignments(image_environment()));
+  httplib::Client client("127.0.0.1", d.port());
+  for (const auto& [type, bytes] : pictures_of_every_format()) {
+    const auto r = client.Post("/v1/reconstruct/image", bytes, type);
+    EXPECT_TRUE(r && r->status == 200) << type << ": " << (r ? r->body : "no answer");
+  }
+  auto libraries = mapped_libraries(d.pid());
+  EXPECT_EQ(d.terminate(), 0) << d.log();
+  return libraries;
+}
+
+// Whether docker/<list> (with the lists it builds on) covers the libraries `programs` load: the
+// package of every library they need directly is listed, every listed package provides one of
+// them, and every library loaded indirectly comes with the listed packages' dependencies.
+void expect_list_covers(const std::set<std::string>& base, const std::string& list,
+                        const std::map<std::string, std::string>& library_paths,
+                        const std::set<std::string>& direct) {
+  SCOPED_TRACE(list);
+  const std::set<std::string> own = package_list(list);
+  std::set<std::string> listed = base;
+  listed.insert(own.begin(), own.end());
   std::vector<std::string> candidates;
   for (const auto& [library, path] : library_paths)
     for (const std::string& c : dpkg_candidates(path)) candidates.push_back(c);
@@ -227,29 +271,93 @@ TEST_F(Installed, RuntimePackageListCoversEveryLibraryTheProgramsLoad) {
       if (owner.count(c)) return owner.at(c);
     return {};
   };
-
   std::set<std::string> used;
-  for (const std::string& library : needed) {
+  for (const std::string& library : direct) {
     const std::string package = package_of(library);
-    ASSERT_FALSE(package.empty()) << library << " (" << library_paths[library] << ") belongs to no Debian package";
-    EXPECT_TRUE(listed.count(package)) << library << " comes from " << package
-                                       << ", which docker/runtime-packages.txt does not list";
+    ASSERT_FALSE(package.empty()) << library << " belongs to no Debian package";
+    EXPECT_TRUE(listed.count(package)) << library << " comes from " << package << ", which " << list
+                                       << " does not list";
     used.insert(package);
   }
   // Nothing listed that the programs do not load themselves (apt brings the rest).
-  for (const std::string& p : listed) EXPECT_TRUE(used.count(p)) << p << " provides none of the libraries the programs need";
-
-  // Everything loaded indirectly comes with the listed packages' dependencies.
+  for (const std::string& p : own) EXPECT_TRUE(used.count(p)) << p << " provides none of the libraries the programs need";
   const std::set<std::string> closure = dependency_closure(listed);
   for (const auto& [library, path] : library_paths) {
     const std::string package = package_of(library);
     ASSERT_FALSE(package.empty()) << library << " (" << path << ") belongs to no Debian package";
-    EXPECT_TRUE(closure.count(package)) << library << " comes from " << package
-                                        << ", which no listed package depends on";
+    EXPECT_TRUE(closure.count(package)) << library << " comes from " << package << ", which no listed package depends on";
   }
-  std::cout << "runtime packages: " << listed.size() << " listed, covering " << needed.size()
-            << " direct and " << library_paths.size() << " loaded libraries (" << closure.size()
-            << " packages with their dependencies)" << std::endl;
+  std::cout << list << ": " << own.size() << " listed, covering " << direct.size() << " direct and "
+            << library_paths.size() << " loaded libraries (" << closure.size() << " packages with their dependencies)"
+            << std::endl;
+}
+
+TEST_F(Installed, RuntimePackageListsCoverEveryLibraryTheProgramsLoad) {
+  if (!CONNECT2D_BUILT_AS_IMAGE) {
+    GTEST_SKIP() << "the image is built with the release preset; this build (other type or sanitizers) "
+                    "links other libraries";
+  }
+  // The runtime image: the daemon and connect2d, with the decoders the daemon opens.
+  std::map<std::string, std::string> runtime;
+  std::set<std::string> runtime_direct;
+  for (const char* program : {"connect2d-server", "connect2d"}) {
+    const auto loaded = loaded_libraries(bin(program));
+    runtime.insert(loaded.begin(), loaded.end());
+    for (const std::string& n : needed_libraries(bin(program))) runtime_direct.insert(n);
+  }
+  // The decoders are opened by soname (CONNECT2D_CODEC_SONAMES): the libraries themselves count as
+  // direct dependencies, what they bring with them as indirect ones.
+  const auto mapped = daemon_libraries_after_decoding(bin("connect2d-server"));
+  std::istringstream sonames(CONNECT2D_CODEC_SONAMES);
+  for (std::string soname; sonames >> soname;) {
+    bool opened = false;
+    for (const auto& [file, path] : mapped) {
+      if (file.rfind(soname, 0) != 0) continue;
+      opened = true;
+      runtime[soname] = path;
+      runtime_direct.insert(soname);
+    }
+    EXPECT_TRUE(opened) << soname << " was not opened by decoding a picture of every format";
+  }
+  for (const auto& [file, path] : mapped) runtime.insert({file, path});
+  expect_list_covers({}, "docker/runtime-packages.txt", runtime, runtime_direct);
+
+  // The video image: the runtime list and the video list, for connect2d-video.
+  expect_list_covers(package_list("docker/runtime-packages.txt"), "docker/video-packages.txt",
+                     loaded_libraries(bin("connect2d-video")), needed_libraries(bin("connect2d-video")));
+}
+
+// docker/no-gl-driver stands in for packages (Provides:) so that apt does not install them: none of
+// their files may be a library the daemon or connect2d loads, at start or once it has decoded.
+TEST_F(Installed, TheStandInPackageReplacesOnlyPackagesNoProgramLoads) {
+  if (!CONNECT2D_BUILT_AS_IMAGE) GTEST_SKIP() << "other builds link other libraries";
+  std::vector<std::string> provided;
+  for (const std::string& line : lines_of(slurp(source_path("docker/no-gl-driver/DEBIAN/control")))) {
+    if (line.rfind("Provides:", 0) != 0) continue;
+    std::istringstream names(line.substr(9));
+    for (std::string name; std::getline(names, name, ',');) {
+      name.erase(0, name.find_first_not_of(' '));
+      provided.push_back(name);
+    }
+  }
+  ASSERT_FALSE(provided.empty());
+  std::set<std::string> loaded;
+  for (const char* program : {"connect2d-server", "connect2d"})
+    for (const auto& [library, path] : loaded_libraries(bin(program)))
+      for (const std::string& c : dpkg_candidates(path)) loaded.insert(c);
+  for (const auto& [library, path] : daemon_libraries_after_decoding(bin("connect2d-server")))
+    for (const std::string& c : dpkg_candidates(path)) loaded.insert(c);
+  for (const std::string& package : provided) {
+    const Outcome files = run({"dpkg", "-L", package});
+    ASSERT_EQ(files.status, 0) << package << " is not installed here, so the check cannot be made: " << files.err;
+    std::size_t libraries = 0;
+    for (const std::string& file : lines_of(files.out)) {
+      if (file.find(".so") == std::string::npos) continue;
+      ++libraries;
+      EXPECT_FALSE(loaded.count(file)) << package << "'s " << file << " is loaded, so it cannot be left out";
+    }
+    EXPECT_GT(libraries, 0u) << package << " has no library: the check would prove nothing";
+  }
 }
 
 // Start-up: OpenCV's video I/O loads about 250 libraries (GStreamer, FFmpeg, GDAL) and its image

@@ -52,7 +52,7 @@ std::map<std::string, std::string> container_env(const YAML::Node& container) {
   return env;
 }
 
-void expect_locked_down(const YAML::Node& pod, const std::string& what) {
+void expect_locked_down(const YAML::Node& pod, const std::string& what, const std::string& image = image_name()) {
   SCOPED_TRACE(what);
   const YAML::Node pod_security = pod["securityContext"];
   ASSERT_TRUE(pod_security.IsMap());
@@ -69,7 +69,7 @@ void expect_locked_down(const YAML::Node& pod, const std::string& what) {
     for (const YAML::Node& cap : s["capabilities"]["drop"]) dropped.push_back(cap.as<std::string>());
     EXPECT_EQ(dropped, std::vector<std::string>{"ALL"});
     EXPECT_FALSE(s["capabilities"]["add"]);
-    EXPECT_EQ(c["image"].as<std::string>(), image_name());
+    EXPECT_EQ(c["image"].as<std::string>(), image);
     // Requests and limits for CPU and memory (the autoscaler needs the CPU request).
     for (const char* kind : {"requests", "limits"})
       for (const char* resource : {"cpu", "memory"})
@@ -257,7 +257,8 @@ TEST(Kubernetes, VideoJobSplitsTheVideoByFrameRange) {
   EXPECT_LE(spec["parallelism"].as<int>(), completions);
   const YAML::Node pod = spec["template"]["spec"];
   EXPECT_EQ(pod["restartPolicy"].as<std::string>(), "Never");
-  expect_locked_down(pod, "video job");
+  // The video image (the Dockerfile's stage "video"), with the video program and its libraries.
+  expect_locked_down(pod, "video job", "connect2d-video:" + std::string(CONNECT2D_VERSION));
   ASSERT_EQ(pod["containers"].size(), 1u);
   const YAML::Node c = pod["containers"][0];
   const auto env = container_env(c);
