@@ -4,16 +4,15 @@
 import { createClient, Connect2DError, polygons, toGeoJSON } from '/js/connect2d.js';
 import { examples, makeExample } from './shapes.js';
 import { parsePoints, PointFileError } from './pointfile.js';
-import {
-  STAGES, curveElements, edgePath, fitBox, fromDisplay, holes, shortestFloat32, standaloneSvg, svgElement, toDisplay,
-} from './drawing.js';
+import { STAGES, curveElements, edgePath, holes, standaloneSvg, svgElement, thinned } from './drawing.js';
+import { IDENTITY_FRAME, fitFrame, fromFrame, pointedAt, refitFrame, toFrame } from './frame.js';
+import { Raster } from './raster.js';
 
 // Wait this long after the last change before asking the server: a drag sends a few requests per
 // second rather than one per mouse event.
 const DEBOUNCE_MS = 60;
 // How close (in screen pixels) a click must be to a point to grab it.
 const HIT_RADIUS_PX = 9;
-const POINT_RADIUS_PX = 4;
 const IMAGE_TYPES = /^image\/(png|jpeg|bmp|x-ms-bmp|tiff|webp)$/;
 const IMAGE_NAMES = /\.(png|jpe?g|bmp|tiff?|webp)$/i;
 
@@ -21,11 +20,8 @@ const $ = (id) => document.getElementById(id);
 
 const ui = {
   svg: $('canvas'),
-  view: $('view'),
-  background: $('layer-image'),
   stageLayer: $('layer-stages'),
   curveLayer: $('layer-curves'),
-  pointLayer: $('layer-points'),
   uncoveredLayer: $('layer-uncovered'),
   cursor: $('cursor'),
   empty: $('empty-state'),
@@ -58,6 +54,9 @@ const ui = {
   server: $('server-status'),
 };
 
+const EMPTY_VIEW = { x: -400, y: -260, width: 800, height: 520 };
+const raster = new Raster($('raster'));
+
 // What the page shows. `points` are data coordinates: y up for point sets, y down (pixels) for a
 // picture, drawn flipped accordingly.
 const state = {
@@ -68,7 +67,8 @@ const state = {
   result: null,
   sentPoints: [],  // the points the result is for
   resultMode: 'single',  // the mode the result was asked in
-  box: { x: -400, y: -260, width: 800, height: 520 },
+  frame: IDENTITY_FRAME,  // data to display units (frame.js)
+  box: { ...EMPTY_VIEW },  // the view, in display units
   cursor: null,  // keyboard cursor, display coordinates
   token: sessionStorage.getItem('connect2d-token') ?? '',
 };
@@ -180,7 +180,7 @@ async function run() {
       state.points = result.points.map((p) => [p[0], p[1]]);
       state.picture.width = result.image.width;
       state.picture.height = result.image.height;
-      state.box = fitBox([[-0.5, -0.5], [result.image.width - 0.5, result.image.height - 0.5]], false, 1);
+      setFrame(fitFrame([[-0.5, -0.5], [result.image.width - 0.5, result.image.height - 0.5]], false, 1));
       state.sentPoints = state.points.slice();
     } else {
       state.sentPoints = points;
@@ -189,7 +189,13 @@ async function run() {
     state.resultMode = result.mode ?? mode;  // a picture's answer names the mode it used
     setServerState(true);
     hideMessage();
-    render();
+    // A point set's points are drawn already; a picture's arrive with the answer.
+    if (state.pictureIsSource) {
+      render();
+    } else {
+      renderResult();
+      updateDownloads();
+    }
     showNumbers(result, roundTrip);
     showHint(resultHint(result));
   } catch (error) {
@@ -283,19 +289,24 @@ function resultHint(result) {
 const LONG_EDGE = 6;
 
 // How many curve edges are that long, when there are enough points for a median to mean something.
+// Measured in display units, which scale every length alike and cannot overflow as the
+// differences of coordinates near 1e308 do.
 function longEdges(result) {
-  const points = state.sentPoints;
+  const points = resultInFrame().shown;
   const lengths = [];
   for (const curve of result.curves) {
     const n = curve.indices.length;
     for (let k = 0; k + (curve.closed ? 0 : 1) < n; ++k) {
       const a = points[curve.indices[k]];
       const b = points[curve.indices[(k + 1) % n]];
-      if (a && b) lengths.push(Math.hypot(a[0] - b[0], a[1] - b[1]));
+      if (!a || !b) continue;
+      const dx = a[0] - b[0];
+      const dy = a[1] - b[1];
+      lengths.push(Math.sqrt(dx * dx + dy * dy));
     }
   }
   if (lengths.length < 20) return 0;
-  const sorted = [...lengths].sort((x, y) => x - y);
+  const sorted = Float64Array.from(lengths).sort();
   const median = sorted[Math.floor(sorted.length / 2)];
   return median > 0 ? lengths.filter((l) => l > LONG_EDGE * median).length : 0;
 }
@@ -313,107 +324,158 @@ function setServerState(answering) {
 // ---------------------------------------------------------------------------------------------
 // Drawing
 
-function pixelsPerUnit() {
-  const m = ui.svg.getScreenCTM();
-  return m ? Math.hypot(m.a, m.b) || 1 : 1;
-}
-
-function setViewBox() {
+// The view: state.box (display units of state.frame) shown in the drawing area as the SVG's
+// viewBox with preserveAspectRatio="xMidYMid meet", and the canvas under it painted the same way.
+// Screen position (CSS px from the area's top left) = display * k + offset.
+function viewTransform() {
   const b = state.box;
-  ui.svg.setAttribute('viewBox', `${b.x} ${b.y} ${b.width} ${b.height}`);
+  const width = ui.svg.clientWidth || 1;
+  const height = ui.svg.clientHeight || 1;
+  const k = Math.min(width / b.width, height / b.height);
+  return { k, ox: (width - b.width * k) / 2 - b.x * k, oy: (height - b.height * k) / 2 - b.y * k };
 }
 
-// The mean distance between points on the screen if they were spread evenly over their bounding
-// box (its longer side, for points along a line).
-function screenSpacingPx(pts) {
-  let lo = [Infinity, Infinity];
-  let hi = [-Infinity, -Infinity];
-  for (const [x, y] of pts) {
-    lo = [Math.min(lo[0], x), Math.min(lo[1], y)];
-    hi = [Math.max(hi[0], x), Math.max(hi[1], y)];
-  }
-  const px = pixelsPerUnit();
-  const w = (hi[0] - lo[0]) * px;
-  const h = (hi[1] - lo[1]) * px;
-  const area = Math.max(w * h, Math.max(w, h) ** 2 / pts.length);
-  return Math.sqrt(area / pts.length);
+function pixelsPerUnit() {
+  return viewTransform().k || 1;
 }
 
+// Display units that would be too coarse (zoomed far in) or too large (far out) for the browser's
+// float32 geometry: draw in a frame fitted to the view instead.
+function keepFrameFine() {
+  const size = Math.max(state.box.width, state.box.height);
+  if (size > 20 && size < 1e5) return;
+  const old = state.frame;
+  const next = refitFrame(old, state.box);
+  if (state.cursor) state.cursor = toFrame(fromFrame(state.cursor, old), next.frame);
+  state.frame = next.frame;
+  state.box = next.box;
+  renderResult();
+}
+
+function setFrame(fitted) {
+  state.frame = fitted?.frame ?? { ...IDENTITY_FRAME, flipY: state.flipY };
+  state.box = fitted?.box ?? { ...EMPTY_VIEW };
+}
+
+function shownAt(p) {
+  return toFrame(p, state.frame);
+}
+
+/** Everything: the result's curves and stages, and the view. */
 function render() {
-  setViewBox();
   // The image endpoint gives no stages: say so instead of toggles that do nothing.
   for (const s of STAGES) ui.stageToggles[s.key].disabled = state.pictureIsSource;
   ui.stagesNote.hidden = !state.pictureIsSource;
-  const unit = 1 / pixelsPerUnit();
-  const flip = state.flipY;
-  const pts = state.points;
+  renderResult();
+  renderView();
+  updateDownloads();
+}
 
-  ui.background.replaceChildren();
-  if (state.picture) {
-    ui.background.append(
-      svgElement('image', {
-        id: 'picture',
-        href: state.picture.url,
-        x: -0.5,
-        y: -0.5,
-        width: state.picture.width || 1,
-        height: state.picture.height || 1,
-        preserveAspectRatio: 'none',
-        // Small pictures blown up: show their pixels, which is what was sampled.
-        class: unit < 1 / 3 ? 'pixelated' : '',
-      }),
-    );
-  }
+function updateDownloads() {
+  for (const id of ['download-json', 'download-geojson', 'download-svg']) $(id).disabled = state.result === null;
+}
 
-  ui.pointLayer.replaceChildren();
-  ui.pointLayer.classList.toggle('off', !ui.showPoints.checked);
-  // Drawn under the curves; where they are packed tighter than about 6 px apart on the screen
-  // (estimated from the area they cover), small and grey, so that the curve stays visible.
-  const dense = pts.length > 1 && screenSpacingPx(pts) < 6;
-  ui.pointLayer.classList.toggle('dense', dense);
-  const r = POINT_RADIUS_PX * unit * (dense ? 0.3 : pts.length > 2000 ? 0.5 : 1);
-  pts.forEach((p, i) => {
-    const [x, y] = toDisplay(p, flip);
-    ui.pointLayer.append(svgElement('circle', { cx: x, cy: y, r, 'data-index': i }));
+/** The points and the picture (after an edit of the points alone), and what follows their size. */
+function renderPoints() {
+  raster.draw({
+    points: state.points,
+    frame: state.frame,
+    view: viewTransform(),
+    picture: state.picture,
+    showPoints: ui.showPoints.checked,
   });
+  ui.empty.hidden = state.points.length > 0 || state.picture !== null;
+}
 
-  const result = state.result;
-  const sent = state.sentPoints;
-  ui.curveLayer.replaceChildren();
-  ui.stageLayer.replaceChildren();
-  ui.uncoveredLayer.replaceChildren();
-  if (result) {
-    for (const s of STAGES) {
-      const edges = result.stages?.[s.key];
-      if (!edges || !ui.stageToggles[s.key].checked) continue;
-      ui.stageLayer.append(svgElement('path', { class: `stage ${s.cls}`, d: edgePath(sent, edges, flip) }));
-    }
-    const vertices = polygons(sent, result);
-    const hole = holes(result.curves, vertices, state.resultMode);
-    result.curves.forEach((curve, i) => {
-      const [main, ...ends] = curveElements(curve, vertices[i], { hole: hole[i], flipY: flip, unit });
-      ui.curveLayer.append(
-        svgElement(main.name, { ...main.attributes, 'data-curve': i, 'data-indices': curve.indices.join(' ') }),
-        ...ends.map((e) => svgElement(e.name, { ...e.attributes, 'data-curve': i })),
-      );
-    });
-    ui.uncoveredLayer.classList.toggle('off', !ui.showUncovered.checked);
-    for (const i of result.uncovered ?? []) {
-      if (!sent[i]) continue;
-      const [x, y] = toDisplay(sent[i], flip);
-      ui.uncoveredLayer.append(svgElement('circle', { cx: x, cy: y, r: 2.5 * r, 'data-index': i }));
-    }
-  }
+/** After a zoom, a pan or a resize: the SVG's view box, the canvas and the marks sized in pixels. */
+function renderView() {
+  const b = state.box;
+  ui.svg.setAttribute('viewBox', `${b.x} ${b.y} ${b.width} ${b.height}`);
+  const f = state.frame;
+  ui.svg.dataset.frame = `${f.cx} ${f.cy} ${f.scale} ${f.flipY ? 'up' : 'down'}`;
+  renderPoints();
+  if (state.result && pixelsPerUnit() !== drawn.k) renderCurves();
+  else renderMarks();
+}
 
+// Marks whose size is in screen pixels (the ends of open curves, rings of uncovered points, the
+// cross-hair): resized at every zoom, which their few elements make cheap.
+function renderMarks() {
+  const unit = 1 / pixelsPerUnit();
+  for (const el of ui.curveLayer.querySelectorAll('[data-radius-px]')) el.setAttribute('r', String(Number(el.dataset.radiusPx) * unit));
+  const ring = 2.5 * raster.pointRadiusPx * unit;
+  for (const el of ui.uncoveredLayer.children) el.setAttribute('r', String(ring));
   if (state.cursor) {
     const [cx, cy] = state.cursor;
     const s = 8 * unit;
     ui.cursor.setAttribute('d', `M${cx - s} ${cy}H${cx + s}M${cx} ${cy - s}V${cy + s}`);
   }
   ui.cursor.classList.toggle('off', !state.cursor);
-  ui.empty.hidden = pts.length > 0 || state.picture !== null;
-  const canDownload = result !== null;
-  for (const id of ['download-json', 'download-geojson', 'download-svg']) $(id).disabled = !canDownload;
+}
+
+// The result in display units, computed once per result and frame: the points as drawn, and
+// which curves are holes (from their orientation in the frame without the flip, which keeps the
+// data's orientation and cannot overflow as areas of 1e308 coordinates do).
+const drawn = { result: null, frame: null, shown: [], holes: [], k: 0 };
+
+function resultInFrame() {
+  const { result, frame } = state;
+  if (drawn.result === result && drawn.frame === frame) return drawn;
+  const unflipped = { ...frame, flipY: false };
+  drawn.shown = state.sentPoints.map((p) => toFrame(p, frame));
+  // Single mode gives one outer curve: no hole to look for.
+  const rings = state.resultMode === 'single' ? [] : result.curves.map((c) => c.indices.map((j) => toFrame(state.sentPoints[j], unflipped)));
+  drawn.holes = holes(result.curves, rings, state.resultMode);
+  drawn.result = result;
+  drawn.frame = frame;
+  return drawn;
+}
+
+/**
+ * The SVG of the result: its curves, the stages shown, the uncovered points. Rebuilt only when
+ * the result, the frame or a toggle changes, never for a drag or a pan: at 50,000 points the
+ * text of the stages alone takes longer than a frame.
+ */
+function renderResult() {
+  ui.stageLayer.replaceChildren();
+  ui.uncoveredLayer.replaceChildren();
+  const result = state.result;
+  if (!result) {
+    ui.curveLayer.replaceChildren();
+    return;
+  }
+  const { shown } = resultInFrame();
+  for (const s of STAGES) {
+    const edges = result.stages?.[s.key];
+    if (!edges || !ui.stageToggles[s.key].checked) continue;
+    ui.stageLayer.append(svgElement('path', { class: `stage ${s.cls}`, d: edgePath(shown, edges) }));
+  }
+  ui.uncoveredLayer.classList.toggle('off', !ui.showUncovered.checked);
+  for (const i of result.uncovered ?? []) {
+    if (!shown[i]) continue;
+    const [x, y] = shown[i];
+    ui.uncoveredLayer.append(svgElement('circle', { cx: x, cy: y, 'data-index': i }));
+  }
+  renderCurves();
+}
+
+// The curves, with the vertices that show at this zoom (thinned()): again after each zoom.
+function renderCurves() {
+  ui.curveLayer.replaceChildren();
+  const result = state.result;
+  if (!result) return;
+  const { shown, holes: hole } = resultInFrame();
+  drawn.k = pixelsPerUnit();
+  const step = 0.5 / drawn.k;
+  result.curves.forEach((curve, i) => {
+    const vertices = thinned(curve.indices.map((j) => shown[j]), step);
+    const [main, ...ends] = curveElements(curve, vertices, { hole: hole[i], unit: 1 });
+    ui.curveLayer.append(
+      svgElement(main.name, { ...main.attributes, 'data-curve': i, ...(main.kind === 'dot' ? { 'data-radius-px': main.attributes.r } : {}) }),
+      ...ends.map((e) => svgElement(e.name, { ...e.attributes, 'data-curve': i, 'data-radius-px': e.attributes.r })),
+    );
+  });
+  renderMarks();
 }
 
 function fmtMs(ms) {
@@ -452,14 +514,21 @@ function showNumbers(result, roundTrip) {
 // Editing
 
 function toData(displayPoint) {
-  return fromDisplay(displayPoint, state.flipY);
+  return fromFrame(displayPoint, state.frame);
 }
 
+// The point a click or a key puts at a display position: its data coordinates rounded to what
+// the pointer can tell apart at this zoom.
+function pointedData(displayPoint) {
+  const unitsPerPixel = 1 / (pixelsPerUnit() * state.frame.scale);
+  return toData(displayPoint).map((v) => pointedAt(v, unitsPerPixel));
+}
+
+// Computed from the view in float64 rather than through getScreenCTM(), which is float32.
 function eventDisplayPoint(event) {
-  const m = ui.svg.getScreenCTM();
-  if (!m) return [0, 0];
-  const p = new DOMPoint(event.clientX, event.clientY).matrixTransform(m.inverse());
-  return [shortestFloat32(p.x), shortestFloat32(p.y)];
+  const rect = ui.svg.getBoundingClientRect();
+  const { k, ox, oy } = viewTransform();
+  return [(event.clientX - rect.left - ox) / k, (event.clientY - rect.top - oy) / k];
 }
 
 function nearestPoint(display, radiusPx = HIT_RADIUS_PX) {
@@ -467,7 +536,7 @@ function nearestPoint(display, radiusPx = HIT_RADIUS_PX) {
   let best = -1;
   let bestD = limit;
   state.points.forEach((p, i) => {
-    const [x, y] = toDisplay(p, state.flipY);
+    const [x, y] = shownAt(p);
     const d = Math.hypot(x - display[0], y - display[1]);
     if (d <= bestD) {
       best = i;
@@ -480,7 +549,10 @@ function nearestPoint(display, radiusPx = HIT_RADIUS_PX) {
 // Sampled points become editable points: from then on they go to /v1/reconstruct and the picture
 // stays as the background.
 function editing() {
-  if (state.pictureIsSource) state.pictureIsSource = false;
+  if (!state.pictureIsSource) return;
+  state.pictureIsSource = false;
+  for (const s of STAGES) ui.stageToggles[s.key].disabled = false;
+  ui.stagesNote.hidden = true;
 }
 
 // Undo and redo: the points (and which way y points) before each edit. A picture is not kept: undo
@@ -526,7 +598,8 @@ function setPoints(points, { flipY = true, fit = true, picture = null, record = 
   state.flipY = flipY;
   state.result = null;
   state.cursor = null;
-  if (fit) state.box = fitBox(points, flipY) ?? { x: -400, y: -260, width: 800, height: 520 };
+  if (fit) setFrame(fitFrame(points, flipY));
+  else if (state.frame.flipY !== flipY) setFrame(fitFrame(points, flipY));
   render();
   showNumbers(null, null);
   schedule(true);
@@ -544,9 +617,9 @@ ui.svg.addEventListener('pointerdown', (event) => {
   const added = index < 0;
   if (added) {
     editing();
-    state.points.push(toData(at));
+    state.points.push(pointedData(at));
     index = state.points.length - 1;
-    render();
+    renderPoints();
     schedule();
   }
   // An added point and the drag that may follow are one step to undo; a click on a point is none.
@@ -559,9 +632,9 @@ ui.svg.addEventListener('pointermove', (event) => {
   if (!drag || event.pointerId !== drag.pointer) return;
   editing();
   if (!drag.moved && drag.before) remember(drag.before);
-  state.points[drag.index] = toData(eventDisplayPoint(event));
+  state.points[drag.index] = pointedData(eventDisplayPoint(event));
   drag.moved = true;
-  render();
+  raster.drawDragged(drag.index, state.points[drag.index]);
   schedule();
 });
 
@@ -573,11 +646,13 @@ function zoom(factor, [cx, cy]) {
   const height = b.height * factor;
   if (!(width > 1e-300 && height > 1e-300 && Number.isFinite(width) && Number.isFinite(height))) return;
   state.box = { x: cx - (cx - b.x) * factor, y: cy - (cy - b.y) * factor, width, height };
-  render();
+  keepFrameFine();
+  renderView();
 }
 
 function fitView() {
-  state.box = fitBox(state.points, state.flipY) ?? state.box;
+  const fitted = fitFrame(state.points, state.flipY);
+  if (fitted) setFrame(fitted);
   render();
 }
 
@@ -599,7 +674,7 @@ ui.svg.addEventListener('pointermove', (event) => {
   event.stopImmediatePropagation();
   const at = eventDisplayPoint(event);
   state.box = { ...state.box, x: state.box.x - (at[0] - pan.from[0]), y: state.box.y - (at[1] - pan.from[1]) };
-  render();
+  renderView();
 }, { capture: true });
 for (const type of ['pointerup', 'pointercancel']) {
   ui.svg.addEventListener(type, (event) => {
@@ -621,6 +696,7 @@ ui.svg.addEventListener('pointerleave', () => {
 
 function endDrag(event) {
   if (!drag || event.pointerId !== drag.pointer) return;
+  if (drag.moved) renderPoints();
   drag = null;
   if (ui.svg.hasPointerCapture(event.pointerId)) ui.svg.releasePointerCapture(event.pointerId);
 }
@@ -638,7 +714,7 @@ function removePoint(index) {
   remember();
   editing();
   state.points.splice(index, 1);
-  render();
+  renderPoints();
   schedule();
 }
 
@@ -654,7 +730,8 @@ ui.svg.addEventListener('keydown', (event) => {
   } else if (event.key === 'Enter' || event.key === ' ') {
     remember();
     editing();
-    state.points.push(toData(state.cursor));
+    state.points.push(pointedData(state.cursor));
+    renderPoints();
     schedule();
   } else if (event.key === 'Delete' || event.key === 'Backspace') {
     const index = nearestPoint(state.cursor, 30);
@@ -671,14 +748,14 @@ ui.svg.addEventListener('keydown', (event) => {
     return;
   }
   event.preventDefault();
-  render();
+  renderMarks();
 });
 ui.svg.addEventListener('blur', () => {
   state.cursor = null;
-  render();
+  renderMarks();
 });
 
-new ResizeObserver(() => render()).observe(ui.svg);
+new ResizeObserver(() => renderView()).observe(ui.svg);
 
 // ---------------------------------------------------------------------------------------------
 // Input: examples, files, drops, pastes, text
@@ -726,7 +803,10 @@ function pictureMode() {
 }
 
 function loadImage(file) {
-  const picture = { blob: file, url: URL.createObjectURL(file), width: 0, height: 0, name: file.name || 'picture' };
+  const picture = { blob: file, url: URL.createObjectURL(file), width: 0, height: 0, name: file.name || 'picture', image: new Image() };
+  // Painted once decoded; a file that is no picture is the server's to say so.
+  picture.image.src = picture.url;
+  picture.image.decode().then(() => state.picture === picture && renderPoints(), () => {});
   ui.mode.value = pictureMode();
   setPoints([], { flipY: false, fit: false, picture });
 }
@@ -849,7 +929,7 @@ for (const s of STAGES) {
     else render();
   });
 }
-ui.showPoints.addEventListener('change', render);
+ui.showPoints.addEventListener('change', renderPoints);
 ui.showUncovered.addEventListener('change', render);
 
 ui.tokenForm.addEventListener('submit', (event) => {

@@ -1,5 +1,8 @@
-// Draws points, curves and the paper's stages into the page's <svg>, and writes the same picture
-// as a standalone SVG file. Point sets are y up (drawn flipped); pictures are y down, like pixels.
+// Draws curves and the paper's stages into the page's <svg>, and writes the same picture with its
+// points as a standalone SVG file. Both draw in display units (frame.js): point sets are y up
+// (drawn flipped), pictures y down, like pixels.
+
+import { fitFrame, toFrame } from './frame.js';
 
 const SVG_NS = 'http://www.w3.org/2000/svg';
 
@@ -9,62 +12,46 @@ export function svgElement(name, attributes = {}) {
   return el;
 }
 
-// Rounded for the attribute text; the geometry itself stays in full precision.
+// Rounded for the attribute text: display units (frame.js) are about 1,000 across the drawing, so
+// a thousandth is finer than a pixel; the geometry itself stays in full precision.
 const fmt = (v) => String(Math.round(v * 1000) / 1000);
 
-/** Screen position of a data point in the SVG's user units. */
-export function toDisplay([x, y], flipY) {
-  return [x, flipY ? -y : y];
-}
-
-/**
- * The shortest decimal that is the same float32 as `v`. The browser maps a click to the drawing
- * through single-precision layout transforms, so a click on 128.5 comes back as 128.4999998807907;
- * what it measured is a float32, whose shortest decimal is the number the user pointed at.
- */
-export function shortestFloat32(v) {
-  if (!Number.isFinite(v)) return v;
-  const f = Math.fround(v);
-  for (let digits = 1; digits < 9; ++digits) {
-    const d = Number(f.toPrecision(digits));
-    if (Math.fround(d) === f) return d === 0 ? 0 : d;
-  }
-  return Number(f.toPrecision(9)) || 0;
-}
-
-export function fromDisplay([x, y], flipY) {
-  return [x, flipY ? -y : y];
-}
-
-/** The bounding box of `points` in display units with a margin, at least `minSize` across. */
-export function fitBox(points, flipY, minSize = 50) {
-  if (points.length === 0) return null;
-  let x0 = Infinity, y0 = Infinity, x1 = -Infinity, y1 = -Infinity;
-  for (const p of points) {
-    const [x, y] = toDisplay(p, flipY);
-    x0 = Math.min(x0, x); y0 = Math.min(y0, y); x1 = Math.max(x1, x); y1 = Math.max(y1, y);
-  }
-  const size = Math.max(x1 - x0, y1 - y0, minSize);
-  const margin = size * 0.08;
-  const cx = (x0 + x1) / 2, cy = (y0 + y1) / 2;
-  const w = Math.max(x1 - x0, minSize) + 2 * margin, h = Math.max(y1 - y0, minSize) + 2 * margin;
-  return { x: cx - w / 2, y: cy - h / 2, width: w, height: h };
-}
-
-/** The path data of the edges `[[a, b], ...]` between `points`. */
-export function edgePath(points, edges, flipY) {
+/** The path data of the edges `[[a, b], ...]` between `points` (display units). */
+export function edgePath(points, edges) {
   let d = '';
   for (const [a, b] of edges) {
     const pa = points[a], pb = points[b];
     if (!pa || !pb) continue;
-    const [ax, ay] = toDisplay(pa, flipY), [bx, by] = toDisplay(pb, flipY);
-    d += `M${fmt(ax)} ${fmt(ay)}L${fmt(bx)} ${fmt(by)}`;
+    d += `M${fmt(pa[0])} ${fmt(pa[1])}L${fmt(pb[0])} ${fmt(pb[1])}`;
   }
   return d;
 }
 
-export function ringPoints(ring, flipY) {
-  return ring.map((p) => toDisplay(p, flipY).map(fmt).join(',')).join(' ');
+export function ringPoints(ring) {
+  return ring.map((p) => `${fmt(p[0])},${fmt(p[1])}`).join(' ');
+}
+
+/**
+ * The vertices of a curve worth drawing when `step` display units are half a screen pixel: each
+ * vertex less than `step` from the last one kept (in x and in y) is left out, the first and the
+ * last always kept. 50,000 vertices around a curve a few thousand pixels long become a few
+ * thousand; a zoom in gives them back.
+ */
+export function thinned(vertices, step) {
+  if (vertices.length <= 3) return vertices;
+  const out = [vertices[0]];
+  let lx = vertices[0][0];
+  let ly = vertices[0][1];
+  for (let i = 1; i < vertices.length - 1; i++) {
+    const x = vertices[i][0];
+    const y = vertices[i][1];
+    if (Math.abs(x - lx) < step && Math.abs(y - ly) < step) continue;
+    out.push(vertices[i]);
+    lx = x;
+    ly = y;
+  }
+  out.push(vertices.at(-1));
+  return out;
 }
 
 // Sizes of the marks of open curves, in screen pixels: an end is a ring around the point, wider
@@ -92,15 +79,15 @@ export function holes(curves, vertices, mode) {
 }
 
 /**
- * The SVG elements that draw one curve, as { name, kind, attributes }; the first is the curve
- * itself, the others mark its ends. `kind` picks the style: curve, hole, open, end or dot.
- * `unit`: user units per screen pixel.
+ * The SVG elements that draw one curve through `vertices` (display units), as
+ * { name, kind, attributes }; the first is the curve itself, the others mark its ends. `kind`
+ * picks the style: curve, hole, open, end or dot. `unit`: display units per screen pixel.
  */
-export function curveElements(curve, vertices, { hole = false, flipY, unit }) {
+export function curveElements(curve, vertices, { hole = false, unit }) {
   const shape = curveShape(curve);
-  const at = (p) => toDisplay(p, flipY).map(fmt);
+  const at = (p) => p.map(fmt);
   if (shape === 'ring') {
-    return [{ name: 'polygon', kind: hole ? 'hole' : 'curve', attributes: { class: hole ? 'curve hole' : 'curve', points: ringPoints(vertices, flipY) } }];
+    return [{ name: 'polygon', kind: hole ? 'hole' : 'curve', attributes: { class: hole ? 'curve hole' : 'curve', points: ringPoints(vertices) } }];
   }
   if (shape === 'dot') {
     const [cx, cy] = at(vertices[0]);
@@ -111,7 +98,7 @@ export function curveElements(curve, vertices, { hole = false, flipY, unit }) {
     return { name: 'circle', kind: 'end', attributes: { class: 'curve-end', 'data-end': which, cx, cy, r: fmt(END_RADIUS_PX * unit) } };
   };
   return [
-    { name: 'polyline', kind: 'open', attributes: { class: 'curve open', points: ringPoints(vertices, flipY) } },
+    { name: 'polyline', kind: 'open', attributes: { class: 'curve open', points: ringPoints(vertices) } },
     end(vertices[0], 'start'),
     end(vertices.at(-1), 'end'),
   ];
@@ -147,30 +134,34 @@ const escapeXml = (s) => s.replace(/[<>&"]/g, (c) => ({ '<': '&lt;', '>': '&gt;'
  */
 export function standaloneSvg({ points, curves, vertices, holes, uncovered, stages, flipY, background }) {
   const all = background ? [[0, 0], [background.width, background.height], ...points] : points;
-  const box = fitBox(all, flipY) ?? { x: 0, y: 0, width: 100, height: 100 };
+  const fitted = fitFrame(all, flipY);
+  const box = fitted?.box ?? { x: 0, y: 0, width: 100, height: 100 };
+  const at = (p) => (fitted ? toFrame(p, fitted.frame) : p);
+  const shown = points.map(at);
   const unit = Math.max(box.width, box.height) / 800;  // line widths as on an 800 px view
   const out = [];
   out.push(`<svg xmlns="http://www.w3.org/2000/svg" viewBox="${fmt(box.x)} ${fmt(box.y)} ${fmt(box.width)} ${fmt(box.height)}" width="800" height="${Math.round((800 * box.height) / box.width)}">`);
   if (background) {
-    out.push(`<image href="${escapeXml(background.href)}" x="-0.5" y="-0.5" width="${background.width}" height="${background.height}"/>`);
+    const [x0, y0] = at([-0.5, -0.5]);
+    const [x1, y1] = at([background.width - 0.5, background.height - 0.5]);
+    out.push(`<image href="${escapeXml(background.href)}" x="${fmt(x0)}" y="${fmt(y0)}" width="${fmt(x1 - x0)}" height="${fmt(y1 - y0)}" preserveAspectRatio="none"/>`);
   }
   for (const s of stages) {
     const style = FILE_STYLE[s.cls.replace('-', '_')];
-    out.push(`<path class="${s.cls}" ${style} vector-effect="non-scaling-stroke" d="${edgePath(points, s.edges, flipY)}"/>`);
+    out.push(`<path class="${s.cls}" ${style} vector-effect="non-scaling-stroke" d="${edgePath(shown, s.edges)}"/>`);
   }
   curves.forEach((curve, i) => {
-    for (const { name, kind, attributes } of curveElements(curve, vertices[i], { hole: holes[i], flipY, unit })) {
+    for (const { name, kind, attributes } of curveElements(curve, vertices[i].map(at), { hole: holes[i], unit })) {
       const text = Object.entries(attributes).map(([k, v]) => `${k}="${escapeXml(String(v))}"`).join(' ');
       out.push(`<${name} ${text} ${FILE_STYLE[kind]} vector-effect="non-scaling-stroke"/>`);
     }
   });
-  for (const p of points) {
-    const [x, y] = toDisplay(p, flipY);
+  for (const [x, y] of shown) {
     out.push(`<circle class="point" ${FILE_STYLE.point} cx="${fmt(x)}" cy="${fmt(y)}" r="${fmt(3 * unit)}"/>`);
   }
   for (const i of uncovered) {
-    if (!points[i]) continue;
-    const [x, y] = toDisplay(points[i], flipY);
+    if (!shown[i]) continue;
+    const [x, y] = shown[i];
     out.push(`<circle class="uncovered" ${FILE_STYLE.uncovered} vector-effect="non-scaling-stroke" cx="${fmt(x)}" cy="${fmt(y)}" r="${fmt(8 * unit)}"/>`);
   }
   out.push('</svg>', '');
@@ -181,9 +172,9 @@ export function standaloneSvg({ points, curves, vertices, holes, uncovered, stag
 export function signedArea(ring) {
   let a = 0;
   for (let i = 0; i < ring.length; i++) {
-    const [x0, y0] = ring[i];
-    const [x1, y1] = ring[(i + 1) % ring.length];
-    a += x0 * y1 - x1 * y0;
+    const p = ring[i];
+    const q = ring[(i + 1) % ring.length];
+    a += p[0] * q[1] - q[0] * p[1];
   }
   return a / 2;
 }

@@ -44,7 +44,11 @@ function fromText(text) {
   let firstDataLine = true;
   const lines = text.split('\n');
   for (let i = 0; i < lines.length; i++) {
-    const line = lines[i].replace(/\r$/, '').replace(/#.*/, '').trim();
+    let line = lines[i];
+    // Most lines of a large file are plain "x y": skip the replacements they do not need.
+    const hash = line.indexOf('#');
+    if (hash >= 0) line = line.slice(0, hash);
+    line = line.trim();
     if (line === '') continue;
     const fields = line.split(/\s*,\s*|\s+/);
     const header = firstDataLine && fields.length === 2 && !NUMBER.test(fields[0]) && !NUMBER.test(fields[1]);

@@ -1,309 +1,23 @@
 // The page connect2d-server serves at /, in Debian's Chromium driven by playwright-core: what is
 // drawn must be what the server answered, for clicks, drags, deletions, examples, stages, pictures,
-// pastes and the keyboard; errors appear in words; downloads hold the result.
-//
-//   CONNECT2D_SERVER_BINARY=build/release/bin/connect2d-server \
-//   CONNECT2D_BROWSER_DEPS=build/release/tests/browser/node node tests/browser/page.test.mjs
-//
-// (ctest sets these, and installs the packages first: `ctest -L browser`.)
+// pastes and the keyboard; errors appear in words; downloads hold the result. How to run: see
+// harness.mjs.
 
 import assert from 'node:assert/strict';
-import { existsSync, mkdirSync, mkdtempSync, readFileSync, rmSync } from 'node:fs';
-import { createRequire } from 'node:module';
-import { tmpdir } from 'node:os';
+import { readFileSync } from 'node:fs';
 import path from 'node:path';
-import { after, before, describe, test } from 'node:test';
+import { describe, test } from 'node:test';
 
 import { makeExample, strokes } from '../../client/web/shapes.js';
 import { startDaemon } from '../js/daemon.mjs';
 import { framePng } from '../js/png.mjs';
+import {
+  OUT, START_TIMEOUT_MS, answerOf, canvasBox, clickPoints, close, displayOf, download, drawing, dropFile, env,
+  expectClean, expectDrawnAsAnswered, frameOf, numbers, open, paintedAt, paste, rasterAt, screenOf, stubReconstruct,
+  svgParses, until, useBrowser,
+} from './harness.mjs';
 
-const SKIP = 77;  // SKIP_RETURN_CODE in CMakeLists.txt
-const CHROMIUM = '/usr/bin/chromium';
-
-if (!existsSync(CHROMIUM)) {
-  console.log(`SKIP: ${CHROMIUM} not found; install Debian's chromium package (scripts/setup.sh does) to run the browser tests`);
-  process.exit(SKIP);
-}
-let chromium;
-try {
-  const deps = process.env.CONNECT2D_BROWSER_DEPS ?? path.join(process.cwd(), 'node');
-  chromium = createRequire(path.join(deps, 'package.json'))('playwright-core').chromium;
-} catch (error) {
-  console.log(`SKIP: playwright-core is not installed (${error.message}); ctest's browser.install puts it in the build tree`);
-  process.exit(SKIP);
-}
-
-const OUT = process.env.CONNECT2D_BROWSER_OUT ?? path.join(tmpdir(), 'connect2d-browser');
-mkdirSync(OUT, { recursive: true });
-
-// Waits for the page's asynchronous work (debounce, request, drawing): long enough on a loaded
-// shared machine, and only ever a limit, never a measurement.
-const SETTLE_MS = 30000;
-// A sanitizer build of the daemon on a busy machine can take a while to start.
-const START_TIMEOUT_MS = 60000;
-
-let daemon;
-let context;
-let profile;
-
-before(async () => {
-  daemon = await startDaemon({ startTimeoutMs: START_TIMEOUT_MS });
-  profile = mkdtempSync(path.join(tmpdir(), 'connect2d-chromium-'));
-  context = await chromium.launchPersistentContext(profile, {
-    executablePath: CHROMIUM,
-    headless: true,
-    viewport: { width: 1280, height: 860 },
-    acceptDownloads: true,
-    args: [
-      '--headless',
-      '--no-sandbox',
-      '--disable-gpu',
-      '--disable-quic',
-      '--no-first-run',
-      '--disable-background-networking',
-      '--disable-component-update',
-      '--disable-sync',
-    ],
-  });
-});
-
-after(async () => {
-  await context?.close();
-  await daemon?.stop();
-  if (profile) rmSync(profile, { recursive: true, force: true });
-});
-
-// ---- helpers
-
-/**
- * Opens the page and records what happens on it: console errors, uncaught exceptions, CSP
- * violations, requests to other origins, and every finished /v1/reconstruct* exchange.
- */
-async function open(url = daemon.url) {
-  const page = await context.newPage();
-  const seen = { errors: [], foreign: [], exchanges: [] };
-  page.on('console', (m) => {
-    if (m.type() === 'error') seen.errors.push(m.text());
-  });
-  page.on('pageerror', (e) => seen.errors.push(e.message));
-  // Exchanges are kept in the order of their requests, whatever order their bodies are read in:
-  // the page draws the answer to its latest request, and an earlier one may finish later.
-  const order = new Map();
-  page.on('request', (r) => {
-    if (!r.url().startsWith(new URL(url).origin) && !/^(data|blob):/.test(r.url())) seen.foreign.push(r.url());
-    order.set(r, order.size);
-  });
-  page.on('response', async (r) => {
-    if (!new URL(r.url()).pathname.startsWith('/v1/reconstruct')) return;
-    try {
-      const body = await r.json();
-      const request = r.request().postData() && !r.url().includes('/image') ? r.request().postDataJSON() : null;
-      seen.exchanges.push({ seq: order.get(r.request()), status: r.status(), url: r.url(), request, body });
-      seen.exchanges.sort((a, b) => a.seq - b.seq);
-    } catch {
-      // aborted by the page (a newer change replaced it): no body
-    }
-  });
-  await page.addInitScript(() => {
-    window.__cspViolations = [];
-    document.addEventListener('securitypolicyviolation', (e) => window.__cspViolations.push(e.violatedDirective));
-  });
-  await page.goto(url);
-  await page.waitForSelector('body[data-ready="true"]');
-  return { page, seen };
-}
-
-/** Polls `probe` until it returns a truthy value; fails with `what` after SETTLE_MS. */
-async function until(probe, what) {
-  const deadline = Date.now() + SETTLE_MS;
-  let last;
-  for (;;) {
-    try {
-      last = await probe();
-      if (last) return last;
-    } catch (error) {
-      last = error;
-    }
-    if (Date.now() > deadline) assert.fail(`${what} (last: ${last instanceof Error ? last.message : JSON.stringify(last)})`);
-    await new Promise((r) => setTimeout(r, 50));
-  }
-}
-
-/**
- * The points drawn (display coordinates) and the curves: for each, the element that draws it, its
- * vertices, whether it is a hole, its computed fill, and the marks of its ends.
- */
-function drawing(page) {
-  return page.evaluate(() => {
-    const pairs = (s) => s.trim().split(/\s+/).filter(Boolean).map((p) => p.split(',').map(Number));
-    const centre = (c) => [Number(c.getAttribute('cx')), Number(c.getAttribute('cy'))];
-    return {
-      points: [...document.querySelectorAll('#layer-points circle')].map(centre),
-      curves: [...document.querySelectorAll('#layer-curves [data-indices]')].map((el) => ({
-        element: el.tagName,
-        vertices: el.tagName === 'circle' ? [centre(el)] : pairs(el.getAttribute('points')),
-        hole: el.classList.contains('hole'),
-        fill: getComputedStyle(el).fill,
-        ends: [...document.querySelectorAll(`#layer-curves .curve-end[data-curve="${el.dataset.curve}"]`)].map(centre),
-      })),
-      busy: !document.getElementById('busy').hidden,
-    };
-  });
-}
-
-/**
- * What the page paints at display point `p`: the layer and the element on top there, or null
- * where no curve, stage, point or mark is. Hit testing follows what is painted, so a fill or a
- * segment that should not be there shows up here whatever element draws it.
- */
-function paintedAt(page, [x, y]) {
-  return page.evaluate(([px, py]) => {
-    const svg = document.getElementById('canvas');
-    const q = new DOMPoint(px, py).matrixTransform(svg.getScreenCTM());
-    const el = document.elementFromPoint(q.x, q.y);
-    const layer = el?.closest('g[id^="layer-"]');
-    return layer ? { layer: layer.id, element: el.tagName, class: el.getAttribute('class') } : null;
-  }, [x, y]);
-}
-
-/**
- * Answers the page's /v1/reconstruct requests with `answer(request)` instead of the daemon, so that
- * what a test draws does not depend on the algorithm.
- */
-function stubReconstruct(page, answer) {
-  return page.route((url) => url.pathname === '/v1/reconstruct', (route) => {
-    const body = answer(route.request().postDataJSON());
-    return route.fulfill({ status: 200, contentType: 'application/json', body: JSON.stringify(body) });
-  });
-}
-
-/** An answer as the daemon gives it, for `curves` through `points`; with the stages when asked. */
-function answerOf(points, curves, request) {
-  const edges = curves.flatMap((c) => {
-    const ix = c.indices;
-    const path = ix.slice(1).map((b, k) => [ix[k], b]);
-    return c.closed ? [...path, [ix.at(-1), ix[0]]] : path;
-  });
-  const stages = { boundary_complex: edges, enclosing_boundary: edges, inflated_boundary: edges };
-  return {
-    curves,
-    uncovered: [],
-    duplicates: [],
-    stats: { points: points.length, engine: 'cgal', times_ms: { total: 0.5 } },
-    ...(request.options?.stages ? { stages } : {}),
-  };
-}
-
-const close = (a, b, eps = 2e-3) => Math.abs(a - b) <= eps;
-
-/**
- * Waits until the page shows the answer of the last successful exchange for the points it draws,
- * and checks it vertex by vertex: each polygon has the curve's vertices, in the server's order.
- * `flipY`: point sets are drawn y up (display y = -y), pictures as pixels.
- */
-async function expectDrawnAsAnswered(page, seen, { flipY = true, points } = {}) {
-  return until(async () => {
-    const d = await drawing(page);
-    if (d.busy) return false;
-    const last = seen.exchanges.filter((e) => e.status === 200).at(-1);
-    if (!last) return false;
-    const sent = points ?? last.request?.points ?? last.body.points;
-    const shown = sent.map(([x, y]) => [x, flipY ? -y : y]);
-    if (shown.length !== d.points.length || !shown.every((p, i) => close(p[0], d.points[i][0]) && close(p[1], d.points[i][1]))) {
-      return false;
-    }
-    if (d.curves.length !== last.body.curves.length) return false;
-    last.body.curves.forEach((curve, k) => {
-      const { element, vertices, fill, ends } = d.curves[k];
-      assert.equal(vertices.length, curve.indices.length, `curve ${k}: vertex count`);
-      curve.indices.forEach((index, j) => {
-        const [x, y] = shown[index];
-        assert.ok(close(vertices[j][0], x) && close(vertices[j][1], y), `curve ${k} vertex ${j}: ${vertices[j]} is not point ${index} (${x}, ${y})`);
-      });
-      // A closed curve is a polygon; an open one a polyline (no closing segment), unfilled, its
-      // two ends marked; an open curve of one point a dot.
-      if (curve.closed) {
-        assert.equal(element, 'polygon', `closed curve ${k}`);
-        assert.deepEqual(ends, [], `closed curve ${k} has no ends`);
-      } else if (curve.indices.length === 1) {
-        assert.equal(element, 'circle', `one-point curve ${k}`);
-      } else {
-        assert.equal(element, 'polyline', `open curve ${k}`);
-        assert.equal(fill, 'none', `open curve ${k} is not filled`);
-        assert.deepEqual(ends, [vertices[0], vertices.at(-1)], `open curve ${k}: its ends are marked`);
-      }
-    });
-    return { drawn: d, answer: last.body, sent };
-  }, 'the drawing never matched the last answer');
-}
-
-async function numbers(page) {
-  return page.evaluate(() => Object.fromEntries([...document.querySelectorAll('.numbers [id^="n-"]')].map((el) => [el.id.replace(/^n-/, ''), el.textContent])));
-}
-
-/** The screen position of display point `p` of the drawing area. */
-function screenOf(page, [x, y]) {
-  return page.evaluate(([px, py]) => {
-    const svg = document.getElementById('canvas');
-    const q = new DOMPoint(px, py).matrixTransform(svg.getScreenCTM());
-    return [q.x, q.y];
-  }, [x, y]);
-}
-
-async function canvasBox(page) {
-  const box = await page.locator('#canvas').boundingBox();
-  assert.ok(box && box.width > 300 && box.height > 300, `drawing area too small: ${JSON.stringify(box)}`);
-  return box;
-}
-
-async function clickPoints(page, fractions) {
-  const box = await canvasBox(page);
-  const clicked = [];
-  for (const [fx, fy] of fractions) {
-    const at = [box.x + fx * box.width, box.y + fy * box.height];
-    await page.mouse.click(at[0], at[1]);
-    clicked.push(at);
-  }
-  return clicked;
-}
-
-function dropFile(page, { bytes, name, type }) {
-  return page.evaluate(({ bytes, name, type }) => {
-    const file = new File([new Uint8Array(bytes)], name, { type });
-    const data = new DataTransfer();
-    data.items.add(file);
-    const zone = document.getElementById('drop-zone');
-    zone.dispatchEvent(new DragEvent('dragover', { dataTransfer: data, bubbles: true, cancelable: true }));
-    zone.dispatchEvent(new DragEvent('drop', { dataTransfer: data, bubbles: true, cancelable: true }));
-  }, { bytes: [...bytes], name, type });
-}
-
-function paste(page, text) {
-  return page.evaluate((t) => {
-    const data = new DataTransfer();
-    data.setData('text/plain', t);
-    document.body.dispatchEvent(new ClipboardEvent('paste', { clipboardData: data, bubbles: true, cancelable: true }));
-  }, text);
-}
-
-/** Clicks a download button and reads the file the page saved: { name, text }. */
-async function download(page, button) {
-  const [file] = await Promise.all([page.waitForEvent('download'), page.click(button)]);
-  const where = path.join(OUT, file.suggestedFilename());
-  await file.saveAs(where);
-  return { name: file.suggestedFilename(), text: readFileSync(where, 'utf8') };
-}
-
-function svgParses(page, text) {
-  return page.evaluate((t) => !new DOMParser().parseFromString(t, 'image/svg+xml').querySelector('parsererror'), text);
-}
-
-async function expectClean(page, seen) {
-  assert.deepEqual(seen.errors, [], 'console errors');
-  assert.deepEqual(seen.foreign, [], 'requests to other origins');
-  assert.deepEqual(await page.evaluate(() => window.__cspViolations), [], 'Content-Security-Policy violations');
-}
+useBrowser();
 
 const PENTAGON = [[0.5, 0.2], [0.8, 0.45], [0.68, 0.8], [0.32, 0.8], [0.2, 0.45]];
 
@@ -349,7 +63,7 @@ describe('page', () => {
     assert.deepEqual([...answer.curves[0].indices].sort(), [0, 1, 2, 3, 4]);
     // Each point lies under the pointer that made it.
     for (let i = 0; i < 5; i++) {
-      const [sx, sy] = await screenOf(page, [sent[i][0], -sent[i][1]]);
+      const [sx, sy] = await screenOf(page, await displayOf(page, sent[i]));
       assert.ok(Math.hypot(sx - clicked[i][0], sy - clicked[i][1]) < 1.5, `point ${i} at ${sx},${sy}, clicked ${clicked[i]}`);
     }
     // Clicked on screen (y down), sent y up: the first point, at the top, has the largest y.
@@ -479,7 +193,7 @@ describe('page', () => {
     assert.deepEqual(r.drawn.curves.map((c) => c.element), ['polyline', 'polygon', 'polyline', 'circle']);
     assert.notEqual(r.drawn.curves[1].fill, 'none', 'a closed curve keeps its fill');
 
-    // Display coordinates (y down). The C's ends are at (-100, ±86.6): a closing segment would
+    // The C's ends are at (-100, ±86.6): a closing segment would
     // pass through (-100, 0), a fill would cover the C's centre (-150, 0).
     const unpainted = async (what) => {
       for (const [p, name] of [[[-100, 0], 'where a closing segment would be'], [[-150, 0], 'inside the C']]) {
@@ -488,7 +202,7 @@ describe('page', () => {
     };
     await unpainted('curves');
     // The probe does see a stroke and a fill.
-    assert.deepEqual(await paintedAt(page, [-125, -93.3]), { layer: 'layer-curves', element: 'polyline', class: 'curve open' });
+    assert.deepEqual(await paintedAt(page, [-125, 93.3]), { layer: 'layer-curves', element: 'polyline', class: 'curve open' });
     assert.deepEqual(await paintedAt(page, [100, 0]), { layer: 'layer-curves', element: 'polygon', class: 'curve' });
 
     const n = await numbers(page);
@@ -556,7 +270,7 @@ describe('page', () => {
     // The arcs (the S passes through the middle of its own chord): nothing between their ends.
     for (const line of lines.slice(0, 3)) {
       const [x0, y0] = line[0], [x1, y1] = line.at(-1);
-      assert.equal(await paintedAt(page, [(x0 + x1) / 2, -(y0 + y1) / 2]), null, `chord of the stroke from ${line[0]}`);
+      assert.equal(await paintedAt(page, [(x0 + x1) / 2, (y0 + y1) / 2]), null, `chord of the stroke from ${line[0]}`);
     }
     await page.screenshot({ path: path.join(OUT, 'strokes.png') });
 
@@ -618,18 +332,24 @@ describe('page', () => {
     const r = await until(async () => {
       const last = seen.exchanges.at(-1);
       if (!last?.url.includes('/v1/reconstruct/image')) return false;
-      return expectDrawnAsAnswered(page, seen, { flipY: false, points: last.body.points });
+      return expectDrawnAsAnswered(page, seen, { points: last.body.points });
     }, 'the picture\'s boundary');
     assert.equal(r.answer.image.width, 64);
     assert.equal(r.answer.image.height, 48);
     assert.equal(r.answer.curves.length, 2, 'the frame and its hole');
     assert.equal(r.drawn.curves.filter((c) => c.hole).length, 1);
-    const picture = page.locator('#picture');
-    assert.equal(await picture.getAttribute('width'), '64');
-    assert.equal(await picture.getAttribute('height'), '48');
-    assert.match(await picture.getAttribute('href'), /^blob:/);
+    // The picture is painted under the points, pixel (x, y) centred on (x, y), black and white
+    // where the PNG is: inside the frame's band, in its hole and outside it.
+    const shade = async (p) => until(async () => {
+      const [red, green, blue, alpha] = await rasterAt(page, p);
+      return alpha === 255 && red === green && green === blue ? { value: red } : false;
+    }, `the picture at ${p}`);
+    assert.equal((await shade([17, 24])).value, 255, 'the frame\'s band is white');
+    assert.equal((await shade([31.5, 23.5])).value, 0, 'its hole is black');
+    assert.equal((await shade([4, 4])).value, 0, 'outside it is black');
+    assert.equal((await shade([62.6, 46.6])).value, 0, 'the last pixel is painted');
     // The boundary lies on the frame's edges (pixels 12..51 x 8..39, hole 24..39 x 18..29).
-    const xs = r.drawn.curves.flatMap((c) => c.vertices.map((v) => v[0]));
+    const xs = r.answer.curves.flatMap((c) => c.indices.map((i) => r.sent[i][0]));
     assert.ok(Math.min(...xs) > 10 && Math.max(...xs) < 54, `x from ${Math.min(...xs)} to ${Math.max(...xs)}`);
     assert.equal(await page.inputValue('#mode'), 'components');
     assert.equal((await numbers(page)).points, String(r.answer.points.length));
@@ -650,7 +370,7 @@ describe('page', () => {
     const r = await until(async () => {
       const last = lastImage();
       if (!last || last.status !== 200) return false;
-      return expectDrawnAsAnswered(page, seen, { flipY: false, points: last.body.points });
+      return expectDrawnAsAnswered(page, seen, { points: last.body.points });
     }, 'the edge map\'s curves');
     assert.equal(new URL(lastImage().url).searchParams.get('mode'), 'curves', 'the mode is sent');
     assert.equal(await page.inputValue('#mode'), 'curves');
@@ -759,7 +479,7 @@ describe('page', () => {
     const sampled = await until(async () => {
       const last = seen.exchanges.at(-1);
       if (!last?.url.includes('/v1/reconstruct/image')) return false;
-      await expectDrawnAsAnswered(page, seen, { flipY: false, points: last.body.points });
+      await expectDrawnAsAnswered(page, seen, { points: last.body.points });
       return last.body.points;
     }, 'the picture\'s boundary');
     await page.click('#copy-points');
@@ -769,7 +489,7 @@ describe('page', () => {
     r = await until(async () => {
       const last = seen.exchanges.at(-1);
       if (!last?.url.endsWith('/v1/reconstruct')) return false;
-      return expectDrawnAsAnswered(page, seen, { flipY: false });
+      return expectDrawnAsAnswered(page, seen);
     }, 'the copied picture points');
     assert.deepEqual(r.sent, sampled);
     await expectClean(page, seen);
@@ -857,11 +577,13 @@ describe('page', () => {
     await clickPoints(page, PENTAGON);
     const before = await expectDrawnAsAnswered(page, seen);
     const viewBox = async () => (await page.getAttribute('#canvas', 'viewBox')).split(' ').map(Number);
-    const fitted = await viewBox();
+    // The view's width in data units: fitting the points changes the display units.
+    const dataWidth = async () => (await viewBox())[2] / (await frameOf(page)).scale;
+    const fitted = await dataWidth();
     const box = await canvasBox(page);
     await page.mouse.move(box.x + box.width / 2, box.y + box.height / 2);
     await page.mouse.wheel(0, -300);
-    await until(async () => (await viewBox())[2] < fitted[2] * 0.6, 'zoomed in');
+    await until(async () => (await dataWidth()) < fitted * 0.6, 'zoomed in');
     assert.match(await page.textContent('#readout'), /^x -?[0-9.e+-]+, y -?[0-9.e+-]+$/);
     const zoomed = await viewBox();
     // Shift+drag pans: the view moves, no point is added or moved.
@@ -882,7 +604,7 @@ describe('page', () => {
     const inside = (await drawing(page)).points.every(([x, y]) =>
       x >= refit[0] && x <= refit[0] + refit[2] && y >= refit[1] && y <= refit[1] + refit[3]);
     assert.ok(inside, `every point within ${refit}`);
-    assert.ok(refit[2] < fitted[2], 'fitted to the points, closer than the empty page\'s view');
+    assert.ok((await dataWidth()) < fitted, 'fitted to the points, closer than the empty page\'s view');
     // A click after zooming adds the point where it was clicked.
     await page.mouse.wheel(0, -300);
     await clickPoints(page, [[0.5, 0.5]]);
@@ -895,14 +617,79 @@ describe('page', () => {
 
   test('points are drawn under the curve, and small and grey where they are packed too tight to see it', async () => {
     const { page, seen } = await open();
-    const layers = await page.evaluate(() => [...document.querySelectorAll('#canvas > g')].map((g) => g.id));
-    assert.ok(layers.indexOf('layer-points') < layers.indexOf('layer-curves'), layers.join(' '));
+    // The canvas of the points comes first and neither is stacked above the other: the SVG of the
+    // curves is painted over it, and takes the pointer.
+    const order = await page.evaluate(() => {
+      const raster = document.getElementById('raster');
+      const svg = document.getElementById('canvas');
+      return {
+        before: Boolean(raster.compareDocumentPosition(svg) & Node.DOCUMENT_POSITION_FOLLOWING),
+        z: [getComputedStyle(raster).zIndex, getComputedStyle(svg).zIndex],
+        pointer: getComputedStyle(raster).pointerEvents,
+      };
+    });
+    assert.deepEqual(order, { before: true, z: ['auto', 'auto'], pointer: 'none' });
     await clickPoints(page, PENTAGON);
-    await expectDrawnAsAnswered(page, seen);
-    assert.ok(!(await page.getAttribute('#layer-points', 'class') ?? '').includes('dense'));
+    const r = await expectDrawnAsAnswered(page, seen);
+    assert.ok(!(await page.getAttribute('#raster', 'class') ?? '').includes('dense'));
+    assert.deepEqual((await rasterAt(page, r.sent[0])).slice(0, 3), [0x11, 0x18, 0x27], 'a point in ink');
     const dense = Array.from({ length: 3000 }, (_, k) => [Math.cos(k * 2 * Math.PI / 3000), Math.sin(k * 2 * Math.PI / 3000)]);
     await paste(page, dense.map((p) => p.join(' ')).join('\n'));
-    await until(async () => (await page.getAttribute('#layer-points', 'class')) === 'dense', 'the dense points greyed');
+    await until(async () => (await page.getAttribute('#raster', 'class')) === 'dense', 'the dense points greyed');
+    await expectDrawnAsAnswered(page, seen);
+    const grey = await rasterAt(page, dense[0]);
+    assert.deepEqual(grey.slice(0, 3), [0x6b, 0x72, 0x80], `a packed point in grey: ${grey}`);
+    await expectClean(page, seen);
+    await page.close();
+  });
+
+  test('coordinates near the largest double are drawn, and a refused set says why, without console errors', async () => {
+    const { page, seen } = await open();
+    const ring = (r) => Array.from({ length: 8 }, (_, k) => [r * Math.cos(k * Math.PI / 4), r * Math.sin(k * Math.PI / 4)]);
+    const inView = async () => {
+      const box = (await page.getAttribute('#canvas', 'viewBox')).split(' ').map(Number);
+      const d = await drawing(page);
+      return box.every(Number.isFinite) && d.points.length === 8 && d.points.every(([x, y]) =>
+        x > box[0] && x < box[0] + box[2] && y > box[1] && y < box[1] + box[3]);
+    };
+    await paste(page, ring(1e300).map((p) => p.join(' ')).join('\n'));
+    const r = await expectDrawnAsAnswered(page, seen);
+    assert.equal(r.answer.curves[0].indices.length, 8);
+    assert.ok(await inView(), 'the points are drawn in the view');
+    assert.ok(r.drawn.curves[0].vertices.flat().every((v) => Math.abs(v) < 1000), 'the curve in display units');
+    // 1e308 apart: the boundary's length is no double; the points are still drawn, the reason said.
+    await paste(page, ring(1e308).map((p) => p.join(' ')).join('\n'));
+    await until(async () => (await page.textContent('#message-code')) === 'out_of_range', 'the refusal in words');
+    assert.match(await page.textContent('#message-text'), /largest double/);
+    assert.ok(await inView(), 'the refused points are drawn in the view');
+    await page.mouse.move(640, 400);
+    await page.mouse.wheel(0, 300);
+    assert.match(await page.textContent('#readout'), /^x -?[0-9.]+e\+30[0-8], y -?[0-9.]+e\+30[0-8]$/);
+    // The browser logs the refused request itself; nothing else may be logged.
+    seen.errors = seen.errors.filter((e) => !/status of 422/.test(e));
+    await expectClean(page, seen);
+    await page.close();
+  });
+
+  test('zoomed in a billion times, a click still adds the point where it is clicked', async () => {
+    const { page, seen } = await open();
+    await paste(page, '0 0\n1000 0\n1000 1000\n0 1000\n');
+    await expectDrawnAsAnswered(page, seen);
+    const box = await canvasBox(page);
+    await page.mouse.move(box.x + box.width / 2, box.y + box.height / 2);
+    for (let k = 0; k < 22; ++k) await page.mouse.wheel(0, -300);
+    const width = async () => (await page.getAttribute('#canvas', 'viewBox')).split(' ').map(Number)[2] / (await frameOf(page)).scale;
+    await until(async () => (await width()) < 1e-6, 'zoomed in past a millionth of a unit');
+    const [clicked] = await clickPoints(page, [[0.3, 0.7]]);
+    const r = await until(async () => {
+      const x = await expectDrawnAsAnswered(page, seen);
+      return x.sent.length === 5 ? x : false;
+    }, 'the fifth point');
+    const [sx, sy] = await screenOf(page, await displayOf(page, r.sent[4]));
+    // The view is a few millionths of a unit across, near 500: float32 steps by 3e-5 there, so a
+    // click measured in float32 would land tens of thousands of pixels away.
+    assert.ok(Math.hypot(sx - clicked[0], sy - clicked[1]) < 1.5, `drawn at ${sx},${sy}, clicked at ${clicked}`);
+    assert.ok(Math.abs(r.sent[4][0] - 500) < 5 && Math.abs(r.sent[4][1] - 500) < 5, `${r.sent[4]}`);
     await expectClean(page, seen);
     await page.close();
   });
@@ -947,7 +734,7 @@ describe('page', () => {
     const fc = JSON.parse(geo.text);
     assert.equal(fc.type, 'FeatureCollection');
     // The same document the server gives for format=geojson.
-    const answer = await fetch(`${daemon.url}/v1/reconstruct?format=geojson`, {
+    const answer = await fetch(`${env.daemon.url}/v1/reconstruct?format=geojson`, {
       method: 'POST',
       headers: { 'Content-Type': 'application/json' },
       body: JSON.stringify({ points: r.sent, options: { mode: 'components' } }),
