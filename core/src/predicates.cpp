@@ -107,114 +107,69 @@ int expansion_sum(const double* e, int m, const double* f, int n, double* h) {
   return k;
 }
 
-// a * d - b * c exactly, in at most 4 components.
-int minor(double a, double d, double b, double c, double* h) {
-  double p[2], q[2], high, low;
-  int np = 0, nq = 0;
-  two_product(a, d, high, low);
-  if (low != 0) p[np++] = low;
-  if (high != 0) p[np++] = high;
-  two_product(-b, c, high, low);
-  if (low != 0) q[nq++] = low;
-  if (high != 0) q[nq++] = high;
-  return expansion_sum(p, np, q, nq, h);
+// The difference a - b exactly, in at most two components.
+int difference(double a, double b, double* h) {
+  double s, e;
+  two_sum(a, -b, s, e);
+  int k = 0;
+  if (e != 0) h[k++] = e;
+  if (s != 0) h[k++] = s;
+  return k;
 }
 
-// (dx^2 + dy^2) * m exactly, for a minor m of at most 4 components: at most 32 components.
-int lifted(double dx, double dy, const double* m, int n, double* h) {
-  double once[8], x[16], y[16];
-  const int nx = scale_expansion(once, scale_expansion(m, n, dx, once), dx, x);
-  const int ny = scale_expansion(once, scale_expansion(m, n, dy, once), dy, y);
+// e * f for an expansion f of at most two components (a difference): at most 4n components, for
+// n <= 64.
+int product(const double* e, int n, const double* f, int m, double* h) {
+  if (m < 2) return m == 0 ? 0 : scale_expansion(e, n, f[0], h);
+  double low[128], high[128];
+  const int nl = scale_expansion(e, n, f[0], low);
+  const int nh = scale_expansion(e, n, f[1], high);
+  return expansion_sum(low, nl, high, nh, h);
+}
+
+// An expansion of at most two components, as the differences of coordinates are.
+struct Difference {
+  double c[2];
+  int n;
+};
+
+// p * q - r * s exactly, at most 16 components.
+int minor(const Difference& p, const Difference& q, const Difference& r, const Difference& s, double* h) {
+  double pq[8], rs[8];
+  const int npq = product(p.c, p.n, q.c, q.n, pq);
+  const int nrs = product(r.c, r.n, s.c, s.n, rs);
+  for (int i = 0; i < nrs; ++i) rs[i] = -rs[i];
+  return expansion_sum(pq, npq, rs, nrs, h);
+}
+
+// (dx^2 + dy^2) * m exactly, for a minor m: at most 512 components.
+int lifted(const Difference& dx, const Difference& dy, const double* m, int n, double* h) {
+  double once[64], x[256], y[256];
+  const int nx = product(once, product(m, n, dx.c, dx.n, once), dx.c, dx.n, x);
+  const int ny = product(once, product(m, n, dy.c, dy.n, once), dy.c, dy.n, y);
   return expansion_sum(x, nx, y, ny, h);
 }
 
-// The sign of the incircle determinant when the differences to d are exact doubles (as for points
-// near each other, whose coordinates agree in their leading bits), without allocating.
-int incircle_of_exact_differences(double adx, double ady, double bdx, double bdy, double cdx, double cdy) {
-  double bc[4], ca[4], ab[4];
-  const int nbc = minor(bdx, cdy, cdx, bdy, bc);
-  const int nca = minor(cdx, ady, adx, cdy, ca);
-  const int nab = minor(adx, bdy, bdx, ady, ab);
-  double a[32], b[32], c[32], partial[64], det[96];
-  const int na = lifted(adx, ady, bc, nbc, a);
-  const int nb = lifted(bdx, bdy, ca, nca, b);
-  const int nc = lifted(cdx, cdy, ab, nab, c);
-  const int n = expansion_sum(partial, expansion_sum(a, na, b, nb, partial), c, nc, det);
-  return n == 0 ? 0 : (det[n - 1] > 0) - (det[n - 1] < 0);
-}
-
-// Arbitrary-precision values as nonoverlapping expansions (Shewchuk), components in increasing
-// magnitude, for the rare incircle whose differences of coordinates are not exact doubles. Only the
-// few operations it needs, without the speed tricks.
-using Expansion = std::vector<double>;
-
-Expansion difference(double a, double b) {
-  double s, e;
-  two_sum(a, -b, s, e);
-  return {e, s};
-}
-
-Expansion sum(const Expansion& e, const Expansion& f) {
-  Expansion out(e);
-  out.resize(e.size() + f.size());
-  int n = static_cast<int>(e.size());
-  for (double c : f) n = grow_expansion(out.data(), n, c);
-  // Drop zero components so that products stay small.
-  out.erase(std::remove(out.begin(), out.end(), 0.0), out.end());
-  return out;
-}
-
-Expansion scale(const Expansion& e, double b) {
-  Expansion out;
-  for (double c : e) {
-    double p, err;
-    two_product(c, b, p, err);
-    out = sum(out, {err, p});
-  }
-  return out;
-}
-
-Expansion product(const Expansion& e, const Expansion& f) {
-  Expansion out;
-  for (double c : f) out = sum(out, scale(e, c));
-  return out;
-}
-
-Expansion negated(Expansion e) {
-  for (double& c : e) c = -c;
-  return e;
-}
-
-int sign_of(const Expansion& e) {
-  for (auto it = e.rbegin(); it != e.rend(); ++it) {
-    if (*it > 0) return 1;
-    if (*it < 0) return -1;
-  }
-  return 0;
-}
-
+// The exact sign of the incircle determinant, with expansions in fixed buffers. Differences of
+// nearby coordinates are exact doubles (one component), and the expansions stay short then.
 int exact_incircle(const Point& a, const Point& b, const Point& c, const Point& d) {
-  double differences[6], tails[6];
-  two_sum(a.x, -d.x, differences[0], tails[0]);
-  two_sum(a.y, -d.y, differences[1], tails[1]);
-  two_sum(b.x, -d.x, differences[2], tails[2]);
-  two_sum(b.y, -d.y, differences[3], tails[3]);
-  two_sum(c.x, -d.x, differences[4], tails[4]);
-  two_sum(c.y, -d.y, differences[5], tails[5]);
-  if (std::all_of(tails, tails + 6, [](double t) { return t == 0; })) {
-    return incircle_of_exact_differences(differences[0], differences[1], differences[2], differences[3],
-                                         differences[4], differences[5]);
-  }
-  const Expansion adx = difference(a.x, d.x), ady = difference(a.y, d.y);
-  const Expansion bdx = difference(b.x, d.x), bdy = difference(b.y, d.y);
-  const Expansion cdx = difference(c.x, d.x), cdy = difference(c.y, d.y);
-  const Expansion alift = sum(product(adx, adx), product(ady, ady));
-  const Expansion blift = sum(product(bdx, bdx), product(bdy, bdy));
-  const Expansion clift = sum(product(cdx, cdx), product(cdy, cdy));
-  const Expansion bc = sum(product(bdx, cdy), negated(product(bdy, cdx)));
-  const Expansion ca = sum(product(cdx, ady), negated(product(cdy, adx)));
-  const Expansion ab = sum(product(adx, bdy), negated(product(ady, bdx)));
-  return sign_of(sum(sum(product(alift, bc), product(blift, ca)), product(clift, ab)));
+  Difference adx, ady, bdx, bdy, cdx, cdy;
+  adx.n = difference(a.x, d.x, adx.c);
+  ady.n = difference(a.y, d.y, ady.c);
+  bdx.n = difference(b.x, d.x, bdx.c);
+  bdy.n = difference(b.y, d.y, bdy.c);
+  cdx.n = difference(c.x, d.x, cdx.c);
+  cdy.n = difference(c.y, d.y, cdy.c);
+  double bc[16], ca[16], ab[16];
+  const int nbc = minor(bdx, cdy, bdy, cdx, bc);
+  const int nca = minor(cdx, ady, cdy, adx, ca);
+  const int nab = minor(adx, bdy, ady, bdx, ab);
+  double terms[3][512], partial[1024], det[1536];
+  const int na = lifted(adx, ady, bc, nbc, terms[0]);
+  const int nb = lifted(bdx, bdy, ca, nca, terms[1]);
+  const int nc = lifted(cdx, cdy, ab, nab, terms[2]);
+  const int n = expansion_sum(partial, expansion_sum(terms[0], na, terms[1], nb, partial), terms[2], nc, det);
+  return n == 0 ? 0 : (det[n - 1] > 0) - (det[n - 1] < 0);
 }
 
 }  // namespace

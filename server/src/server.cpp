@@ -409,14 +409,17 @@ bool wants_geojson(const Request& req) {
 void handle_reconstruct(ServerState& s, const Request& req, Response& res) {
   check_param_names(req, {"format"});  // the options travel in the body
   const bool geojson = wants_geojson(req);
-  const std::vector<Point> points = io::parse_points_json(req.body, "request body");
+  // The options are read from what is left of the body without its point list, when the point
+  // reader could leave it out: a second full parse would convert every coordinate again.
+  const io::PointsAndRest parsed = io::parse_points_json_and_rest(req.body, "request body");
+  const std::vector<Point>& points = parsed.points;
   if (points.size() > s.config.max_points) {
     throw ApiError(413, "too_many_points",
                    std::to_string(points.size()) + " points; at most " + std::to_string(s.config.max_points) +
                        " are accepted",
                    {{"points", points.size()}, {"max_points", s.config.max_points}});
   }
-  const RequestOptions request = parse_options(req.body);
+  const RequestOptions request = parse_options(parsed.rest.empty() ? req.body : parsed.rest);
   Options options = request.geometry;
   options.cancel = s.time_budget();
   const MemoryBudget::Reservation memory = s.reserve_memory(points_request_bytes(points.size()));

@@ -187,6 +187,73 @@ TEST(ParseJson, DomMatchesStreaming) {
   for (std::size_t i = 0; i < dom.size(); ++i) EXPECT_EQ(streamed[i], dom[i]);
 }
 
+// The usual form (the point list first, numbers only) is read without the general JSON reader.
+// Written with a key before "points", the same list goes through the general reader: both must
+// give the same doubles, bit for bit (-0 is an integer there, and so 0).
+TEST(ParseJson, UsualFormGivesTheGeneralReadersValues) {
+  const std::string numbers[] = {"0", "-0", "-0.0", "7", "-7", "123456789012345678", "18446744073709551615",
+                                 "18446744073709551616", "-9223372036854775808", "-9223372036854775809",
+                                 "0.1", "-639.66042420064991", "1e5", "1E+5", "2.5e-3", "-1.7976931348623157e308",
+                                 "4.9406564584124654e-324", "2.2250738585072014e-308", "123456789e-30",
+                                 "0.30000000000000004", "99999999999999999999999999999e-10"};
+  std::string list = "[";
+  for (std::size_t i = 0; i < std::size(numbers); ++i) {
+    list += (i ? ", [" : "[") + numbers[i] + ",\t" + numbers[(i * 7 + 3) % std::size(numbers)] + "]";
+  }
+  list += "]";
+  const Points general = parse_points(R"({"name": "first", "points": )" + list + "}", "j");
+  ASSERT_EQ(general.size(), std::size(numbers));
+  for (const std::string& text : {list, "{\"points\": " + list + "}", "\xEF\xBB\xBF \n{ \"points\" :\r\n" + list + " , \"options\": {\"mode\": [1, 2]} }"}) {
+    const PointsAndRest usual = parse_points_json_and_rest(text, "j");
+    ASSERT_FALSE(usual.rest.empty()) << "not read in the usual form: " << text;
+    ASSERT_EQ(usual.points.size(), general.size()) << text;
+    for (std::size_t i = 0; i < general.size(); ++i) {
+      EXPECT_EQ(std::signbit(usual.points[i].x), std::signbit(general[i].x)) << numbers[i];
+      EXPECT_EQ(usual.points[i].x, general[i].x) << numbers[i];
+      EXPECT_EQ(usual.points[i].y, general[i].y) << numbers[i];
+    }
+  }
+  // Numbers too small for a double (0 or subnormal) are left to the general reader.
+  EXPECT_EQ(parse_points("[[0, 1e-400]]", "j")[0].y, 0.0);
+  EXPECT_FALSE(std::signbit(general[1].x));  // -0 as an integer
+  EXPECT_TRUE(std::signbit(general[2].x));   // -0.0 as a double
+}
+
+// What is left for the reader of the other members: the document with the list written as [].
+TEST(ParseJson, RestIsTheDocumentWithoutItsPointList) {
+  EXPECT_EQ(parse_points_json_and_rest(R"({"points": [[0, 0], [1, 2]], "options": {"mode": "curves"}})", "j").rest,
+            R"({"points": [], "options": {"mode": "curves"}})");
+  EXPECT_EQ(parse_points_json_and_rest("[[0, 0], [1, 2]]\n", "j").rest, "[]\n");
+  // Other forms are read by the general reader alone, and the document itself is what to read.
+  const PointsAndRest other = parse_points_json_and_rest(R"({"options": {}, "points": [[0, 0], [1, 2]]})", "j");
+  EXPECT_EQ(other.points.size(), 2u);
+  EXPECT_TRUE(other.rest.empty());
+  const PointsAndRest escaped = parse_points_json_and_rest(R"({"\u0070oints": [[0, 0], [1, 2]]})", "j");
+  EXPECT_EQ(escaped.points.size(), 2u);
+  EXPECT_TRUE(escaped.rest.empty());
+}
+
+// A document whose list is in the usual form but which is wrong after it gets the general
+// reader's message, at the place in the document as sent.
+TEST(ParseJsonErrors, UsualFormWithAnErrorAfterTheList) {
+  const ParseError trailing = json_error("{\"points\": [[0, 0], [1, 0]]}\n  }");
+  EXPECT_EQ(trailing.line(), 2u);
+  EXPECT_EQ(trailing.column(), 3u);
+  EXPECT_NE(std::string(json_error(R"({"points": [[0, 0]], "points": []})").what()).find("more than once"),
+            std::string::npos);
+  EXPECT_NE(std::string(json_error(R"({"points": [[0, 0]], "x": [1], "y": [2]})").what()).find("both"),
+            std::string::npos);
+  const ParseError late = json_error("{\"points\": [[0, 0], [1, 0]],\n \"options\": {\"mode\": tru}}");
+  EXPECT_EQ(late.line(), 2u);
+  EXPECT_EQ(std::string(late.what()).rfind("points.json:2:", 0), 0u) << late.what();
+  // Numbers JSON does not allow are refused as before, wherever they are.
+  EXPECT_EQ(json_error("[[0, 0], [01, 2]]").line(), 1u);
+  EXPECT_EQ(json_error("[[0, 0], [1., 2]]").line(), 1u);
+  EXPECT_EQ(json_error("[[0, 0], [+1, 2]]").line(), 1u);
+  EXPECT_EQ(json_error("[[0, 0], [1, 2e]]").line(), 1u);
+  EXPECT_EQ(json_error("[[0, 0], [1, 1e999]]").field(), "points[1][1]");
+}
+
 TEST(ParseJsonErrors, NonNumberNamesFieldAndIndex) {
   const ParseError e = json_error(R"({"points": [[0,0],[1,0],[0,1],[2,"a"]]})");
   EXPECT_EQ(e.field(), "points[3][1]");

@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <charconv>
 #include <cmath>
+#include <cstdint>
+#include <optional>
 #include <system_error>
 #include <utility>
 
@@ -455,6 +457,109 @@ std::vector<Point> points_from_list(const nlohmann::json& list, const JsonErrors
   return out;
 }
 
+// The plain form of most documents, read without the general parser: numbers as JSON writes them
+// (nlohmann's reader would convert each with strtod, the better part of the time of a request).
+// Anything else makes these give up, and the general reader decides, with its messages.
+bool is_json_space(char c) { return c == ' ' || c == '\t' || c == '\n' || c == '\r'; }
+bool is_digit(char c) { return c >= '0' && c <= '9'; }
+
+void skip_json_space(std::string_view text, std::size_t& i) {
+  while (i < text.size() && is_json_space(text[i])) ++i;
+}
+
+// A finite JSON number at text[i], with the value nlohmann's reader gives it: integers go through
+// 64-bit integers as there (so that -0 is 0), the rest and larger integers are rounded to nearest.
+bool plain_number(std::string_view text, std::size_t& i, double& value) {
+  const std::size_t start = i, n = text.size();
+  const bool negative = i < n && text[i] == '-';
+  if (negative) ++i;
+  if (i < n && text[i] == '0') {
+    ++i;
+  } else if (i < n && text[i] >= '1' && text[i] <= '9') {
+    while (i < n && is_digit(text[i])) ++i;
+  } else {
+    return false;
+  }
+  bool integer = true;
+  if (i < n && text[i] == '.') {
+    integer = false;
+    if (++i == n || !is_digit(text[i])) return false;
+    while (i < n && is_digit(text[i])) ++i;
+  }
+  if (i < n && (text[i] == 'e' || text[i] == 'E')) {
+    integer = false;
+    if (++i < n && (text[i] == '+' || text[i] == '-')) ++i;
+    if (i == n || !is_digit(text[i])) return false;
+    while (i < n && is_digit(text[i])) ++i;
+  }
+  const char* first = text.data() + start;
+  const char* last = text.data() + i;
+  if (integer) {
+    if (negative) {
+      std::int64_t v = 0;
+      const auto [end, ec] = std::from_chars(first, last, v);
+      if (ec == std::errc() && end == last) return value = static_cast<double>(v), true;
+    } else {
+      std::uint64_t v = 0;
+      const auto [end, ec] = std::from_chars(first, last, v);
+      if (ec == std::errc() && end == last) return value = static_cast<double>(v), true;
+    }
+  }
+  const auto [end, ec] = std::from_chars(first, last, value);
+  return ec == std::errc() && end == last && std::isfinite(value);
+}
+
+// The list of [x, y] pairs at text[i] (its '['), appended to `out`. Returns the position after its
+// ']', or npos when the list is not plainly such a list.
+std::size_t plain_point_list(std::string_view text, std::size_t i, std::vector<Point>& out) {
+  constexpr std::size_t npos = std::string_view::npos;
+  const std::size_t n = text.size();
+  if (i >= n || text[i] != '[') return npos;
+  ++i;
+  skip_json_space(text, i);
+  if (i < n && text[i] == ']') return i + 1;
+  while (true) {
+    Point p;
+    if (i >= n || text[i] != '[') return npos;
+    skip_json_space(text, ++i);
+    if (!plain_number(text, i, p.x)) return npos;
+    skip_json_space(text, i);
+    if (i >= n || text[i] != ',') return npos;
+    skip_json_space(text, ++i);
+    if (!plain_number(text, i, p.y)) return npos;
+    skip_json_space(text, i);
+    if (i >= n || text[i] != ']') return npos;
+    skip_json_space(text, ++i);
+    out.push_back(p);
+    if (i < n && text[i] == ']') return i + 1;
+    if (i >= n || text[i] != ',') return npos;
+    skip_json_space(text, ++i);
+  }
+}
+
+// The point list of a document in its plain form: the whole document, or the value of "points"
+// when that is the first key of the top-level object. Returns the list's span [begin, end), or
+// nothing (and no points) when the document is not in that form.
+std::optional<std::pair<std::size_t, std::size_t>> plain_points(std::string_view text, std::size_t first,
+                                                                  std::vector<Point>& out) {
+  std::size_t i = first;
+  if (text[i] == '{') {
+    constexpr std::string_view key = "\"points\"";
+    skip_json_space(text, ++i);
+    if (text.substr(i, key.size()) != key) return std::nullopt;
+    i += key.size();
+    skip_json_space(text, i);
+    if (i >= text.size() || text[i] != ':') return std::nullopt;
+    skip_json_space(text, ++i);
+  }
+  const std::size_t end = plain_point_list(text, i, out);
+  if (end == std::string_view::npos) {
+    out.clear();
+    return std::nullopt;
+  }
+  return std::pair{i, end};
+}
+
 }  // namespace
 
 ParseError::ParseError(std::string source, std::size_t line, std::size_t column, std::string field,
@@ -526,8 +631,11 @@ std::vector<Point> parse_points_text(std::string_view text, std::string_view sou
 }
 
 std::vector<Point> parse_points_json(std::string_view text, std::string_view source_name) {
-  std::vector<Point> points;
-  PointsSax sax(text, source_name, points);
+  return parse_points_json_and_rest(text, source_name).points;
+}
+
+PointsAndRest parse_points_json_and_rest(std::string_view text, std::string_view source_name) {
+  PointsAndRest out;
   const std::size_t first = skip_space_and_bom(text);
   if (first >= text.size() || (text[first] != '{' && text[first] != '[')) {
     throw ParseError(std::string(source_name), 0, 0, "", "expected a JSON object or array of points");
@@ -539,8 +647,25 @@ std::vector<Point> parse_points_json(std::string_view text, std::string_view sou
     const auto [line, column] = line_and_column(text, nul);
     throw ParseError(std::string(source_name), line, column, "", "invalid JSON: a NUL byte", true);
   }
+  // The plain form first; the rest of the document (its other members) is then checked by the
+  // general reader with the list written as [], and when that finds anything wrong, the general
+  // reader reads the whole document again, so that its message and location are those it gives.
+  if (const auto span = plain_points(text, first, out.points)) {
+    out.rest.reserve(text.size() - (span->second - span->first) + 2);
+    out.rest.append(text.substr(0, span->first)).append("[]").append(text.substr(span->second));
+    std::vector<Point> none;
+    try {
+      PointsSax rest(out.rest, source_name, none);
+      nlohmann::json::sax_parse(out.rest.begin(), out.rest.end(), &rest);
+      return out;
+    } catch (const ParseError&) {
+      out.points.clear();
+      out.rest.clear();
+    }
+  }
+  PointsSax sax(text, source_name, out.points);
   nlohmann::json::sax_parse(text.begin(), text.end(), &sax);
-  return points;
+  return out;
 }
 
 std::vector<Point> points_from_json(const nlohmann::json& document, std::string_view source_name) {

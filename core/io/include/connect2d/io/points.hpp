@@ -53,6 +53,16 @@ std::vector<Point> parse_points_text(std::string_view text, std::string_view sou
 // document (no DOM), so large inputs cost little more than the points themselves.
 std::vector<Point> parse_points_json(std::string_view text, std::string_view source_name);
 
+// parse_points_json, and for a reader of the document's other members (a request's options, say)
+// the document with its point list written as [] in `rest`, when the list is in the usual form
+// (the whole document, or "points" as the first key, with plain numbers); else `rest` is empty
+// and the document itself is the one to read. Either gives a reader the same members.
+struct PointsAndRest {
+  std::vector<Point> points;
+  std::string rest;
+};
+PointsAndRest parse_points_json_and_rest(std::string_view text, std::string_view source_name);
+
 // The same forms and checks for a document that is already parsed (a request body, say). Errors
 // carry the field but no line.
 std::vector<Point> points_from_json(const nlohmann::json& document, std::string_view source_name);
