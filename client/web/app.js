@@ -7,6 +7,7 @@ import { parsePoints, PointFileError } from './pointfile.js';
 import { STAGES, curveElements, edgePath, holes, standaloneSvg, svgElement, thinned } from './drawing.js';
 import { IDENTITY_FRAME, fitFrame, fromFrame, pointedAt, refitFrame, toFrame } from './frame.js';
 import { Raster } from './raster.js';
+import { attachTouch } from './touch.js';
 
 // Wait this long after the last change before asking the server: a drag sends a few requests per
 // second rather than one per mouse event.
@@ -525,10 +526,14 @@ function pointedData(displayPoint) {
 }
 
 // Computed from the view in float64 rather than through getScreenCTM(), which is float32.
-function eventDisplayPoint(event) {
+function displayAtClient(x, y) {
   const rect = ui.svg.getBoundingClientRect();
   const { k, ox, oy } = viewTransform();
-  return [(event.clientX - rect.left - ox) / k, (event.clientY - rect.top - oy) / k];
+  return [(x - rect.left - ox) / k, (y - rect.top - oy) / k];
+}
+
+function eventDisplayPoint(event) {
+  return displayAtClient(event.clientX, event.clientY);
 }
 
 function nearestPoint(display, radiusPx = HIT_RADIUS_PX) {
@@ -607,8 +612,9 @@ function setPoints(points, { flipY = true, fit = true, picture = null, record = 
 
 let drag = null;
 
+// The mouse and the pen; touch is touch.js's.
 ui.svg.addEventListener('pointerdown', (event) => {
-  if (event.button !== 0) return;
+  if (event.button !== 0 || event.pointerType === 'touch') return;
   event.preventDefault();
   ui.svg.focus({ preventScroll: true });
   const at = eventDisplayPoint(event);
@@ -663,7 +669,7 @@ ui.svg.addEventListener('wheel', (event) => {
 
 let pan = null;
 ui.svg.addEventListener('pointerdown', (event) => {
-  if (!(event.button === 1 || (event.button === 0 && event.shiftKey))) return;
+  if (event.pointerType === 'touch' || !(event.button === 1 || (event.button === 0 && event.shiftKey))) return;
   event.preventDefault();
   event.stopImmediatePropagation();
   pan = { pointer: event.pointerId, from: eventDisplayPoint(event) };
@@ -686,6 +692,7 @@ for (const type of ['pointerup', 'pointercancel']) {
 
 // Where the pointer is, in the points' coordinates.
 ui.svg.addEventListener('pointermove', (event) => {
+  if (event.pointerType === 'touch') return;
   const [x, y] = toData(eventDisplayPoint(event));
   ui.readout.textContent = `x ${x.toPrecision(6)}, y ${y.toPrecision(6)}`;
   ui.readout.hidden = false;
@@ -705,9 +712,39 @@ ui.svg.addEventListener('pointercancel', endDrag);
 
 ui.svg.addEventListener('contextmenu', (event) => {
   event.preventDefault();
+  // A long press of a finger: touch.js has deleted the point held, if any.
+  if (event.pointerType === 'touch' || event.sourceCapabilities?.firesTouchEvents) return;
   const index = nearestPoint(eventDisplayPoint(event));
   if (index < 0) return;
   removePoint(index);
+});
+
+attachTouch(ui.svg, {
+  pointAt: (x, y, radiusPx) => nearestPoint(displayAtClient(x, y), radiusPx),
+  add(x, y) {
+    remember();
+    editing();
+    state.points.push(pointedData(displayAtClient(x, y)));
+    renderPoints();
+    schedule();
+  },
+  startDrag() {
+    remember();
+    editing();
+  },
+  drag(index, x, y) {
+    state.points[index] = pointedData(displayAtClient(x, y));
+    raster.drawDragged(index, state.points[index]);
+    schedule();
+  },
+  endDrag: () => renderPoints(),
+  remove: (index) => removePoint(index),
+  zoom: (factor, x, y) => zoom(factor, displayAtClient(x, y)),
+  pan(dx, dy) {
+    const k = pixelsPerUnit();
+    state.box = { ...state.box, x: state.box.x - dx / k, y: state.box.y - dy / k };
+    renderView();
+  },
 });
 
 function removePoint(index) {

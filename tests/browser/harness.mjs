@@ -4,14 +4,16 @@
 //   CONNECT2D_SERVER_BINARY=build/release/bin/connect2d-server \
 //   CONNECT2D_BROWSER_DEPS=build/release/tests/browser/node node tests/browser/page.test.mjs
 //
-// (ctest sets these, and installs the packages first: `ctest -L browser`.)
+// (ctest sets these, and installs the packages first: `ctest -L browser`.) With
+// CONNECT2D_PAGE_DIR=client/web the page's files are served from that folder instead of the ones
+// built into the daemon, to try a change to the page without building the daemon again.
 //
 // The page draws in display units (client/web/frame.js), which the SVG's data-frame attribute
 // relates to the data: the probes take and give data coordinates where a test speaks of points,
 // display units where it compares with the SVG.
 
 import assert from 'node:assert/strict';
-import { existsSync, mkdirSync, mkdtempSync, readFileSync, rmSync } from 'node:fs';
+import { existsSync, mkdirSync, mkdtempSync, readdirSync, readFileSync, rmSync } from 'node:fs';
 import { createRequire } from 'node:module';
 import { tmpdir } from 'node:os';
 import path from 'node:path';
@@ -117,6 +119,20 @@ export async function open(url = env.daemon.url) {
       // aborted by the page (a newer change replaced it): no body
     }
   });
+  const pageDir = process.env.CONNECT2D_PAGE_DIR;
+  if (pageDir) {
+    const files = new Set(readdirSync(pageDir));
+    const types = { js: 'text/javascript', css: 'text/css', html: 'text/html' };
+    await page.route((u) => files.has(u.pathname.slice(1) || 'index.html'), async (route) => {
+      const name = new URL(route.request().url()).pathname.slice(1) || 'index.html';
+      // The daemon's headers (its Content-Security-Policy) with the folder's file, which the
+      // daemon may not have yet.
+      const { headers } = await route.fetch({ url: new URL('/', route.request().url()).href }).then((r) => ({ headers: r.headers() }));
+      delete headers['content-length'];
+      delete headers['content-encoding'];
+      await route.fulfill({ status: 200, headers, body: readFileSync(path.join(pageDir, name)), contentType: types[name.split('.').pop()] });
+    });
+  }
   await page.addInitScript(() => {
     window.__cspViolations = [];
     document.addEventListener('securitypolicyviolation', (e) => window.__cspViolations.push(e.violatedDirective));
@@ -218,7 +234,12 @@ export async function paintedAt(page, p) {
   return page.evaluate(([px, py]) => {
     const svg = document.getElementById('canvas');
     const q = new DOMPoint(px, py).matrixTransform(svg.getScreenCTM());
+    // The page lets the pointer through its drawing to the SVG; the probe hit-tests what is
+    // painted, as the SVG's default pointer-events do.
+    const drawn = [...svg.querySelectorAll('*')];
+    for (const e of drawn) e.style.pointerEvents = 'visiblePainted';
     const el = document.elementFromPoint(q.x, q.y);
+    for (const e of drawn) e.style.pointerEvents = '';
     const layer = el?.closest('g[id^="layer-"]');
     return layer ? { layer: layer.id, element: el.tagName, class: el.getAttribute('class') } : null;
   }, [x, y]);
@@ -316,6 +337,15 @@ function expectThinned(vertices, points, unit, what) {
     assert.ok(Math.abs(p[0] - last[0]) < unit && Math.abs(p[1] - last[1]) < unit, `${what}: point ${i} (${p}) left out, ${last} drawn before it`);
   });
   assert.equal(j, vertices.length, `${what}: every vertex is a point of the curve, in order`);
+}
+
+/** Waits until point `index` of the answered drawing is within 1.5 px of screen place `to`. */
+export function untilPointAt(page, seen, index, to, what) {
+  return until(async () => {
+    const r = await expectDrawnAsAnswered(page, seen);
+    const [sx, sy] = await screenOf(page, r.drawn.points[index]);
+    return Math.hypot(sx - to[0], sy - to[1]) < 1.5 ? r : false;
+  }, what);
 }
 
 export async function numbers(page) {

@@ -14,7 +14,7 @@ import { framePng } from '../js/png.mjs';
 import {
   OUT, START_TIMEOUT_MS, answerOf, canvasBox, clickPoints, close, displayOf, download, drawing, dropFile, env,
   expectClean, expectDrawnAsAnswered, frameOf, numbers, open, paintedAt, paste, rasterAt, screenOf, stubReconstruct,
-  svgParses, until, useBrowser,
+  svgParses, until, untilPointAt, useBrowser,
 } from './harness.mjs';
 
 useBrowser();
@@ -44,7 +44,7 @@ describe('page', () => {
     const { page, seen } = await open();
     assert.match(await page.title(), /connect2d/);
     assert.ok(await page.locator('#empty-state').isVisible(), 'the empty state says what to do');
-    assert.match(await page.locator('#empty-state').textContent(), /Click anywhere/);
+    assert.match(await page.locator('#empty-state').innerText(), /^No points yet\s+Click anywhere/);
     await until(async () => (await page.locator('#server-status').textContent()) === 'server ok', 'server status');
     assert.ok(await page.locator('#message').isHidden());
     assert.ok(await page.locator('#token-section').isHidden(), 'no token field while none is needed');
@@ -95,11 +95,7 @@ describe('page', () => {
     await page.mouse.move((fromX + to[0]) / 2, (fromY + to[1]) / 2, { steps: 4 });
     await page.mouse.move(to[0], to[1], { steps: 4 });
     await page.mouse.up();
-    const moved = await until(async () => {
-      const r = await expectDrawnAsAnswered(page, seen);
-      const [sx, sy] = await screenOf(page, r.drawn.points[2]);
-      return Math.hypot(sx - to[0], sy - to[1]) < 1.5 ? r : false;
-    }, 'point 2 did not follow the drag');
+    const moved = await untilPointAt(page, seen, 2, to, 'point 2 did not follow the drag');
     assert.equal(moved.sent.length, 5, 'a drag moves a point, it does not add one');
     assert.ok(first.sent.slice(0, 2).every((p, i) => close(p[0], moved.sent[i][0]) && close(p[1], moved.sent[i][1])));
 
