@@ -25,6 +25,8 @@ const ui = {
   curveLayer: $('layer-curves'),
   uncoveredLayer: $('layer-uncovered'),
   cursor: $('cursor'),
+  selected: $('selected-point'),
+  announce: $('announce'),
   empty: $('empty-state'),
   busy: $('busy'),
   hint: $('hint'),
@@ -71,6 +73,7 @@ const state = {
   frame: IDENTITY_FRAME,  // data to display units (frame.js)
   box: { ...EMPTY_VIEW },  // the view, in display units
   cursor: null,  // keyboard cursor, display coordinates
+  selected: -1,  // the point picked up with the keyboard, moved by the arrow keys
   token: sessionStorage.getItem('connect2d-token') ?? '',
 };
 
@@ -198,7 +201,9 @@ async function run() {
       updateDownloads();
     }
     showNumbers(result, roundTrip);
-    showHint(resultHint(result));
+    const hint = resultHint(result);
+    showHint(hint);
+    announce(`${describeResult(result)}${hint ? `. ${hint}` : ''}`);
   } catch (error) {
     if (controller.signal.aborted || error?.code === 'aborted') return;
     if (mine !== generation) return;
@@ -312,6 +317,22 @@ function longEdges(result) {
   return median > 0 ? lengths.filter((l) => l > LONG_EDGE * median).length : 0;
 }
 
+// The answer in words, for the live region that screen readers speak.
+function describeResult(result) {
+  const n = result.curves.length;
+  const open = result.curves.filter((c) => c.closed === false).length;
+  const kinds = open === 0 ? 'closed ' : open === n ? 'open ' : '';
+  const split = kinds ? '' : ` (${n - open} closed, ${open} open)`;
+  const points = result.stats?.points ?? state.sentPoints.length;
+  const uncovered = result.uncovered?.length ?? 0;
+  return `${n} ${kinds}curve${n === 1 ? '' : 's'}${split} through ${points} points`
+    + (uncovered ? `, ${uncovered} not on any curve` : '');
+}
+
+function announce(text) {
+  ui.announce.textContent = text;
+}
+
 function showHint(text) {
   ui.hint.textContent = text;
   ui.hint.hidden = !text;
@@ -412,6 +433,14 @@ function renderMarks() {
     ui.cursor.setAttribute('d', `M${cx - s} ${cy}H${cx + s}M${cx} ${cy - s}V${cy + s}`);
   }
   ui.cursor.classList.toggle('off', !state.cursor);
+  const picked = state.points[state.selected];
+  ui.selected.classList.toggle('off', !picked);
+  if (picked) {
+    const [x, y] = state.selectionMoved ? state.cursor : shownAt(picked);
+    ui.selected.setAttribute('cx', String(x));
+    ui.selected.setAttribute('cy', String(y));
+    ui.selected.setAttribute('r', String(9 * unit));
+  }
 }
 
 // The result in display units, computed once per result and frame: the points as drawn, and
@@ -603,6 +632,7 @@ function setPoints(points, { flipY = true, fit = true, picture = null, record = 
   state.flipY = flipY;
   state.result = null;
   state.cursor = null;
+  state.selected = -1;
   if (fit) setFrame(fitFrame(points, flipY));
   else if (state.frame.flipY !== flipY) setFrame(fitFrame(points, flipY));
   render();
@@ -748,6 +778,7 @@ attachTouch(ui.svg, {
 });
 
 function removePoint(index) {
+  state.selected = -1;
   remember();
   editing();
   state.points.splice(index, 1);
@@ -755,23 +786,65 @@ function removePoint(index) {
   schedule();
 }
 
-// Keyboard: arrows move a cross-hair (Shift: faster), Enter or Space adds a point there, Delete
-// removes the nearest one, Escape hides the cross-hair.
+// Keyboard: arrows move a cross-hair (Shift: faster), Enter or Space adds a point there or, on a
+// point, picks it up; [ and ] pick up the previous or the next point. A point picked up moves
+// with the arrows (one step to undo however many presses) until Enter, Space or Escape puts it
+// down. Delete removes the point picked up, or the nearest one; Escape hides the cross-hair.
+const KEY_HIT_PX = 12;
+
+function pick(index) {
+  state.selected = index;
+  state.selectionMoved = false;
+  if (index < 0) return;
+  state.cursor = shownAt(state.points[index]);
+  const [x, y] = state.points[index];
+  announce(`Point ${index + 1} of ${state.points.length} picked up, at x ${x.toPrecision(6)}, y ${y.toPrecision(6)}: the arrow keys move it, Enter puts it down`);
+}
+
+function moveSelected([dx, dy]) {
+  const index = state.selected;
+  if (!state.selectionMoved) {
+    remember();
+    editing();
+    state.selectionMoved = true;
+  }
+  state.cursor = [state.cursor[0] + dx, state.cursor[1] + dy];
+  state.points[index] = pointedData(state.cursor);
+  raster.drawDragged(index, state.points[index]);
+  schedule();
+}
+
 ui.svg.addEventListener('keydown', (event) => {
   const step = (event.shiftKey ? 40 : 8) / pixelsPerUnit();
   const b = state.box;
   if (!state.cursor) state.cursor = [b.x + b.width / 2, b.y + b.height / 2];
   const moves = { ArrowLeft: [-step, 0], ArrowRight: [step, 0], ArrowUp: [0, -step], ArrowDown: [0, step] };
-  if (moves[event.key]) {
+  const picked = state.selected >= 0 && state.selected < state.points.length;
+  if (moves[event.key] && picked) {
+    moveSelected(moves[event.key]);
+  } else if (moves[event.key]) {
     state.cursor = [state.cursor[0] + moves[event.key][0], state.cursor[1] + moves[event.key][1]];
+  } else if ((event.key === 'Enter' || event.key === ' ') && picked) {
+    putDown();
   } else if (event.key === 'Enter' || event.key === ' ') {
-    remember();
-    editing();
-    state.points.push(pointedData(state.cursor));
-    renderPoints();
-    schedule();
+    const there = nearestPoint(state.cursor, KEY_HIT_PX);
+    if (there >= 0) {
+      pick(there);
+    } else {
+      remember();
+      editing();
+      state.points.push(pointedData(state.cursor));
+      renderPoints();
+      schedule();
+    }
+  } else if ((event.key === ']' || event.key === '[') && state.points.length > 0) {
+    const from = picked ? state.selected : -1;
+    if (picked) putDown();
+    const n = state.points.length;
+    pick(from < 0 ? (event.key === ']' ? 0 : n - 1) : (from + (event.key === ']' ? 1 : n - 1)) % n);
   } else if (event.key === 'Delete' || event.key === 'Backspace') {
-    const index = nearestPoint(state.cursor, 30);
+    const index = picked ? state.selected : nearestPoint(state.cursor, 30);
+    pick(-1);
     if (index >= 0) removePoint(index);
   } else if (event.key === '+' || event.key === '=') {
     zoom(1 / 1.25, [b.x + b.width / 2, b.y + b.height / 2]);
@@ -779,6 +852,8 @@ ui.svg.addEventListener('keydown', (event) => {
     zoom(1.25, [b.x + b.width / 2, b.y + b.height / 2]);
   } else if (event.key === '0') {
     fitView();
+  } else if (event.key === 'Escape' && picked) {
+    putDown();
   } else if (event.key === 'Escape') {
     state.cursor = null;
   } else {
@@ -787,9 +862,26 @@ ui.svg.addEventListener('keydown', (event) => {
   event.preventDefault();
   renderMarks();
 });
+
+function putDown() {
+  const index = state.selected;
+  const moved = state.selectionMoved;
+  pick(-1);
+  if (moved) renderPoints();
+  const [x, y] = state.points[index];
+  announce(`Point ${index + 1} put down at x ${x.toPrecision(6)}, y ${y.toPrecision(6)}`);
+}
+
 ui.svg.addEventListener('blur', () => {
+  if (state.selected >= 0) putDown();
   state.cursor = null;
   renderMarks();
+});
+
+// The skip link focuses the drawing without putting #canvas in the address, which holds the view.
+$('skip-link').addEventListener('click', (event) => {
+  event.preventDefault();
+  ui.svg.focus();
 });
 
 new ResizeObserver(() => renderView()).observe(ui.svg);

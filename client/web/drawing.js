@@ -120,8 +120,8 @@ const FILE_STYLE = {
   dot: 'fill="#2563eb" stroke="#1d4ed8" stroke-width="1.5"',
   point: 'fill="#111827"',
   uncovered: 'fill="none" stroke="#dc2626" stroke-width="2"',
-  stage_bc0: 'fill="none" stroke="#f59e0b" stroke-width="1.5"',
-  stage_enclosing: 'fill="none" stroke="#10b981" stroke-width="1.5" stroke-dasharray="6 4"',
+  stage_bc0: 'fill="none" stroke="#b45309" stroke-width="1.5"',
+  stage_enclosing: 'fill="none" stroke="#047857" stroke-width="1.5" stroke-dasharray="6 4"',
   stage_inflated: 'fill="none" stroke="#8b5cf6" stroke-width="1.5" stroke-dasharray="2 3"',
 };
 

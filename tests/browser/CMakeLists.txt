@@ -5,9 +5,9 @@
 find_program(CONNECT2D_NODE node)
 set(CONNECT2D_BROWSER_DEPS ${CMAKE_CURRENT_BINARY_DIR}/node)
 set(CONNECT2D_BROWSER_OUT ${CMAKE_CURRENT_BINARY_DIR}/out)
-# One test per file: page (what is drawn and said), phone (touch, 390 x 844), scale (timings at
-# 50,000 points, printed).
-set(CONNECT2D_BROWSER_TESTS page phone scale)
+# One test per file: page (what is drawn and said), access (keyboard, contrast, live region),
+# phone (touch, 390 x 844), scale (timings at 50,000 points, printed).
+set(CONNECT2D_BROWSER_TESTS page access phone scale)
 
 if(CONNECT2D_NODE)
   add_test(NAME browser.install COMMAND ${CONNECT2D_NODE} ${CMAKE_CURRENT_SOURCE_DIR}/install.cjs ${CONNECT2D_BROWSER_DEPS})

@@ -24,24 +24,22 @@ function ring(n) {
 const median = (values) => [...values].sort((a, b) => a - b)[Math.floor(values.length / 2)];
 
 /**
- * The daemon's time for `points` as a client that does nothing else waits for it, asking as the
- * page does (the request the page sends, the encodings Chromium accepts): median of 3.
+ * The daemon's time for `points` as the browser sees it when it does nothing else: the page's
+ * request sent by a bare fetch() from the page (Chromium's own connection, encodings and
+ * decompression) until the answer's last byte, median of 3.
  */
-async function serverMs(points, encodings) {
-  const body = JSON.stringify({ points, options: { mode: 'single', delaunay: 'auto', stages: false } });
-  const times = [];
-  for (let k = 0; k < 3; ++k) {
-    const started = performance.now();
-    const answer = await fetch(`${env.daemon.url}/v1/reconstruct`, {
-      method: 'POST',
-      headers: { 'Content-Type': 'application/json', 'Accept-Encoding': encodings },
-      body,
-    });
-    assert.equal(answer.status, 200);
-    await answer.json();
-    times.push(performance.now() - started);
-  }
-  return median(times);
+function serverMs(page, points) {
+  return page.evaluate(async (body) => {
+    const times = [];
+    for (let k = 0; k < 3; ++k) {
+      const started = performance.now();
+      const answer = await fetch('/v1/reconstruct', { method: 'POST', headers: { 'Content-Type': 'application/json' }, body });
+      if (answer.status !== 200) throw new Error(`HTTP ${answer.status}`);
+      await answer.arrayBuffer();
+      times.push(performance.now() - started);
+    }
+    return times.sort((x, y) => x - y)[1];
+  }, JSON.stringify({ points, options: { mode: 'single', delaunay: 'auto', stages: false } }));
 }
 
 /** Pastes `points` and times it until the frame that shows their curve has been painted. */
@@ -112,12 +110,8 @@ describe('the page at scale', () => {
     test(`${count} points: paste, drag`, async () => {
       const { page, seen } = await open();
       const points = ring(count);
-      const asked = page.waitForRequest((r) => new URL(r.url()).pathname === '/v1/reconstruct')
-        .then(async (r) => (await r.allHeaders())['accept-encoding']);
       const paste = await timePaste(page, points);
-      const encodings = await asked;
-      assert.ok(encodings, 'the page\'s request names the encodings it accepts');
-      const server = await serverMs(points, encodings);
+      const server = await serverMs(page, points);
       const { drawn } = await expectDrawnAsAnswered(page, seen);
       assert.equal(drawn.points.length, count);
       const frames = await timeDrag(page, points, 20);
@@ -136,7 +130,7 @@ describe('the page at scale', () => {
       const latency = median(frames.map((f) => f.latency));
       console.log(`${count} points: drag frame median ${work.toFixed(1)} ms of work (slowest ${Math.max(...frames.map((f) => f.work)).toFixed(1)} ms), `
         + `${latency.toFixed(1)} ms from the event to the painted frame; paste to curve painted ${paste.toFixed(0)} ms, `
-        + `server alone ${server.toFixed(0)} ms (Accept-Encoding: ${encodings})`);
+        + `server alone ${server.toFixed(0)} ms`);
       if (target.frameMs) assert.ok(work < target.frameMs, `a drag frame takes ${work.toFixed(1)} ms at ${count} points`);
       if (target.pasteOverServerMs) {
         assert.ok(paste < server + target.pasteOverServerMs, `pasting takes ${paste.toFixed(0)} ms, the server ${server.toFixed(0)} ms`);
