@@ -88,7 +88,22 @@ function makeClient() {
     token: state.token || undefined,
     timeoutMs: 60000,
     retries: 2,
+    fetch: sendThenDraw,
   });
+}
+
+// A large point set is sent first and drawn while the server works on it: drawing 50,000 points
+// before the request would add its time to the wait for the curve.
+const DRAW_AFTER_SENDING = 5000;
+let drawWhenSent = false;
+
+function sendThenDraw(...request) {
+  const answer = fetch(...request);
+  if (drawWhenSent) {
+    drawWhenSent = false;
+    setTimeout(renderPoints);
+  }
+  return answer;
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -201,9 +216,13 @@ async function run() {
       updateDownloads();
     }
     showNumbers(result, roundTrip);
-    const hint = resultHint(result);
-    showHint(hint);
-    announce(`${describeResult(result)}${hint ? `. ${hint}` : ''}`);
+    // After the curve is on the screen: the hint measures every edge.
+    setTimeout(() => {
+      if (state.result !== result) return;
+      const hint = resultHint(result);
+      showHint(hint);
+      announce(`${describeResult(result)}${hint ? `. ${hint}` : ''}`);
+    });
   } catch (error) {
     if (controller.signal.aborted || error?.code === 'aborted') return;
     if (mine !== generation) return;
@@ -383,13 +402,13 @@ function shownAt(p) {
   return toFrame(p, state.frame);
 }
 
-/** Everything: the result's curves and stages, and the view. */
-function render() {
+/** Everything: the result's curves and stages, and the view (with the points unless told not to). */
+function render({ points = true } = {}) {
   // The image endpoint gives no stages: say so instead of toggles that do nothing.
   for (const s of STAGES) ui.stageToggles[s.key].disabled = state.pictureIsSource;
   ui.stagesNote.hidden = !state.pictureIsSource;
   renderResult();
-  renderView();
+  renderView({ points });
   updateDownloads();
 }
 
@@ -410,12 +429,13 @@ function renderPoints() {
 }
 
 /** After a zoom, a pan or a resize: the SVG's view box, the canvas and the marks sized in pixels. */
-function renderView() {
+function renderView({ points = true } = {}) {
   const b = state.box;
   ui.svg.setAttribute('viewBox', `${b.x} ${b.y} ${b.width} ${b.height}`);
   const f = state.frame;
   ui.svg.dataset.frame = `${f.cx} ${f.cy} ${f.scale} ${f.flipY ? 'up' : 'down'}`;
-  renderPoints();
+  if (points) renderPoints();
+  else ui.empty.hidden = true;
   if (state.result && pixelsPerUnit() !== drawn.k) renderCurves();
   else renderMarks();
 }
@@ -635,7 +655,8 @@ function setPoints(points, { flipY = true, fit = true, picture = null, record = 
   state.selected = -1;
   if (fit) setFrame(fitFrame(points, flipY));
   else if (state.frame.flipY !== flipY) setFrame(fitFrame(points, flipY));
-  render();
+  drawWhenSent = points.length > DRAW_AFTER_SENDING;
+  render({ points: !drawWhenSent });
   showNumbers(null, null);
   schedule(true);
 }

@@ -50,7 +50,8 @@ function fromText(text) {
     if (hash >= 0) line = line.slice(0, hash);
     line = line.trim();
     if (line === '') continue;
-    const fields = line.split(/\s*,\s*|\s+/);
+    // The same fields either way; the alternation costs five times as much on lines without commas.
+    const fields = line.includes(',') ? line.split(/\s*,\s*|\s+/) : line.split(/\s+/);
     const header = firstDataLine && fields.length === 2 && !NUMBER.test(fields[0]) && !NUMBER.test(fields[1]);
     firstDataLine = false;
     if (header) continue;

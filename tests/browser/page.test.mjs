@@ -690,6 +690,26 @@ describe('page', () => {
     await page.close();
   });
 
+  test('a large point set is drawn while the server works on it', async () => {
+    const { page, seen } = await open();
+    let answer;
+    const held = new Promise((resolve) => { answer = resolve; });
+    await page.route((url) => url.pathname === '/v1/reconstruct', async (route) => {
+      await held;
+      await route.continue();
+    });
+    const ring = Array.from({ length: 6000 }, (_, k) => [Math.cos(k * 2 * Math.PI / 6000) * 500, Math.sin(k * 2 * Math.PI / 6000) * 500]);
+    await paste(page, ring.map((p) => p.join(' ')).join('\n'));
+    await until(async () => (await drawing(page)).points.length === 6000, 'the points drawn before the answer');
+    assert.ok(await page.locator('#busy').isVisible(), 'the answer is still awaited');
+    assert.equal((await drawing(page)).curves.length, 0);
+    answer();
+    const r = await expectDrawnAsAnswered(page, seen);
+    assert.equal(r.sent.length, 6000);
+    await expectClean(page, seen);
+    await page.close();
+  });
+
   test('the keyboard alone adds and removes points', async () => {
     const { page, seen } = await open();
     await page.focus('#canvas');
