@@ -151,11 +151,15 @@ class Tour {
       len = m - len;
     }
     work_ += len;
+    if (len < 2) return;
+    // l walks forward from i and r back from the path's end, each wrapping around the array.
+    std::size_t l = i, r = (i + len - 1) % m;
     for (std::size_t k = 0; k < len / 2; ++k) {
-      const std::size_t l = (i + k) % m, r = (i + len - 1 - k) % m;
       std::swap(order_[l], order_[r]);
       pos_[order_[l]] = static_cast<Index>(l);
       pos_[order_[r]] = static_cast<Index>(r);
+      l = l + 1 == m ? 0 : l + 1;
+      r = r == 0 ? m - 1 : r - 1;
     }
   }
 
