@@ -34,6 +34,9 @@ const ui = {
   undo: $('undo'),
   redo: $('redo'),
   stagesNote: $('stages-note'),
+  stagePrev: $('stage-prev'),
+  stageNext: $('stage-next'),
+  stageCaption: $('stage-caption'),
   message: $('message'),
   messageText: $('message-text'),
   messageCode: $('message-code'),
@@ -74,6 +77,7 @@ const state = {
   box: { ...EMPTY_VIEW },  // the view, in display units
   cursor: null,  // keyboard cursor, display coordinates
   selected: -1,  // the point picked up with the keyboard, moved by the arrow keys
+  step: -1,  // the stage shown alone while stepping through them (STEPS), or -1
   token: sessionStorage.getItem('connect2d-token') ?? '',
 };
 
@@ -112,7 +116,7 @@ function sendThenDraw(...request) {
 function options() {
   return {
     delaunay: ui.delaunay.value,
-    stages: STAGES.some((s) => ui.stageToggles[s.key].checked),
+    stages: state.step >= 0 || STAGES.some((s) => ui.stageToggles[s.key].checked),
   };
 }
 
@@ -407,10 +411,68 @@ function render({ points = true } = {}) {
   // The image endpoint gives no stages: say so instead of toggles that do nothing.
   for (const s of STAGES) ui.stageToggles[s.key].disabled = state.pictureIsSource;
   ui.stagesNote.hidden = !state.pictureIsSource;
+  if (state.pictureIsSource) state.step = -1;
+  ui.stageNext.disabled = state.pictureIsSource;
   renderResult();
   renderView({ points });
   updateDownloads();
 }
+
+// Stepping through the stages: each of the paper's stages alone over the final curve, faint, then
+// the final curve, with the counts the answer gives for each.
+const STEPS = [...STAGES.map((s) => s.key), 'final'];
+
+function stepTo(step) {
+  state.step = step >= 0 && step < STEPS.length ? step : -1;
+  // The stages come with the answer only when asked for.
+  if (state.step >= 0 && state.result && !state.result.stages) schedule(true);
+  renderResult();
+}
+
+function renderStep() {
+  const step = state.step;
+  ui.svg.classList.toggle('stepping', step >= 0 && step < STAGES.length && Boolean(state.result?.stages));
+  ui.stagePrev.disabled = step < 0;
+  ui.stageNext.textContent = step < 0 ? 'Step through the stages ▶' : step === STEPS.length - 1 ? 'Done' : 'Next stage ▶';
+  ui.stageCaption.hidden = step < 0;
+  if (step >= 0) ui.stageCaption.textContent = stepCaption(step, state.result);
+}
+
+function stepCaption(step, result) {
+  const where = `${step + 1} of ${STEPS.length} · `;
+  if (!result) return `${where}waiting for an answer`;
+  if (!result.stages) return `${where}the stages are not available for this answer`;
+  const s = result.stats ?? {};
+  const plural = (n, word) => `${n} ${word}${n === 1 ? '' : 's'}`;
+  const edges = (key) => result.stages[key].length;
+  const same = (a, b) => edgeSet(result.stages[a]) === edgeSet(b === 'final' ? curveEdges(result) : result.stages[b]);
+  const next = STEPS[step + 1];
+  const sameNote = next && same(STEPS[step], next) ? ` (the same as the ${next === 'final' ? 'final curve' : 'next stage'} here)` : '';
+  switch (STEPS[step]) {
+    case 'boundary_complex':
+      return `${where}BC0, the boundary complex: ${plural(edges('boundary_complex'), 'edge')} in ${plural(s.boundary_complex_components ?? 0, 'component')}${sameNote}`;
+    case 'enclosing_boundary':
+      return `${where}Enclosing boundary: ${plural(edges('enclosing_boundary'), 'edge')} around ${plural(s.enclosing_triangles ?? 0, 'triangle')}${sameNote}`;
+    case 'inflated_boundary':
+      return `${where}Inflated boundary: ${plural(edges('inflated_boundary'), 'edge')}, ${plural(s.inflated_triangles ?? 0, 'triangle')} added by inflating${sameNote}`;
+    default:
+      return `${where}Final curve: ${plural(curveEdges(result).length, 'edge')} after sculpturing away ${plural(s.sculptured_triangles ?? 0, 'triangle')}`
+        + ` and ${plural(s.repairs ?? 0, 'repair')}`;
+  }
+}
+
+function curveEdges(result) {
+  return result.curves.flatMap((c) => {
+    const ix = c.indices;
+    const path = ix.slice(1).map((b, k) => [ix[k], b]);
+    return c.closed !== false && ix.length > 2 ? [...path, [ix.at(-1), ix[0]]] : path;
+  });
+}
+
+const edgeSet = (edges) => edges.map(([a, b]) => (a < b ? `${a} ${b}` : `${b} ${a}`)).sort().join(',');
+
+ui.stageNext.addEventListener('click', () => stepTo(state.step + 1));
+ui.stagePrev.addEventListener('click', () => stepTo(state.step - 1));
 
 function updateDownloads() {
   for (const id of ['download-json', 'download-geojson', 'download-svg']) $(id).disabled = state.result === null;
@@ -490,14 +552,16 @@ function renderResult() {
   ui.stageLayer.replaceChildren();
   ui.uncoveredLayer.replaceChildren();
   const result = state.result;
+  renderStep();
   if (!result) {
     ui.curveLayer.replaceChildren();
     return;
   }
   const { shown } = resultInFrame();
-  for (const s of STAGES) {
+  for (const [i, s] of STAGES.entries()) {
     const edges = result.stages?.[s.key];
-    if (!edges || !ui.stageToggles[s.key].checked) continue;
+    const wanted = state.step >= 0 ? state.step === i : ui.stageToggles[s.key].checked;
+    if (!edges || !wanted) continue;
     ui.stageLayer.append(svgElement('path', { class: `stage ${s.cls}`, d: edgePath(shown, edges) }));
   }
   ui.uncoveredLayer.classList.toggle('off', !ui.showUncovered.checked);

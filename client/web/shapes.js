@@ -35,14 +35,18 @@ function ring(n, radius, cx = 0, cy = 0, phase = 0) {
   return out;
 }
 
-// Samples the closed polyline `corners` every `step` units along its length.
-function along(corners, step) {
+// Samples the closed polyline `corners` every `step` units along its length; with `random`, each
+// sample is moved along its side by up to `jitter` / 2 of a step.
+function along(corners, step, random = null, jitter = 0) {
   const out = [];
   for (let i = 0; i < corners.length; i++) {
     const [ax, ay] = corners[i];
     const [bx, by] = corners[(i + 1) % corners.length];
     const n = Math.max(1, Math.round(Math.hypot(bx - ax, by - ay) / step));
-    for (let k = 0; k < n; k++) out.push([round(ax + ((bx - ax) * k) / n), round(ay + ((by - ay) * k) / n)]);
+    for (let k = 0; k < n; k++) {
+      const t = (k + (random ? jitter * (random() - 0.5) : 0)) / n;
+      out.push([round(ax + (bx - ax) * t), round(ay + (by - ay) * t)]);
+    }
   }
   return out;
 }
@@ -77,14 +81,34 @@ function circle(random) {
   return shuffled(ring(36, 200), random);
 }
 
-function noisy(random) {
+// `n` samples of a three-lobed ring, each moved along it by up to `along` of a spacing and
+// off it by up to `across` / 2 units.
+function lobes(random, n, along, across) {
   const out = [];
-  for (let i = 0; i < 90; i++) {
-    const a = (2 * Math.PI * (i + 0.6 * random())) / 90;
-    const r = 180 + 40 * Math.sin(3 * a) + 10 * (random() - 0.5);
+  for (let i = 0; i < n; i++) {
+    const a = (2 * Math.PI * (i + along * random())) / n;
+    const r = 180 + 40 * Math.sin(3 * a) + across * (random() - 0.5);
     out.push([round(r * Math.cos(a)), round(r * Math.sin(a))]);
   }
   return shuffled(out, random);
+}
+
+function noisy(random) {
+  return lobes(random, 90, 0.6, 10);
+}
+
+// Examples where the stages of the algorithm differ, to step through. A slot narrower than the
+// spacing of the samples: BC0 bridges it, the enclosing boundary leaves it out, and sculpturing
+// carves it back in.
+function slot(random) {
+  const corners = [[-200, -150], [200, -150], [200, 150], [5, 150], [5, -60], [-5, -60], [-5, 150], [-200, 150]];
+  return shuffled(along(corners, 15, random, 0.3), random);
+}
+
+// Samples scattered a third of their spacing off the curve: BC0 branches, inflating adds
+// triangles, sculpturing removes many, and repairs follow.
+function scattered(random) {
+  return lobes(random, 120, 0.8, 60);
 }
 
 function twoObjects(random) {
@@ -138,6 +162,8 @@ export const examples = [
   { id: 'two', label: 'Two objects', mode: 'components', make: twoObjects },
   { id: 'hole', label: 'With a hole', mode: 'components', make: hole },
   { id: 'strokes', label: 'Open strokes', mode: 'curves', make: strokeDrawing },
+  { id: 'slot', label: 'Narrow slot', mode: 'single', make: slot },
+  { id: 'scattered', label: 'Scattered', mode: 'single', make: scattered },
 ];
 
 export function makeExample(id, seed = 1) {

@@ -322,6 +322,59 @@ describe('page', () => {
     await page.close();
   });
 
+  test('stepping through the stages shows each alone, with its counts, on examples where they differ', async () => {
+    const { page, seen } = await open();
+    const caption = () => page.textContent('#stage-caption');
+    const shownStages = () => page.locator('#layer-stages path').evaluateAll((els) => els.map((e) => [e.getAttribute('class'), (e.getAttribute('d').match(/M/g) ?? []).length]));
+    const key = (edges) => edges.map(([a, b]) => (a < b ? `${a} ${b}` : `${b} ${a}`)).sort().join(',');
+    for (const id of ['slot', 'scattered']) {
+      await page.click(`button[data-example="${id}"]`);
+      await expectDrawnAsAnswered(page, seen);
+      await page.click('#stage-next');
+      const r = await until(async () => {
+        const last = seen.exchanges.at(-1);
+        return last?.body.stages && last.request.points.length === makeExample(id, 1).points.length ? last.body : false;
+      }, `${id}: the stages asked for`);
+      const { stages, stats } = r;
+      // The examples are there to show stages that differ: BC0 from the enclosing boundary, and
+      // the inflated boundary from the final curve.
+      assert.notEqual(key(stages.boundary_complex), key(stages.enclosing_boundary), `${id}: BC0 and the enclosing boundary`);
+      const final = r.curves[0].indices.map((a, i, ix) => [a, ix[(i + 1) % ix.length]]);
+      assert.notEqual(key(stages.inflated_boundary), key(final), `${id}: the inflated boundary and the final curve`);
+      await until(async () => /^1 of 4 · BC0/.test(await caption()), `${id}: step 1`);
+      assert.equal(await caption(), `1 of 4 · BC0, the boundary complex: ${stages.boundary_complex.length} edges in ${stats.boundary_complex_components} component${stats.boundary_complex_components === 1 ? '' : 's'}`);
+      assert.deepEqual(await shownStages(), [['stage stage-bc0', stages.boundary_complex.length]]);
+      assert.ok(await page.evaluate(() => document.getElementById('canvas').classList.contains('stepping')), 'the curve is faint');
+      await page.click('#stage-next');
+      assert.match(await caption(), new RegExp(`^2 of 4 · Enclosing boundary: ${stages.enclosing_boundary.length} edges around ${stats.enclosing_triangles} triangles`));
+      assert.deepEqual(await shownStages(), [['stage stage-enclosing', stages.enclosing_boundary.length]]);
+      await page.click('#stage-next');
+      assert.match(await caption(), new RegExp(`^3 of 4 · Inflated boundary: ${stages.inflated_boundary.length} edges, ${stats.inflated_triangles} triangles? added by inflating$`));
+      assert.deepEqual(await shownStages(), [['stage stage-inflated', stages.inflated_boundary.length]]);
+      await page.click('#stage-next');
+      assert.match(await caption(), new RegExp(`^4 of 4 · Final curve: ${final.length} edges after sculpturing away ${stats.sculptured_triangles} triangles`));
+      assert.deepEqual(await shownStages(), []);
+      assert.equal(await page.textContent('#stage-next'), 'Done');
+      await page.click('#stage-prev');
+      assert.match(await caption(), /^3 of 4/);
+      await page.screenshot({ path: path.join(OUT, `stage-${id}.png`) });
+      await page.click('#stage-next');
+      await page.click('#stage-next');
+      assert.ok(await page.locator('#stage-caption').isHidden(), 'done: back to the toggles');
+      assert.deepEqual(await shownStages(), []);
+    }
+    // Where a stage is the final curve already, the caption says so.
+    await page.click('button[data-example="circle"]');
+    await expectDrawnAsAnswered(page, seen);
+    await page.click('#stage-next');
+    await until(async () => /the same as the next stage here/.test(await caption()), 'the circle\'s BC0 said to equal the next stage');
+    await page.click('#stage-next');
+    await page.click('#stage-next');
+    assert.match(await caption(), /the same as the final curve here/);
+    await expectClean(page, seen);
+    await page.close();
+  });
+
   test('a dropped picture is shown with its sampled points and boundary', async () => {
     const { page, seen } = await open();
     await dropFile(page, { bytes: framePng(), name: 'frame.png', type: 'image/png' });
