@@ -8,6 +8,7 @@ import { STAGES, curveElements, edgePath, holes, standaloneSvg, svgElement, thin
 import { IDENTITY_FRAME, fitFrame, fromFrame, pointedAt, refitFrame, toFrame } from './frame.js';
 import { Raster } from './raster.js';
 import { attachTouch } from './touch.js';
+import { DELAUNAY_LIMIT, delaunayEdges } from './delaunay.js';
 
 // Wait this long after the last change before asking the server: a drag sends a few requests per
 // second rather than one per mouse event.
@@ -44,6 +45,9 @@ const ui = {
   delaunay: $('delaunay'),
   showPoints: $('show-points'),
   showUncovered: $('show-uncovered'),
+  showDelaunay: $('show-delaunay'),
+  delaunayNote: $('delaunay-note'),
+  delaunayLayer: $('layer-delaunay'),
   stageToggles: Object.fromEntries(STAGES.map((s) => [s.key, $(`show-${s.cls}`)])),
   examples: $('examples'),
   fileInput: $('file-input'),
@@ -528,7 +532,7 @@ function renderMarks() {
 // The result in display units, computed once per result and frame: the points as drawn, and
 // which curves are holes (from their orientation in the frame without the flip, which keeps the
 // data's orientation and cannot overflow as areas of 1e308 coordinates do).
-const drawn = { result: null, frame: null, shown: [], holes: [], k: 0 };
+const drawn = { result: null, frame: null, shown: [], holes: [], k: 0, delaunay: null };
 
 function resultInFrame() {
   const { result, frame } = state;
@@ -538,6 +542,7 @@ function resultInFrame() {
   // Single mode gives one outer curve: no hole to look for.
   const rings = state.resultMode === 'single' ? [] : result.curves.map((c) => c.indices.map((j) => toFrame(state.sentPoints[j], unflipped)));
   drawn.holes = holes(result.curves, rings, state.resultMode);
+  drawn.delaunay = null;
   drawn.result = result;
   drawn.frame = frame;
   return drawn;
@@ -551,8 +556,10 @@ function resultInFrame() {
 function renderResult() {
   ui.stageLayer.replaceChildren();
   ui.uncoveredLayer.replaceChildren();
+  ui.delaunayLayer.replaceChildren();
   const result = state.result;
   renderStep();
+  renderDelaunay();
   if (!result) {
     ui.curveLayer.replaceChildren();
     return;
@@ -571,6 +578,19 @@ function renderResult() {
     ui.uncoveredLayer.append(svgElement('circle', { cx: x, cy: y, 'data-index': i }));
   }
   renderCurves();
+}
+
+// The triangulation the algorithm picks its edges from, of the answered points, computed once
+// per answer and only when shown.
+function renderDelaunay() {
+  const on = ui.showDelaunay.checked && state.result !== null;
+  const count = state.sentPoints.length;
+  ui.delaunayNote.hidden = !on || count <= DELAUNAY_LIMIT;
+  ui.delaunayNote.textContent = `The triangulation is drawn for up to ${DELAUNAY_LIMIT.toLocaleString('en')} points; these are ${count.toLocaleString('en')}.`;
+  if (!on || count > DELAUNAY_LIMIT) return;
+  const view = resultInFrame();
+  view.delaunay ??= delaunayEdges(view.shown);
+  ui.delaunayLayer.append(svgElement('path', { class: 'delaunay', d: edgePath(view.shown, view.delaunay) }));
 }
 
 // The curves, with the vertices that show at this zoom (thinned()): again after each zoom.
@@ -1145,6 +1165,7 @@ for (const s of STAGES) {
 }
 ui.showPoints.addEventListener('change', renderPoints);
 ui.showUncovered.addEventListener('change', render);
+ui.showDelaunay.addEventListener('change', () => renderResult());
 
 ui.tokenForm.addEventListener('submit', (event) => {
   event.preventDefault();

@@ -8,6 +8,7 @@ import { readFileSync } from 'node:fs';
 import path from 'node:path';
 import { describe, test } from 'node:test';
 
+import { toFrame } from '../../client/web/frame.js';
 import { makeExample, strokes } from '../../client/web/shapes.js';
 import { startDaemon } from '../js/daemon.mjs';
 import { framePng } from '../js/png.mjs';
@@ -371,6 +372,50 @@ describe('page', () => {
     await page.click('#stage-next');
     await page.click('#stage-next');
     assert.match(await caption(), /the same as the final curve here/);
+    await expectClean(page, seen);
+    await page.close();
+  });
+
+  test('the Delaunay triangulation is drawn under the curve, every curve edge one of its edges', async () => {
+    const { page, seen } = await open();
+    // Points on the hull, collinear ones included: a triangulation of n points has 3n - 3 - h edges.
+    const hull = (points) => {
+      const p = [...points].sort((a, b) => a[0] - b[0] || a[1] - b[1]);
+      const turn = (o, a, b) => (a[0] - o[0]) * (b[1] - o[1]) - (a[1] - o[1]) * (b[0] - o[0]);
+      const half = (list) => list.reduce((h, q) => {
+        while (h.length >= 2 && turn(h.at(-2), h.at(-1), q) < 0) h.pop();
+        h.push(q);
+        return h;
+      }, []);
+      return half(p).length + half(p.reverse()).length - 2;
+    };
+    for (const id of ['star', 'slot']) {
+      await page.click(`button[data-example="${id}"]`);
+      const r = await expectDrawnAsAnswered(page, seen);
+      await page.check('#show-delaunay');
+      const d = await until(() => page.locator('#layer-delaunay path.delaunay').getAttribute('d', { timeout: 100 }).catch(() => null), `${id}: drawn`);
+      const segments = d.split('M').filter(Boolean).map((m) => m.split('L').map((q) => q.trim().split(' ').map(Number)));
+      const n = r.sent.length;
+      assert.equal(segments.length, 3 * n - 3 - hull(r.sent), `${id}: the edges of a triangulation of ${n} points`);
+      const frame = await frameOf(page);
+      const shown = r.sent.map((p) => toFrame(p, frame));
+      const at = (q) => shown.findIndex((p) => close(p[0], q[0]) && close(p[1], q[1]));
+      const mesh = new Set(segments.map(([a, b]) => [at(a), at(b)].sort((x, y) => x - y).join(' ')));
+      const ix = r.answer.curves[0].indices;
+      const missing = ix.map((a, k) => [a, ix[(k + 1) % ix.length]].sort((x, y) => x - y).join(' ')).filter((e) => !mesh.has(e));
+      assert.deepEqual(missing, [], `${id}: curve edges not in the triangulation`);
+      const layers = await page.evaluate(() => [...document.querySelectorAll('#canvas > g')].map((g) => g.id));
+      assert.ok(layers.indexOf('layer-delaunay') < layers.indexOf('layer-curves'), 'under the curves');
+      await page.uncheck('#show-delaunay');
+      assert.equal(await page.locator('#layer-delaunay path').count(), 0);
+    }
+    // Beyond the limit the page says so rather than draw nothing silently.
+    const many = Array.from({ length: 3500 }, (_, k) => [Math.cos(k * 2 * Math.PI / 3500) * 300, Math.sin(k * 2 * Math.PI / 3500) * 200]);
+    await paste(page, many.map((p) => p.join(' ')).join('\n'));
+    await expectDrawnAsAnswered(page, seen);
+    await page.check('#show-delaunay');
+    assert.match(await page.textContent('#delaunay-note'), /up to 3,000 points; these are 3,500/);
+    assert.equal(await page.locator('#layer-delaunay path').count(), 0);
     await expectClean(page, seen);
     await page.close();
   });
