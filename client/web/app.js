@@ -604,6 +604,11 @@ function renderCurves() {
   result.curves.forEach((curve, i) => {
     const vertices = thinned(curve.indices.map((j) => shown[j]), step);
     const [main, ...ends] = curveElements(curve, vertices, { hole: hole[i], unit: 1 });
+    // Over a picture, a white casing under the line keeps it visible on dark pixels, where the
+    // line alone has 2.6:1.
+    if (state.picture && main.kind !== 'dot') {
+      ui.curveLayer.append(svgElement(main.name, { class: 'casing', points: main.attributes.points }));
+    }
     ui.curveLayer.append(
       svgElement(main.name, { ...main.attributes, 'data-curve': i, ...(main.kind === 'dot' ? { 'data-radius-px': main.attributes.r } : {}) }),
       ...ends.map((e) => svgElement(e.name, { ...e.attributes, 'data-curve': i, 'data-radius-px': e.attributes.r })),

@@ -442,6 +442,15 @@ describe('page', () => {
     assert.equal((await shade([31.5, 23.5])).value, 0, 'its hole is black');
     assert.equal((await shade([4, 4])).value, 0, 'outside it is black');
     assert.equal((await shade([62.6, 46.6])).value, 0, 'the last pixel is painted');
+    // Over the picture each curve has a white casing: the line stands out on black and on white.
+    const casing = await page.locator('#layer-curves .casing').evaluateAll((els) => els.map((e) => ({
+      points: e.getAttribute('points'), stroke: getComputedStyle(e).stroke, width: parseFloat(getComputedStyle(e).strokeWidth),
+    })));
+    const lines = await page.locator('#layer-curves [data-curve]').evaluateAll((els) => els.map((e) => ({
+      points: e.getAttribute('points'), stroke: getComputedStyle(e).stroke, width: parseFloat(getComputedStyle(e).strokeWidth),
+    })));
+    assert.deepEqual(casing.map((c) => c.points), lines.map((l) => l.points), 'one casing under each curve');
+    assert.ok(casing.every((c, k) => c.stroke === 'rgb(255, 255, 255)' && c.width > lines[k].width + 2), JSON.stringify(casing[0]));
     // The boundary lies on the frame's edges (pixels 12..51 x 8..39, hole 24..39 x 18..29).
     const xs = r.answer.curves.flatMap((c) => c.indices.map((i) => r.sent[i][0]));
     assert.ok(Math.min(...xs) > 10 && Math.max(...xs) < 54, `x from ${Math.min(...xs)} to ${Math.max(...xs)}`);
