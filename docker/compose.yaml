@@ -7,6 +7,17 @@
 # The replicas are not published: only nginx is reachable from outside. nginx retries a request on
 # another replica when one fails (docker/nginx.conf), so a replica can die or be restarted
 # without a request failing.
+#
+# Debian 12's podman-compose (1.0.3) runs this file too (scripts/container-test.sh does), with
+# two differences: it ignores stop_grace_period, and its `down` stops after 1 s, which cuts off
+# requests that the replicas are still draining, so stop with the grace period given:
+#
+#   podman-compose -f docker/compose.yaml down -t 30      (or stop -t 30)
+#
+# The health checks are written as one command line (run by /bin/sh -c, which both images have)
+# rather than as ["CMD", ...] lists: podman-compose 1.0.3 edits a list in place for the first
+# replica, so that the second fails ("unknown healthcheck test type"), and joins its words so that
+# /bin/sh rather than bash reads the proxy's redirection.
 name: connect2d
 
 services:
@@ -38,7 +49,7 @@ services:
     security_opt:
       - no-new-privileges:true
     healthcheck:
-      test: ["CMD", "connect2d", "health", "--server", "http://127.0.0.1:8080", "--timeout", "2"]
+      test: connect2d health --server http://127.0.0.1:8080 --timeout 2
       interval: 10s
       timeout: 3s
       start_period: 5s
@@ -57,7 +68,9 @@ services:
     restart: unless-stopped
     # The nginx image has no HTTP client; bash (essential in Debian) can speak HTTP/1.0 itself.
     healthcheck:
-      test: ["CMD", "bash", "-c", "exec 3<>/dev/tcp/127.0.0.1/80 && printf 'GET /nginx-health HTTP/1.0\\r\\n\\r\\n' >&3 && head -n 1 <&3 | grep -q ' 200 '"]
+      test: >-
+        bash -c 'exec 3<>/dev/tcp/127.0.0.1/80 && printf "GET /nginx-health HTTP/1.0\r\n\r\n" >&3 &&
+        head -n 1 <&3 | grep -q " 200 "'
       interval: 10s
       timeout: 3s
       retries: 3

@@ -9,6 +9,7 @@
 # scripts/container-base.sh and kept in podman's storage; the build stage's package layer is
 # cached by podman too, so a run after a source change costs the compile and the tests.
 # Usage: scripts/container-test.sh          (label "container": ctest -L container)
+#        CONNECT2D_CONTAINER_BUILD=0 scripts/container-test.sh   tests the images already built
 set -euo pipefail
 cd "$(dirname "$0")/.."
 # shellcheck source=scripts/podman-env.sh
@@ -38,10 +39,15 @@ scripts/container-base.sh
 
 step "build $image and $video_image"
 start=$(date +%s)
-podman build --pull=never -q -f docker/Dockerfile -t "$image" . >"$work/build.log" 2>&1 ||
-  { tail -n 40 "$work/build.log" >&2; fail "podman build"; }
-podman build --pull=never -q -f docker/Dockerfile --target video -t "$video_image" . >>"$work/build.log" 2>&1 ||
-  { tail -n 40 "$work/build.log" >&2; fail "podman build --target video"; }
+if [ "${CONNECT2D_CONTAINER_BUILD:-1}" = 0 ]; then
+  podman image exists "$image" && podman image exists "$video_image" || fail "CONNECT2D_CONTAINER_BUILD=0 without built images"
+  echo "not built: testing the images made $(podman image inspect -f '{{.Created}}' "$image")"
+else
+  podman build --pull=never -q -f docker/Dockerfile -t "$image" . >"$work/build.log" 2>&1 ||
+    { tail -n 40 "$work/build.log" >&2; fail "podman build"; }
+  podman build --pull=never -q -f docker/Dockerfile --target video -t "$video_image" . >>"$work/build.log" 2>&1 ||
+    { tail -n 40 "$work/build.log" >&2; fail "podman build --target video"; }
+fi
 echo "built in $(( $(date +%s) - start )) s"
 
 size=$(podman image inspect -f '{{.Size}}' "$image")
@@ -58,8 +64,10 @@ user=$(podman image inspect -f '{{.Config.User}}' "$image")
 run_daemon() {  # name, extra podman run arguments...
   local name="$1"
   shift
+  # Without systemd, podman says it cannot add a timer for the health check, which it then runs
+  # only when asked (podman healthcheck run): that message goes to the log, not the terminal.
   podman run -d --name "$name" --label "$run_id" --read-only --cap-drop ALL \
-    --security-opt no-new-privileges "$@" "$image" >/dev/null
+    --security-opt no-new-privileges "$@" "$image" >/dev/null 2>>"$work/podman.log"
 }
 wait_healthy() {  # url
   for _ in $(seq 1 100); do
@@ -105,7 +113,7 @@ curl -s -o "$work/large.out" -w '%{http_code}' "$url/v1/reconstruct" -H 'Content
 curl_pid=$!
 sleep 1.5
 stop_start=$(date +%s.%N)
-podman stop -t 30 "$run_id-one" >/dev/null
+podman stop -t 30 "$run_id-one" >/dev/null 2>>"$work/podman.log"
 stop_end=$(date +%s.%N)
 wait "$curl_pid" || true
 status=$(podman inspect -f '{{.State.ExitCode}}' "$run_id-one")
@@ -115,15 +123,17 @@ echo "stop with a 300,000-point request in flight: answer $(cat "$work/large.sta
 [ "$status" = 0 ] || { podman logs "$run_id-one" | tail -n 5 >&2; fail "exit status $status after podman stop"; }
 
 step "$video_image"
-podman run --rm --read-only --cap-drop ALL "$video_image" --help | grep -q 'usage: connect2d video' ||
-  fail "connect2d video in $video_image"
+video_help=$(podman run --rm --read-only --cap-drop ALL "$video_image" --help 2>&1) || true
+grep -q 'usage: connect2d video' <<<"$video_help" || fail "connect2d video in $video_image: $video_help"
 
 step "three replicas behind nginx, one killed under load"
 podman network create "$run_id" >/dev/null
 for i in 1 2 3; do run_daemon "$run_id-replica-$i" --network "$run_id" -e CONNECT2D_THREADS=2 -e CONNECT2D_QUEUE=64; done
 servers=""
+addresses=()
 for i in 1 2 3; do
   address=$(podman inspect -f "{{(index .NetworkSettings.Networks \"$run_id\").IPAddress}}" "$run_id-replica-$i")
+  addresses+=("$address")
   wait_healthy "http://$address:8080" || fail "replica $i does not answer on $address"
   servers+="        server $address:8080 max_fails=1 fail_timeout=10s;\n"
 done
@@ -142,22 +152,24 @@ wait_healthy_proxy || fail "nginx does not start: $(cat "$work/nginx-error.log" 
 # Four clients, each request timed; a replica is killed after the first phase.
 load() {  # phase seconds
   local end=$(( $(date +%s) + $2 ))
+  local clients=()
   for c in 1 2 3 4; do
     (while [ "$(date +%s)" -lt "$end" ]; do
        curl -s -o /dev/null -w "%{http_code} %{time_total}\n" "http://127.0.0.1:$nginx_port/v1/reconstruct" \
          -H 'Content-Type: application/json' -d '{"points": [[0, 0], [4, 0], [4, 3], [0, 3], [2, 4], [1, 1]]}'
      done >"$work/load-$1-$c.txt") &
+    clients+=($!)
   done
-  wait
+  wait "${clients[@]}"  # not nginx, which runs in the background too
 }
-load before 4
-load during 6 &
-load_pid=$!
-sleep 1.5
-podman kill "$run_id-replica-2" >/dev/null
-wait "$load_pid"
-python3 - "$work" <<'PY'
-import glob, sys
+# Every answer 200, every replica (addresses) served requests, the worst latency with one killed
+# within 250 ms of the worst before; prints the figures. Arguments: what, access log, addresses.
+check_failover() {
+  local what="$1" access_log="$2"
+  shift 2
+  echo "$what:"
+  python3 - "$work" "$access_log" "${@}" <<'PY'
+import glob, re, sys
 def read(phase):
     rows = [line.split() for f in glob.glob(f"{sys.argv[1]}/load-{phase}-*.txt") for line in open(f)]
     return [r[0] for r in rows], sorted(float(r[1]) * 1000 for r in rows)
@@ -169,9 +181,80 @@ print(f"with a replica killed: {len(during)} answers, median {during[len(during)
       f" ({during[-1] - before[-1]:+.1f} ms)")
 if bad or not before or not during:
     sys.exit(f"container test FAILED: {len(bad)} answers were not 200 ({sorted(set(bad))})")
+# Every replica, the killed one (the second) included, served requests: the kill did hit traffic.
+served = set(re.findall(r"upstream=([0-9.]+):8080", open(sys.argv[2]).read()))
+print(f"replicas that answered: {len(served & set(sys.argv[3:]))} of 3")
+if set(sys.argv[3:]) - served:
+    sys.exit(f"container test FAILED: replicas {sorted(set(sys.argv[3:]) - served)} answered nothing")
 if during[-1] > before[-1] + 250:
     sys.exit("container test FAILED: the worst latency with a replica killed is 250 ms or more above the worst before")
 PY
-retried=$(grep -c 'upstream_status=[0-9]*, ' "$work/nginx-access.log" || true)
-echo "requests nginx retried on another replica: $retried"
+  retried=$(grep -c 'upstream_status=[0-9]*, ' "$access_log" || true)
+  echo "requests nginx retried on another replica: $retried"
+}
+
+# The load of both phases; `container` is SIGKILLed 1.5 s into the second.
+load_with_kill() {
+  rm -f "$work"/load-*.txt
+  load before 4
+  load during 6 &
+  local during=$!
+  sleep 1.5
+  podman kill "$1" >/dev/null 2>>"$work/podman.log"
+  wait "$during"
+}
+
+load_with_kill "$run_id-replica-2"
+check_failover docker/nginx.conf "$work/nginx-access.log" "${addresses[@]}"
+
+if command -v podman-compose >/dev/null; then
+  step "docker/compose.yaml with podman-compose, one replica killed under load"
+  # No registry: a local stand-in for the nginx image, Debian's nginx with the official image's user.
+  if ! podman image exists connect2d-test-nginx; then
+    mkdir -p "$work/nginx-image"
+    cat >"$work/nginx-image/Containerfile" <<'NGINX'
+FROM debian:12-slim
+RUN apt-get update -q && DEBIAN_FRONTEND=noninteractive apt-get install -y -q --no-install-recommends nginx-light \
+ && rm -rf /var/lib/apt/lists/* && useradd --system --no-create-home --shell /usr/sbin/nologin nginx
+STOPSIGNAL SIGQUIT
+CMD ["nginx", "-g", "daemon off;"]
+NGINX
+    podman build --pull=never -q -t connect2d-test-nginx "$work/nginx-image" >>"$work/build.log" 2>&1 ||
+      { tail -n 20 "$work/build.log" >&2; fail "the nginx image"; }
+  fi
+  # docker/compose.yaml with that image and a free host port.
+  compose_port=$(python3 -c 'import socket; s = socket.socket(); s.bind(("127.0.0.1", 0)); print(s.getsockname()[1])')
+  mkdir -p "$work/compose"
+  cp docker/nginx.conf "$work/compose/nginx.conf"
+  sed -e 's|image: nginx:.*|image: localhost/connect2d-test-nginx|' -e "s|\"8080:80\"|\"127.0.0.1:$compose_port:80\"|" \
+      docker/compose.yaml >"$work/compose/compose.yaml"
+  compose=(podman-compose -p "$run_id" -f "$work/compose/compose.yaml")
+  "${compose[@]}" up -d --no-build >"$work/compose.log" 2>&1 || { tail -n 20 "$work/compose.log" >&2; fail "podman-compose up"; }
+  compose_down() {
+    "${compose[@]}" down -t 30 >>"$work/compose.log" 2>&1 || true
+    podman network rm -f "${run_id}_default" >/dev/null 2>&1 || true
+  }
+  trap 'compose_down; cleanup' EXIT
+  nginx_port=$compose_port
+  wait_healthy "http://127.0.0.1:$compose_port" || { tail -n 20 "$work/compose.log" >&2; fail "compose: no answer through nginx"; }
+  addresses=()
+  for i in 1 2 3; do
+    podman healthcheck run "${run_id}_connect2d_$i" >/dev/null 2>&1 || fail "compose: replica $i's health check"
+    addresses+=("$(podman inspect -f "{{(index .NetworkSettings.Networks \"${run_id}_default\").IPAddress}}" "${run_id}_connect2d_$i")")
+  done
+  podman healthcheck run "${run_id}_proxy_1" >/dev/null 2>&1 || fail "compose: the proxy's health check"
+  [ "$(podman inspect -f '{{.HostConfig.ReadonlyRootfs}}' "${run_id}_connect2d_1")" = true ] || fail "compose: read_only"
+  load_with_kill "${run_id}_connect2d_2"
+  podman logs "${run_id}_proxy_1" 2>/dev/null | grep ' upstream=' >"$work/compose-access.log" || true
+  check_failover docker/compose.yaml "$work/compose-access.log" "${addresses[@]}"
+  "${compose[@]}" stop -t 30 >>"$work/compose.log" 2>&1 || fail "podman-compose stop -t 30"
+  for i in 1 3; do
+    status=$(podman inspect -f '{{.State.ExitCode}}' "${run_id}_connect2d_$i")
+    [ "$status" = 0 ] || fail "compose: replica $i exited with status $status on podman-compose stop -t 30"
+  done
+  echo "podman-compose stop -t 30: the replicas left exited 0"
+  compose_down
+else
+  echo "podman-compose is not installed: docker/compose.yaml was not run"
+fi
 echo "== container test passed ($(date -u +%H:%M:%S))"

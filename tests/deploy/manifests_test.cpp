@@ -5,6 +5,8 @@
 #include <regex>
 #include <set>
 
+#include <sstream>
+
 #include <gtest/gtest.h>
 
 #include "dockerfile.hpp"
@@ -100,13 +102,15 @@ TEST(Compose, ReplicatesTheDaemonBehindNginx) {
   const std::string port = image_env.at("CONNECT2D_PORT");
   EXPECT_EQ(daemon["expose"][0].as<std::string>(), port);
 
-  // The daemons' health check is the image's.
+  // The daemons' health check is the image's, as one command line: podman-compose 1.0.3 cannot
+  // start replicas whose check is a ["CMD", ...] list (it edits the list in place).
   const Dockerfile d = load_dockerfile();
-  std::vector<std::string> test = daemon["healthcheck"]["test"].as<std::vector<std::string>>();
-  ASSERT_FALSE(test.empty());
-  EXPECT_EQ(test[0], "CMD");
-  test.erase(test.begin());
+  ASSERT_TRUE(daemon["healthcheck"]["test"].IsScalar());
+  std::istringstream line(daemon["healthcheck"]["test"].as<std::string>());
+  std::vector<std::string> test;
+  for (std::string word; line >> word;) test.push_back(word);
   EXPECT_EQ(test, parse_healthcheck(d.stages.back().last("HEALTHCHECK")).command);
+  EXPECT_TRUE(proxy["healthcheck"]["test"].IsScalar());
 
   // nginx: the mounted configuration is docker/nginx.conf, its listen port the published one,
   // its upstream the replicas' service name and port, and it starts once they are healthy.
