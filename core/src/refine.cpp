@@ -457,12 +457,32 @@ class Repair {
       ++applied;
       for (Index v : touched) wake(v);
       wake(a);
+      // A move changes which of its vertices' Delaunay neighbours can be moved next to them: a
+      // spike elsewhere may have just become removable.
+      for (Index v : touched) {
+        for (const Index* it = graph_.begin(v); it != graph_.end(v); ++it) {
+          if (!queued[*it] && tour.contains(*it) && spiky(tour, *it)) wake(*it);
+        }
+      }
     }
     return applied;
   }
 
  private:
   static bool better(double gain, double scale) { return gain > 1e-12 * scale; }
+
+  // Whether w makes a detour out of all proportion to its nearest Delaunay neighbour: the tip of
+  // a slit into the shape or of a spike out of it, not a point of a tidy boundary (detours there
+  // are about as long as the spacing) nor of a random tour through scattered points.
+  bool spiky(const Tour& tour, Index w) const {
+    constexpr double ratio = 16;
+    const Index u = tour.pred(w), v = tour.succ(w);
+    const double detour = d(u, w) + d(w, v) - d(u, v);
+    for (const Index* it = graph_.begin(w); it != graph_.end(w); ++it) {
+      if (ratio * d(w, *it) < detour) return true;
+    }
+    return false;
+  }
 
   bool improve_at(Tour& tour, Index a, std::vector<Index>& touched) const {
     for (bool forward : {true, false}) {

@@ -408,6 +408,16 @@ NoisyCase run_noisy_case(std::uint64_t seed) {
 
 }  // namespace
 
+// A sharp shape, 11,398 samples rounded to 1e-6: one sample ended on a slit 2,000 spacings long
+// whose removal became possible only once an exchange elsewhere had put its two neighbours next
+// to each other; the repair now looks again at spikes next to every exchange.
+TEST(Robustness, ASlitThatAnExchangeElsewhereFreesIsRemoved) {
+  const Case c = run_case(673);
+  ASSERT_TRUE(c.dense);
+  EXPECT_GE(c.iou, 0.99);
+  EXPECT_LE(c.length, 1.02);
+}
+
 TEST(Robustness, NoisySamplesWithOutliersOfFourFamilies) {
 #ifdef CONNECT2D_SANITIZED
   const std::uint64_t cases = 120;
