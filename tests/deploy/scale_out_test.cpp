@@ -278,17 +278,16 @@ TEST(ScaleOut, ProxyAnswersItsHealthCheckAndHidesMetricsWithoutReplicas) {
   ASSERT_TRUE(reconstruct);
   EXPECT_EQ(reconstruct->status, 502);
 
-  // The compose file's health check of the proxy, pointed at this nginx.
+  // The compose file's health check of the proxy, pointed at this nginx, run as Docker and
+  // podman-compose run a check given as one command line: by /bin/sh -c.
   const YAML::Node proxy = load_yaml(source_path("docker/compose.yaml")).at(0)["services"]["proxy"];
-  std::vector<std::string> test = proxy["healthcheck"]["test"].as<std::vector<std::string>>();
-  ASSERT_GE(test.size(), 2u);
-  ASSERT_EQ(test[0], "CMD");
-  test.erase(test.begin());
-  for (std::string& word : test) {
-    const std::string from = "/dev/tcp/127.0.0.1/80 ";
-    const auto at = word.find(from);
-    if (at != std::string::npos) word.replace(at, from.size(), "/dev/tcp/127.0.0.1/" + std::to_string(nginx.port()) + " ");
-  }
+  ASSERT_TRUE(proxy["healthcheck"]["test"].IsScalar());
+  std::string command = proxy["healthcheck"]["test"].as<std::string>();
+  const std::string from = "/dev/tcp/127.0.0.1/80 ";
+  const auto at = command.find(from);
+  ASSERT_NE(at, std::string::npos) << command;
+  command.replace(at, from.size(), "/dev/tcp/127.0.0.1/" + std::to_string(nginx.port()) + " ");
+  const std::vector<std::string> test = {"/bin/sh", "-c", command};
   const Outcome ok = run(test);
   EXPECT_EQ(ok.status, 0) << ok.err;
   nginx.stop();
