@@ -87,16 +87,25 @@ constexpr int kBlue = (1 << kScale) - kRed - kGreen;
 
 // One row of libtiff's RGBA raster (R, G, B, A bytes) into `channels` of `out`.
 void from_rgba(const std::uint8_t* rgba, std::uint8_t* out, int width, int channels) {
-  for (int x = 0; x < width; ++x, rgba += 4) {
-    if (channels == 1) {
+  const std::uint8_t* const end = rgba + 4 * static_cast<std::size_t>(width);
+  if (channels == 1) {
+    for (; rgba != end; rgba += 4) {
       *out++ = static_cast<std::uint8_t>(
           (rgba[2] * kBlue + rgba[1] * kGreen + rgba[0] * kRed + (1 << (kScale - 1))) >> kScale);
-      continue;
     }
-    *out++ = rgba[2];
-    *out++ = rgba[1];
-    *out++ = rgba[0];
-    if (channels == 4) *out++ = rgba[3];
+  } else if (channels == 3) {
+    for (; rgba != end; rgba += 4, out += 3) {
+      out[0] = rgba[2];
+      out[1] = rgba[1];
+      out[2] = rgba[0];
+    }
+  } else {
+    for (; rgba != end; rgba += 4, out += 4) {
+      out[0] = rgba[2];
+      out[1] = rgba[1];
+      out[2] = rgba[0];
+      out[3] = rgba[3];
+    }
   }
 }
 
