@@ -135,6 +135,16 @@ function schedule(immediately = false) {
 // digit), the mode, the engine and which way y points. A picture is not put there.
 const URL_POINTS = 2000;
 
+// Written a while after the last change: the browser stores every address it is given, and one of
+// 2,000 points costs its main thread about a tenth of a second, in the middle of the request.
+const URL_SAVE_MS = 400;
+let urlTimer = 0;
+
+function saveToUrlSoon() {
+  clearTimeout(urlTimer);
+  urlTimer = setTimeout(saveToUrl, URL_SAVE_MS);
+}
+
 function saveToUrl() {
   const params = new URLSearchParams();
   if (!state.pictureIsSource && state.points.length > 0 && state.points.length <= URL_POINTS) {
@@ -166,7 +176,7 @@ function loadFromUrl() {
 }
 
 async function run() {
-  saveToUrl();
+  saveToUrlSoon();
   pending?.abort();
   const controller = new AbortController();
   pending = controller;

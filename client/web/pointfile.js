@@ -39,6 +39,27 @@ function fromJson(doc) {
   throw new PointFileError('expected {"points": [[x, y], ...]}, {"x": [...], "y": [...]} or [[x, y], ...]');
 }
 
+// A line of exactly two numbers, with the newline after it: most point files are only such lines,
+// and one sticky pattern over the whole text reads 50,000 of them in half the time that splitting
+// them line by line takes. A file with anything else (a header, a comment, a mistake) is read by
+// fromText(), which names the line at fault.
+const PLAIN_NUMBER = '[+-]?(?:\\d+\\.?\\d*|\\.\\d+)(?:[eE][+-]?\\d+)?';
+const PLAIN_LINE = new RegExp(`[ \\t]*(${PLAIN_NUMBER})(?:[ \\t]*,[ \\t]*|[ \\t]+)(${PLAIN_NUMBER})[ \\t\\r]*(?:\\n|$)`, 'y');
+
+function fromPlainLines(text) {
+  const points = [];
+  PLAIN_LINE.lastIndex = 0;
+  while (PLAIN_LINE.lastIndex < text.length) {
+    const m = PLAIN_LINE.exec(text);
+    if (!m) return null;
+    const x = Number(m[1]);
+    const y = Number(m[2]);
+    if (!Number.isFinite(x) || !Number.isFinite(y)) return null;
+    points.push([x, y]);
+  }
+  return points;
+}
+
 function fromText(text) {
   const points = [];
   let firstDataLine = true;
@@ -80,5 +101,5 @@ export function parsePoints(text) {
     }
     return fromJson(doc);
   }
-  return fromText(body);
+  return fromPlainLines(body) ?? fromText(body);
 }

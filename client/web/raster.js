@@ -62,6 +62,14 @@ function packed(xy, width, height) {
   return shown > 1 && shown > PACKED * occupied;
 }
 
+/** A square of `side` device pixels about its pixel, in discStamp()'s form. */
+function squareStamp(side) {
+  const out = [];
+  const from = -Math.floor((side - 1) / 2);
+  for (let dy = from; dy < from + side; dy++) for (let dx = from; dx < from + side; dx++) out.push(dx, dy, 255);
+  return out;
+}
+
 /**
  * A disc of radius `r` device pixels as [dx, dy, alpha, ...] about the pixel it is centred in,
  * alpha the share of 4x4 samples of the pixel inside it: an antialiased dot to stamp.
@@ -164,7 +172,9 @@ export class Raster {
       this.dots.data.fill(0);
     }
     const ratio = width / Math.max(1, this.canvas.clientWidth);
-    const stamp = discStamp(this.pointRadiusPx * ratio);
+    // Packed points are squares of whole device pixels: four writes each rather than a disc's 25.
+    const side = Math.max(1, Math.round(DENSE_SIZE_PX * ratio));
+    const stamp = this.dense ? squareStamp(side) : discStamp(this.pointRadiusPx * ratio);
     const [red, green, blue] = RGB[this.dense ? DENSE_INK : INK];
     const data = this.dots.data;
     const xy = this.xy;

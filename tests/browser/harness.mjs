@@ -172,8 +172,8 @@ export async function displayOf(page, p) {
 /**
  * The points drawn (display units) and the curves: for each, the element that draws it, its
  * vertices, whether it is a hole, its computed fill, and the marks of its ends. The points are
- * those the canvas last painted, each checked to have ink on the canvas at its place (up to 200
- * of them), so that a point listed but not painted fails.
+ * those the canvas last painted, each checked to have ink on the canvas at its place or in the
+ * pixels next to it (up to 200 of them), so that a point listed but not painted fails.
  */
 export async function drawing(page) {
   const frame = await frameOf(page);
@@ -204,7 +204,9 @@ export async function drawing(page) {
     const x = Math.floor((q.x - r.left) * ratio);
     const y = Math.floor((q.y - r.top) * ratio);
     if (x < 0 || y < 0 || x >= raster.width || y >= raster.height) return true;  // off the screen
-    return raster.getContext('2d').getImageData(x, y, 1, 1).data[3] > 0;
+    // Ink in the pixel or next to it: the probe's position goes through float32 layout.
+    const around = raster.getContext('2d').getImageData(x - 1, y - 1, 3, 3).data;
+    return around.some((v, i) => i % 4 === 3 && v > 0);
   }), sample);
   const missing = inked.indexOf(false);
   assert.equal(missing, -1, `point ${missing * step} is listed as drawn but not painted`);

@@ -659,8 +659,7 @@ describe('page', () => {
     await page.selectOption('#mode', 'components');
     await paste(page, '0.1234567891 0\n10 0\n10 10\n0 10\n5 12.5\n');
     const r = await expectDrawnAsAnswered(page, seen);
-    const shared = page.url();
-    assert.match(shared, /#mode=components&points=/);
+    const shared = await until(() => /#mode=components&points=/.test(page.url()) && page.url(), 'the address written');
     const other = await open(shared);
     const again = await expectDrawnAsAnswered(other.page, other.seen);
     assert.deepEqual(again.sent, r.sent);

@@ -26,20 +26,20 @@ const median = (values) => [...values].sort((a, b) => a - b)[Math.floor(values.l
 /**
  * The daemon's time for `points` as the browser sees it when it does nothing else: the page's
  * request sent by a bare fetch() from the page (Chromium's own connection, encodings and
- * decompression) until the answer's last byte, median of 3.
+ * decompression) until the answer's last byte, median of `times`.
  */
-function serverMs(page, points) {
-  return page.evaluate(async (body) => {
+function serverMs(page, points, times = 3) {
+  return page.evaluate(async ([body, count]) => {
     const times = [];
-    for (let k = 0; k < 3; ++k) {
+    for (let k = 0; k < count; ++k) {
       const started = performance.now();
       const answer = await fetch('/v1/reconstruct', { method: 'POST', headers: { 'Content-Type': 'application/json' }, body });
       if (answer.status !== 200) throw new Error(`HTTP ${answer.status}`);
       await answer.arrayBuffer();
       times.push(performance.now() - started);
     }
-    return times.sort((x, y) => x - y)[1];
-  }, JSON.stringify({ points, options: { mode: 'single', delaunay: 'auto', stages: false } }));
+    return times.sort((x, y) => x - y)[Math.floor(count / 2)];
+  }, [JSON.stringify({ points, options: { mode: 'single', delaunay: 'auto', stages: false } }), times]);
 }
 
 /** Pastes `points` and times it until the frame that shows their curve has been painted. */
@@ -110,6 +110,9 @@ describe('the page at scale', () => {
     test(`${count} points: paste, drag`, async () => {
       const { page, seen } = await open();
       const points = ring(count);
+      // The daemon's first request of a size grows its memory: one before the paste, so that the
+      // page's request and the ones it is compared with meet the same daemon.
+      await serverMs(page, points, 1);
       const paste = await timePaste(page, points);
       const server = await serverMs(page, points);
       const { drawn } = await expectDrawnAsAnswered(page, seen);
