@@ -43,10 +43,23 @@ if [ "${CONNECT2D_CONTAINER_BUILD:-1}" = 0 ]; then
   podman image exists "$image" && podman image exists "$video_image" || fail "CONNECT2D_CONTAINER_BUILD=0 without built images"
   echo "not built: testing the images made $(podman image inspect -f '{{.Created}}' "$image")"
 else
-  podman build --pull=never -q -f docker/Dockerfile -t "$image" . >"$work/build.log" 2>&1 ||
+  # The images this build replaces, removed afterwards: a build after a source change leaves a new
+  # 3 GB build stage. The build stage is tagged so that it stays the cache of the next build
+  # (`podman image prune` would remove it with the package layer below it).
+  replaced=()
+  for reference in connect2d-build:cache "$image" "$video_image"; do
+    replaced+=("$(podman image inspect -f '{{.Id}}' "$reference" 2>/dev/null || true)")
+  done
+  podman build --pull=never -q -f docker/Dockerfile --target build -t connect2d-build:cache . >"$work/build.log" 2>&1 ||
+    { tail -n 40 "$work/build.log" >&2; fail "podman build --target build"; }
+  podman build --pull=never -q -f docker/Dockerfile -t "$image" . >>"$work/build.log" 2>&1 ||
     { tail -n 40 "$work/build.log" >&2; fail "podman build"; }
   podman build --pull=never -q -f docker/Dockerfile --target video -t "$video_image" . >>"$work/build.log" 2>&1 ||
     { tail -n 40 "$work/build.log" >&2; fail "podman build --target video"; }
+  current=" $(podman image inspect -f '{{.Id}}' connect2d-build:cache "$image" "$video_image" | tr '\n' ' ')"
+  for id in "${replaced[@]}"; do
+    [ -n "$id" ] && [[ "$current" != *" $id "* ]] && podman rmi "$id" >/dev/null 2>&1 || true
+  done
 fi
 echo "built in $(( $(date +%s) - start )) s"
 
