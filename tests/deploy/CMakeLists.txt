@@ -43,6 +43,9 @@ gtest_discover_tests(connect2d_deploy_install_tests TEST_PREFIX "deploy." DISCOV
 # The images built from docker/Dockerfile and run with podman: size, health, user, read-only root,
 # HEALTHCHECK, drain on stop, three replicas behind nginx with one killed (scripts/container-test.sh).
 # Skipped (exit status 77) where podman or root is missing, as in continuous integration. Alone:
-# it builds the whole project inside the image.
-add_test(NAME container.image COMMAND ${PROJECT_SOURCE_DIR}/scripts/container-test.sh)
-set_tests_properties(container.image PROPERTIES LABELS container SKIP_RETURN_CODE 77 TIMEOUT 2400 RUN_SERIAL TRUE)
+# it builds the whole project inside the image. Only in the release build, once per test command
+# (the image does not depend on how this tree was built).
+if(CMAKE_BUILD_TYPE STREQUAL "Release" AND NOT CONNECT2D_SANITIZE)
+  add_test(NAME container.image COMMAND ${PROJECT_SOURCE_DIR}/scripts/container-test.sh)
+  set_tests_properties(container.image PROPERTIES LABELS container SKIP_RETURN_CODE 77 TIMEOUT 2400 RUN_SERIAL TRUE)
+endif()
