@@ -105,11 +105,14 @@ function makeClient() {
 const DRAW_AFTER_SENDING = 5000;
 let drawWhenSent = false;
 
+const whenIdle = (task) => (window.requestIdleCallback ? requestIdleCallback(task, { timeout: 500 }) : setTimeout(task, 150));
+
 function sendThenDraw(...request) {
   const answer = fetch(...request);
   if (drawWhenSent) {
     drawWhenSent = false;
-    setTimeout(renderPoints);
+    // Once the browser is idle: right after fetch() it is still handing the body over.
+    whenIdle(renderPoints);
   }
   return answer;
 }
