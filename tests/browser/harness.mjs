@@ -98,7 +98,7 @@ export async function open(url = env.daemon.url) {
   const page = await env.context.newPage();
   const seen = { errors: [], foreign: [], exchanges: [] };
   page.on('console', (m) => {
-    if (m.type() === 'error') seen.errors.push(m.text());
+    if (m.type() === 'error' || m.type() === 'warning') seen.errors.push(`${m.type()}: ${m.text()}`);
   });
   page.on('pageerror', (e) => seen.errors.push(e.message));
   // Exchanges are kept in the order of their requests, whatever order their bodies are read in:
@@ -195,6 +195,7 @@ export async function drawing(page) {
   d.points = d.points.map((p) => toFrame(p, frame));
   const step = Math.max(1, Math.ceil(d.points.length / 200));
   const sample = d.points.filter((_, i) => i % step === 0);
+  await copyRaster(page);
   const inked = await page.evaluate((display) => display.map((p) => {
     const svg = document.getElementById('canvas');
     const raster = document.getElementById('raster');
@@ -205,7 +206,7 @@ export async function drawing(page) {
     const y = Math.floor((q.y - r.top) * ratio);
     if (x < 0 || y < 0 || x >= raster.width || y >= raster.height) return true;  // off the screen
     // Ink in the pixel or next to it: the probe's position goes through float32 layout.
-    const around = raster.getContext('2d').getImageData(x - 1, y - 1, 3, 3).data;
+    const around = window.__rasterCopy.getImageData(x - 1, y - 1, 3, 3).data;
     return around.some((v, i) => i % 4 === 3 && v > 0);
   }), sample);
   const missing = inked.indexOf(false);
@@ -213,16 +214,32 @@ export async function drawing(page) {
   return d;
 }
 
+/**
+ * Copies the page's canvas into one made for reading back (window.__rasterCopy): reading the
+ * page's own canvas again and again makes Chromium warn that it was not made for that.
+ */
+function copyRaster(page) {
+  return page.evaluate(() => {
+    const raster = document.getElementById('raster');
+    const copy = document.createElement('canvas');
+    copy.width = raster.width;
+    copy.height = raster.height;
+    window.__rasterCopy = copy.getContext('2d', { willReadFrequently: true });
+    window.__rasterCopy.drawImage(raster, 0, 0);
+  });
+}
+
 /** The colour [r, g, b, a] the canvas paints at data point `p`. */
 export async function rasterAt(page, p) {
   const [u, v] = await displayOf(page, p);
+  await copyRaster(page);
   return page.evaluate(([x, y]) => {
     const svg = document.getElementById('canvas');
     const raster = document.getElementById('raster');
     const q = new DOMPoint(x, y).matrixTransform(svg.getScreenCTM());
     const r = raster.getBoundingClientRect();
     const ratio = raster.width / r.width;
-    return [...raster.getContext('2d').getImageData(Math.floor((q.x - r.left) * ratio), Math.floor((q.y - r.top) * ratio), 1, 1).data];
+    return [...window.__rasterCopy.getImageData(Math.floor((q.x - r.left) * ratio), Math.floor((q.y - r.top) * ratio), 1, 1).data];
   }, [u, v]);
 }
 
@@ -412,7 +429,7 @@ export function svgParses(page, text) {
 }
 
 export async function expectClean(page, seen) {
-  assert.deepEqual(seen.errors, [], 'console errors');
+  assert.deepEqual(seen.errors, [], 'console errors and warnings');
   assert.deepEqual(seen.foreign, [], 'requests to other origins');
   assert.deepEqual(await page.evaluate(() => window.__cspViolations), [], 'Content-Security-Policy violations');
 }
