@@ -8,6 +8,7 @@ import { STAGES, curveElements, edgePath, holes, standaloneSvg, svgElement, thin
 import { IDENTITY_FRAME, fitFrame, fromFrame, pointedAt, refitFrame, toFrame } from './frame.js';
 import { Raster } from './raster.js';
 import { attachTouch } from './touch.js';
+import { STEPS, stepCaption } from './steps.js';
 import { DELAUNAY_LIMIT, delaunayEdges } from './delaunay.js';
 
 // Wait this long after the last change before asking the server: a drag sends a few requests per
@@ -435,10 +436,8 @@ function render({ points = true } = {}) {
   updateDownloads();
 }
 
-// Stepping through the stages: each of the paper's stages alone over the final curve, faint, then
-// the final curve, with the counts the answer gives for each.
-const STEPS = [...STAGES.map((s) => s.key), 'final'];
-
+// Stepping through the stages (steps.js): each of the paper's stages alone over the final curve,
+// faint, then the final curve.
 function stepTo(step) {
   state.step = step >= 0 && step < STEPS.length ? step : -1;
   // The stages come with the answer only when asked for.
@@ -454,39 +453,6 @@ function renderStep() {
   ui.stageCaption.hidden = step < 0;
   if (step >= 0) ui.stageCaption.textContent = stepCaption(step, state.result);
 }
-
-function stepCaption(step, result) {
-  const where = `${step + 1} of ${STEPS.length} · `;
-  if (!result) return `${where}waiting for an answer`;
-  if (!result.stages) return `${where}the stages are not available for this answer`;
-  const s = result.stats ?? {};
-  const plural = (n, word) => `${n} ${word}${n === 1 ? '' : 's'}`;
-  const edges = (key) => result.stages[key].length;
-  const same = (a, b) => edgeSet(result.stages[a]) === edgeSet(b === 'final' ? curveEdges(result) : result.stages[b]);
-  const next = STEPS[step + 1];
-  const sameNote = next && same(STEPS[step], next) ? ` (the same as the ${next === 'final' ? 'final curve' : 'next stage'} here)` : '';
-  switch (STEPS[step]) {
-    case 'boundary_complex':
-      return `${where}BC0, the boundary complex: ${plural(edges('boundary_complex'), 'edge')} in ${plural(s.boundary_complex_components ?? 0, 'component')}${sameNote}`;
-    case 'enclosing_boundary':
-      return `${where}Enclosing boundary: ${plural(edges('enclosing_boundary'), 'edge')} around ${plural(s.enclosing_triangles ?? 0, 'triangle')}${sameNote}`;
-    case 'inflated_boundary':
-      return `${where}Inflated boundary: ${plural(edges('inflated_boundary'), 'edge')}, ${plural(s.inflated_triangles ?? 0, 'triangle')} added by inflating${sameNote}`;
-    default:
-      return `${where}Final curve: ${plural(curveEdges(result).length, 'edge')} after sculpturing away ${plural(s.sculptured_triangles ?? 0, 'triangle')}`
-        + ` and ${plural(s.repairs ?? 0, 'repair')}`;
-  }
-}
-
-function curveEdges(result) {
-  return result.curves.flatMap((c) => {
-    const ix = c.indices;
-    const path = ix.slice(1).map((b, k) => [ix[k], b]);
-    return c.closed !== false && ix.length > 2 ? [...path, [ix.at(-1), ix[0]]] : path;
-  });
-}
-
-const edgeSet = (edges) => edges.map(([a, b]) => (a < b ? `${a} ${b}` : `${b} ${a}`)).sort().join(',');
 
 ui.stageNext.addEventListener('click', () => stepTo(state.step + 1));
 ui.stagePrev.addEventListener('click', () => stepTo(state.step - 1));
