@@ -5,7 +5,7 @@ import { createClient, Connect2DError, polygons, toGeoJSON } from '/js/connect2d
 import { examples, makeExample } from './shapes.js';
 import { parsePoints, PointFileError } from './pointfile.js';
 import { STAGES, curveElements, edgePath, holes, standaloneSvg, svgElement, thinned } from './drawing.js';
-import { IDENTITY_FRAME, fitFrame, fromFrame, pointedAt, refitFrame, toFrame } from './frame.js';
+import { IDENTITY_FRAME, displayPositions, fitFrame, fromFrame, pointedAt, refitFrame, toFrame } from './frame.js';
 import { Raster } from './raster.js';
 import { attachTouch } from './touch.js';
 import { STEPS, stepCaption } from './steps.js';
@@ -339,16 +339,16 @@ const LONG_EDGE = 6;
 // Measured in display units, which scale every length alike and cannot overflow as the
 // differences of coordinates near 1e308 do.
 function longEdges(result) {
-  const points = resultInFrame().shown;
+  const { xy } = resultInFrame();
   const lengths = [];
   for (const curve of result.curves) {
     const n = curve.indices.length;
     for (let k = 0; k + (curve.closed ? 0 : 1) < n; ++k) {
-      const a = points[curve.indices[k]];
-      const b = points[curve.indices[(k + 1) % n]];
-      if (!a || !b) continue;
-      const dx = a[0] - b[0];
-      const dy = a[1] - b[1];
+      const a = curve.indices[k];
+      const b = curve.indices[(k + 1) % n];
+      if (2 * Math.max(a, b) >= xy.length) continue;
+      const dx = xy[2 * a] - xy[2 * b];
+      const dy = xy[2 * a + 1] - xy[2 * b + 1];
       lengths.push(Math.sqrt(dx * dx + dy * dy));
     }
   }
@@ -508,16 +508,24 @@ function renderMarks() {
   }
 }
 
-// The result in display units, computed once per result and frame: the points as drawn, and
-// which curves are holes (from their orientation in the frame without the flip, which keeps the
-// data's orientation and cannot overflow as areas of 1e308 coordinates do).
-const drawn = { result: null, frame: null, shown: [], holes: [], k: 0, delaunay: null };
+// The result in display units, computed once per result and frame: the points as drawn (xy, and
+// as [u, v] pairs when a stage or the triangulation needs them), and which curves are holes
+// (from their orientation in the frame without the flip, which keeps the data's orientation and
+// cannot overflow as areas of 1e308 coordinates do).
+const drawn = {
+  result: null, frame: null, xy: new Float64Array(0), pairs: null, holes: [], k: 0, delaunay: null,
+  get shown() {
+    this.pairs ??= Array.from({ length: this.xy.length / 2 }, (_, i) => [this.xy[2 * i], this.xy[2 * i + 1]]);
+    return this.pairs;
+  },
+};
 
 function resultInFrame() {
   const { result, frame } = state;
   if (drawn.result === result && drawn.frame === frame) return drawn;
   const unflipped = { ...frame, flipY: false };
-  drawn.shown = state.sentPoints.map((p) => toFrame(p, frame));
+  drawn.xy = displayPositions(state.sentPoints, frame);
+  drawn.pairs = null;
   // Single mode gives one outer curve: no hole to look for.
   const rings = state.resultMode === 'single' ? [] : result.curves.map((c) => c.indices.map((j) => toFrame(state.sentPoints[j], unflipped)));
   drawn.holes = holes(result.curves, rings, state.resultMode);
@@ -543,17 +551,18 @@ function renderResult() {
     ui.curveLayer.replaceChildren();
     return;
   }
-  const { shown } = resultInFrame();
+  const view = resultInFrame();
   for (const [i, s] of STAGES.entries()) {
     const edges = result.stages?.[s.key];
     const wanted = state.step >= 0 ? state.step === i : ui.stageToggles[s.key].checked;
     if (!edges || !wanted) continue;
-    ui.stageLayer.append(svgElement('path', { class: `stage ${s.cls}`, d: edgePath(shown, edges) }));
+    ui.stageLayer.append(svgElement('path', { class: `stage ${s.cls}`, d: edgePath(view.shown, edges) }));
   }
   ui.uncoveredLayer.classList.toggle('off', !ui.showUncovered.checked);
   for (const i of result.uncovered ?? []) {
-    if (!shown[i]) continue;
-    const [x, y] = shown[i];
+    if (2 * i >= view.xy.length) continue;
+    const x = view.xy[2 * i];
+    const y = view.xy[2 * i + 1];
     ui.uncoveredLayer.append(svgElement('circle', { cx: x, cy: y, 'data-index': i }));
   }
   renderCurves();
@@ -577,11 +586,11 @@ function renderCurves() {
   ui.curveLayer.replaceChildren();
   const result = state.result;
   if (!result) return;
-  const { shown, holes: hole } = resultInFrame();
+  const { xy, holes: hole } = resultInFrame();
   drawn.k = pixelsPerUnit();
   const step = 0.5 / drawn.k;
   result.curves.forEach((curve, i) => {
-    const vertices = thinned(curve.indices.map((j) => shown[j]), step);
+    const vertices = thinned(curve.indices, xy, step);
     const [main, ...ends] = curveElements(curve, vertices, { hole: hole[i], unit: 1 });
     // Over a picture, a white casing under the line keeps it visible on dark pixels, where the
     // line alone has 2.6:1.

@@ -32,25 +32,27 @@ export function ringPoints(ring) {
 }
 
 /**
- * The vertices of a curve worth drawing when `step` display units are half a screen pixel: each
- * vertex less than `step` from the last one kept (in x and in y) is left out, the first and the
- * last always kept. 50,000 vertices around a curve a few thousand pixels long become a few
- * thousand; a zoom in gives them back.
+ * The vertices worth drawing of the curve through points `indices` of `xy` ([u0, v0, u1, ...],
+ * display units), as [u, v] pairs, when `step` display units are half a screen pixel: each vertex
+ * less than `step` from the last one kept (in u and in v) is left out, the first and the last
+ * always kept. 50,000 vertices around a curve a few thousand pixels long become a few thousand;
+ * a zoom in gives them back.
  */
-export function thinned(vertices, step) {
-  if (vertices.length <= 3) return vertices;
-  const out = [vertices[0]];
-  let lx = vertices[0][0];
-  let ly = vertices[0][1];
-  for (let i = 1; i < vertices.length - 1; i++) {
-    const x = vertices[i][0];
-    const y = vertices[i][1];
-    if (Math.abs(x - lx) < step && Math.abs(y - ly) < step) continue;
-    out.push(vertices[i]);
-    lx = x;
-    ly = y;
+export function thinned(indices, xy, step) {
+  const at = (j) => [xy[2 * j], xy[2 * j + 1]];
+  if (indices.length <= 3) return indices.map(at);
+  const out = [at(indices[0])];
+  let lu = xy[2 * indices[0]];
+  let lv = xy[2 * indices[0] + 1];
+  for (let i = 1; i < indices.length - 1; i++) {
+    const u = xy[2 * indices[i]];
+    const v = xy[2 * indices[i] + 1];
+    if (Math.abs(u - lu) < step && Math.abs(v - lv) < step) continue;
+    out.push([u, v]);
+    lu = u;
+    lv = v;
   }
-  out.push(vertices.at(-1));
+  out.push(at(indices.at(-1)));
   return out;
 }
 

@@ -27,6 +27,23 @@ export function fromFrame(q, frame) {
 }
 
 /**
+ * The display units of `points` as [u0, v0, u1, v1, ...]: one typed array rather than an array
+ * per point, which at 50,000 points is most of the cost of drawing an answer.
+ */
+export function displayPositions(points, frame) {
+  const out = new Float64Array(2 * points.length);
+  const s2 = 2 * frame.scale;
+  const sv = frame.flipY ? -s2 : s2;
+  const hx = frame.cx / 2;
+  const hy = frame.cy / 2;
+  for (let i = 0; i < points.length; i++) {
+    out[2 * i] = (points[i][0] / 2 - hx) * s2;
+    out[2 * i + 1] = (points[i][1] / 2 - hy) * sv;
+  }
+  return out;
+}
+
+/**
  * The frame centred on `points` and the view box (display units) that shows them with a margin.
  * A side shorter than `minSize` data units is drawn `minSize` long, unless every side is shorter
  * (points packed near each other are the whole picture, not a speck in it). Null for no points.

@@ -3,7 +3,7 @@
 // here the dots are stamped into the canvas's pixels (a few milliseconds for 50,000), and a drag
 // repaints only the dragged one over a copy of the others.
 
-import { toFrame } from './frame.js';
+import { displayPositions, toFrame } from './frame.js';
 
 const INK = '#111827';
 const DENSE_INK = '#6b7280';
@@ -20,22 +20,14 @@ const PACKED = 1.5;
 // which is what was sampled.
 const PIXELATED_FROM = 3;
 
-/**
- * The screen positions (CSS px) of `points` as [x0, y0, x1, y1, ...]: one pass, no array per
- * point, which at 50,000 points is most of the cost of a drawing.
- */
+/** The screen positions (CSS px) of `points` as [x0, y0, x1, y1, ...], no array per point. */
 function screenPositions(points, { frame, view }) {
-  const out = new Float64Array(2 * points.length);
-  const s2 = 2 * frame.scale;
-  const kx = s2 * view.k;
-  const ky = (frame.flipY ? -s2 : s2) * view.k;
-  const hx = frame.cx / 2;
-  const hy = frame.cy / 2;
-  for (let i = 0; i < points.length; i++) {
-    out[2 * i] = (points[i][0] / 2 - hx) * kx + view.ox;
-    out[2 * i + 1] = (points[i][1] / 2 - hy) * ky + view.oy;
+  const xy = displayPositions(points, frame);
+  for (let i = 0; i < xy.length; i += 2) {
+    xy[i] = xy[i] * view.k + view.ox;
+    xy[i + 1] = xy[i + 1] * view.k + view.oy;
   }
-  return out;
+  return xy;
 }
 
 /**
