@@ -1,5 +1,5 @@
 # connect2d-server and the connect2d command line in a slim Debian 12 image (the last stage,
-# "runtime", about 120 MB), and the video command in an image of its own (the stage "video", with
+# "runtime", 132 MB), and the video command in an image of its own (the stage "video", 476 MB, with
 # FFmpeg and GStreamer):
 #
 #   docker build -f docker/Dockerfile -t connect2d:0.1.0 .
