@@ -16,8 +16,9 @@ WORKDIR /src
 COPY scripts/setup.sh scripts/setup.sh
 RUN scripts/setup.sh
 COPY . .
-# The video program apart: only the video image has the libraries it links.
-RUN scripts/build.sh release \
+# Only the installed programs are built (the image needs no test binaries), and the video program
+# is kept apart: only the video image has the libraries it links.
+RUN scripts/build.sh release connect2d-server connect2d connect2d-video \
  && scripts/install.sh /opt/connect2d build/release \
  && mkdir -p /opt/connect2d-video/bin \
  && mv /opt/connect2d/bin/connect2d-video /opt/connect2d-video/bin/

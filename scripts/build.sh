@@ -1,7 +1,13 @@
 #!/usr/bin/env bash
-# Configures and builds one preset (default: release). Usage: scripts/build.sh [release|debug|asan|tsan|fuzz|nocgal]
+# Configures and builds one preset (default: release): everything, or only the targets named.
+# Usage: scripts/build.sh [release|debug|asan|tsan|fuzz|nocgal [TARGET...]]
 set -euo pipefail
 cd "$(dirname "$0")/.."
 preset="${1:-release}"
+[ $# -gt 0 ] && shift
 cmake --preset "$preset" >/dev/null
-cmake --build --preset "$preset" -j "$(nproc)"
+if [ $# -gt 0 ]; then
+  cmake --build --preset "$preset" -j "$(nproc)" --target "$@"
+else
+  cmake --build --preset "$preset" -j "$(nproc)"
+fi
