@@ -637,6 +637,26 @@ void ServerState::check_body_headers(const Request& req, const Route& route) {
   if (t_connection) t_connection->stream.allow_body(length);
 }
 
+// cpp-httplib compresses an answer with brotli whenever the client accepts it (every browser
+// does), at brotli's slowest quality: 1.3 s for the 290 KB answer to 50,000 points, against 0.16 s
+// with gzip or none. The br coding is taken out of Accept-Encoding before httplib reads it, so
+// that such clients get gzip.
+void without_brotli(Request& req) {
+  for (auto [it, end] = req.headers.equal_range("Accept-Encoding"); it != end; ++it) {
+    std::string kept;
+    std::size_t from = 0;
+    const std::string& value = it->second;
+    while (from <= value.size()) {
+      const std::size_t comma = std::min(value.find(',', from), value.size());
+      const std::string coding = trim(value.substr(from, comma - from));
+      const std::string name = lower(trim(coding.substr(0, coding.find(';'))));
+      if (!coding.empty() && name != "br") kept += (kept.empty() ? "" : ", ") + coding;
+      from = comma + 1;
+    }
+    it->second = kept;
+  }
+}
+
 HandlerResponse ServerState::gate(const Request& req, Response& res) {
   Connection* c = t_connection;
   const Route* route = find_route(req.path);
@@ -1082,7 +1102,11 @@ int Server::start() {
       s.http.Post(pattern, handler);
     }
   }
-  s.http.set_pre_routing_handler([&s](const Request& req, Response& res) { return s.gate(req, res); });
+  s.http.set_pre_routing_handler([&s](const Request& req, Response& res) {
+    // The handlers see the request as const; httplib's Request object itself is not.
+    without_brotli(const_cast<Request&>(req));
+    return s.gate(req, res);
+  });
   s.http.set_expect_100_continue_handler([&s](const Request& req, Response& res) {
     // Refuse before the client sends the body, with the same checks as the gate.
     return s.gate(req, res) == HandlerResponse::Handled ? res.status : 100;

@@ -354,6 +354,28 @@ TEST(Errors, LimitsAndMediaTypes) {
   EXPECT_EQ(identity->status, 200) << identity->body;
 }
 
+// Clients that accept br (every browser) get gzip: cpp-httplib's brotli runs at its slowest
+// quality, several times the time of the reconstruction for large answers.
+TEST(Compression, ClientsThatAcceptBrotliGetGzip) {
+  Running s;
+  const std::string body = points_body(circle(2000));
+  auto exchange = [&](const std::string& accept) {
+    return raw_exchange(s.port(), "POST /v1/reconstruct HTTP/1.1\r\nHost: x\r\nContent-Type: application/json\r\n"
+                                  "Accept-Encoding: " + accept + "\r\nContent-Length: " + std::to_string(body.size()) +
+                                  "\r\nConnection: close\r\n\r\n" + body);
+  };
+  auto head_of = [](const std::string& raw) { return raw.substr(0, raw.find("\r\n\r\n")); };
+  for (const std::string accept : {"gzip, deflate, br", "br;q=1.0, gzip;q=0.8", "BR, gzip"}) {
+    const std::string raw = exchange(accept);
+    EXPECT_EQ(status_of(raw), 200) << accept;
+    EXPECT_NE(head_of(raw).find("Content-Encoding: gzip"), std::string::npos) << accept << "\n" << head_of(raw);
+  }
+  const std::string only_br = exchange("br");
+  EXPECT_EQ(status_of(only_br), 200);
+  EXPECT_EQ(head_of(only_br).find("Content-Encoding"), std::string::npos) << head_of(only_br);
+  EXPECT_EQ(body_of(only_br)["curves"].size(), 1u);
+}
+
 TEST(Errors, PostWithoutLengthIs411) {
   Running s;
   const std::string raw = raw_exchange(s.port(),

@@ -142,6 +142,7 @@ TEST(Page, ReferencesResolveToServedFiles) {
   for (std::sregex_iterator it(index.begin(), index.end(), attribute), end; it != end; ++it) {
     const std::string url = (*it)[1];
     if (url.rfind("data:", 0) == 0) continue;
+    if (url.rfind("#", 0) == 0) continue;  // a place in the page itself (the skip link)
     ++references;
     EXPECT_EQ(url.rfind("//", 0), std::string::npos) << url;
     EXPECT_EQ(url.find(':'), std::string::npos) << "index.html names another origin: " << url;
