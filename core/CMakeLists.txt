@@ -13,6 +13,7 @@ add_library(connect2d_core
   src/inflate.cpp
   src/sculpture.cpp
   src/refine.cpp
+  src/smooth.cpp
   src/invariants.cpp
   src/open_curves.cpp
   src/reconstruct.cpp

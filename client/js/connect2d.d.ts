@@ -153,6 +153,8 @@ export interface Stats {
   /** Edges exchanged by the repair, points it put on the curve, BC0 edges added to close it. */
   repairs: number;
   inserted: number;
+  /** Edges replaced by the smooth reading of sparse samples (0 when the boundary needed none). */
+  smoothed_edges: number;
   closing_edges: number;
   joined_holes: number;
   replaced_curves: number;

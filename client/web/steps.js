@@ -26,7 +26,8 @@ export function stepCaption(step, result) {
       return `${where}Inflated boundary: ${plural(edges('inflated_boundary'), 'edge')}, ${plural(s.inflated_triangles ?? 0, 'triangle')} added by inflating${sameNote}`;
     default:
       return `${where}Final curve: ${plural(curveEdges(result).length, 'edge')} after sculpturing away ${plural(s.sculptured_triangles ?? 0, 'triangle')}`
-        + ` and ${plural(s.repairs ?? 0, 'repair')}`;
+        + ` and ${plural(s.repairs ?? 0, 'repair')}`
+        + (s.smoothed_edges ? `; the samples are sparse, so the curve that turns least was read: ${plural(s.smoothed_edges, 'edge')} changed` : '');
   }
 }
 

@@ -16,6 +16,7 @@
 #include "connect2d/predicates.hpp"
 #include "connect2d/refine.hpp"
 #include "connect2d/sculpture.hpp"
+#include "connect2d/smooth.hpp"
 
 namespace connect2d {
 namespace {
@@ -439,6 +440,15 @@ Result reconstruct_closed(const std::vector<Point>& points, const Options& optio
       Result holed = candidate();
       run_stages(t, points, options, bc, std::move(readings.with_holes), true, holed, clock, stats.times);
       if (options.mode != Mode::single || holed.curves.size() == 1) keep_better(holed);
+    }
+    // On the reading kept: the smooth reading of sparse samples, where length no longer decides.
+    // Mode::single only: in the other modes a thin loop around a stroke is the closed pipeline's
+    // right answer for Mode::curves to open, and turns as much as a zigzag.
+    if (options.mode == Mode::single && result.curves.size() == 1 && result.uncovered.empty()) {
+      clock.lap_ms();
+      stats.smoothed_edges = smooth(t, points, result.curves[0]).changed;
+      if (stats.smoothed_edges > 0) stats.boundary_length = total_length(points, result.curves);
+      stats.times.refine_ms += clock.lap_ms();
     }
   }
   const StageTimes& s = stats.times;

@@ -16,6 +16,7 @@
 
 #include "connect2d/predicates.hpp"
 #include "disjoint_sets.hpp"
+#include "cyclic_order.hpp"
 #include "parallel.hpp"
 
 namespace connect2d {
@@ -151,16 +152,7 @@ class Tour {
       len = m - len;
     }
     work_ += len;
-    if (len < 2) return;
-    // l walks forward from i and r back from the path's end, each wrapping around the array.
-    std::size_t l = i, r = (i + len - 1) % m;
-    for (std::size_t k = 0; k < len / 2; ++k) {
-      std::swap(order_[l], order_[r]);
-      pos_[order_[l]] = static_cast<Index>(l);
-      pos_[order_[r]] = static_cast<Index>(r);
-      l = l + 1 == m ? 0 : l + 1;
-      r = r == 0 ? m - 1 : r - 1;
-    }
+    detail::reverse_cyclic(order_, pos_, i, len);
   }
 
   std::vector<Index> order_;
@@ -643,24 +635,7 @@ class Repair {
   mutable ExtraEdges extra_;
 };
 
-// The curve counter-clockwise from its lowest index. The lexicographically smallest vertex of a
-// simple polygon is a strictly convex corner, so one exact orientation test there decides.
-Curve oriented(const std::vector<Index>& order, const std::vector<Point>& points) {
-  const std::size_t m = order.size();
-  std::size_t low = 0, extreme = 0;
-  for (std::size_t i = 1; i < m; ++i) {
-    if (order[i] < order[low]) low = i;
-    const Point& p = points[order[i]];
-    const Point& e = points[order[extreme]];
-    if (p.x < e.x || (p.x == e.x && p.y < e.y)) extreme = i;
-  }
-  const bool ccw = orient2d(points[order[(extreme + m - 1) % m]], points[order[extreme]],
-                            points[order[(extreme + 1) % m]]) > 0;
-  Curve curve;
-  curve.indices.reserve(m);
-  for (std::size_t i = 0; i < m; ++i) curve.indices.push_back(order[ccw ? (low + i) % m : (low + m - i) % m]);
-  return curve;
-}
+using detail::oriented;
 
 // A join of two loops: edge a->b of one and c->d of the other give way to a->d and c->b
 // (`reversed`: to a->c and d->b, the second loop then running the other way).

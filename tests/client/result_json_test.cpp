@@ -108,6 +108,7 @@ Result arbitrary_result(Rng& rng) {
   s.closing_edges = rng.below(30);
   s.repairs = rng.below(200);
   s.inserted = rng.below(20);
+  s.smoothed_edges = rng.below(20);
   const double awkward[] = {0.1, 1.0 / 3, 1e-300, 5e-324, 1e300, 123456789.125, 0};
   s.boundary_length = rng.below(2) ? rng.uniform(0, 1e6) : awkward[rng.below(7)];
   s.engine = rng.below(2) ? DelaunayEngine::subdiv2d : DelaunayEngine::cgal;

@@ -39,6 +39,7 @@ inline void expect_same(const Result& a, const Result& b, bool with_times) {
   EXPECT_EQ(s.closing_edges, t.closing_edges);
   EXPECT_EQ(s.repairs, t.repairs);
   EXPECT_EQ(s.inserted, t.inserted);
+  EXPECT_EQ(s.smoothed_edges, t.smoothed_edges);
   EXPECT_EQ(s.boundary_length, t.boundary_length);  // exactly: doubles survive JSON unchanged
   EXPECT_EQ(s.engine, t.engine);
   EXPECT_EQ(s.fallback_reason, t.fallback_reason);

@@ -78,7 +78,7 @@ TEST(ResultJson, Stats) {
             (std::set<std::string>{"points", "distinct_points", "triangles", "hull_points", "delaunay_flips",
                                    "boundary_complex_edges", "boundary_complex_components", "pruned_edges",
                                    "closing_edges", "enclosing_triangles", "inflated_triangles",
-                                   "sculptured_triangles", "repairs", "inserted", "joined_holes", "outliers", "open_curves",
+                                   "sculptured_triangles", "repairs", "inserted", "smoothed_edges", "joined_holes", "outliers", "open_curves",
                                    "replaced_curves", "boundary_length", "engine", "times_ms"}));
   EXPECT_EQ(s["points"], 4);
   EXPECT_EQ(s["triangles"], 2);

@@ -85,7 +85,7 @@ Score score(const std::string& name, const std::vector<Point>& pts, const EdgeSe
   return s;
 }
 
-void run_sets(DelaunayEngine engine, std::size_t minimum_exact) {
+void run_sets(DelaunayEngine engine, std::size_t minimum_exact, std::size_t minimum_clean_exact) {
   const fs::path dir = fs::path(CONNECT2D_SHARED_DATA) / "eps-sampled";
   if (!fs::is_directory(dir)) GTEST_SKIP() << "benchmark data not found at " << dir << "; skipping";
   std::vector<fs::path> inputs;
@@ -127,6 +127,7 @@ void run_sets(DelaunayEngine engine, std::size_t minimum_exact) {
   std::printf("\n%s: %zu of %zu sets exact (%zu of %zu noise-free), %zu faithful, %zu with area IoU >= 0.98\n",
               to_string(engine), exact, scores.size(), clean_exact, clean, faithful, close);
   EXPECT_GE(exact, minimum_exact);
+  EXPECT_GE(clean_exact, minimum_clean_exact);
 }
 
 }  // namespace
@@ -134,9 +135,9 @@ void run_sets(DelaunayEngine engine, std::size_t minimum_exact) {
 // The floors pin the quality reached so far; a change that loses an exact reconstruction fails here.
 TEST(EpsSampledQuality, Cgal) {
   if (!engine_available(DelaunayEngine::cgal)) GTEST_SKIP() << "built without CGAL";
-  run_sets(DelaunayEngine::cgal, 26);
+  run_sets(DelaunayEngine::cgal, 28, 19);
 }
-TEST(EpsSampledQuality, Subdiv2d) { run_sets(DelaunayEngine::subdiv2d, 26); }
+TEST(EpsSampledQuality, Subdiv2d) { run_sets(DelaunayEngine::subdiv2d, 28, 19); }
 
 // Mode::curves must leave closed curves as they are: every noise-free set that is exact with one
 // closed curve stays exact, as closed curves, with no open curve.
@@ -151,7 +152,10 @@ TEST(EpsSampledQuality, CurvesModeKeepsEveryExactClosedCurve) {
     ply.replace_extension(".ply");
     const std::vector<Point> pts = connect2d::testing::read_xy(xy.string());
     const EdgeSet truth = read_ply_edges(ply);
-    if (curve_edges(reconstruct(pts)) != truth) continue;
+    const Result single = reconstruct(pts);
+    // Mode::curves reads strokes from nearest neighbours; the smooth reading of samples sparser
+    // than that is Mode::single's alone (see smooth.hpp).
+    if (curve_edges(single) != truth || single.stats.smoothed_edges > 0) continue;
     ++exact_single;
     Options curves;
     curves.mode = Mode::curves;
@@ -162,6 +166,6 @@ TEST(EpsSampledQuality, CurvesModeKeepsEveryExactClosedCurve) {
     EXPECT_TRUE(same) << xy.filename();
     exact_curves += same;
   }
-  std::printf("\ncurves mode: %zu of the %zu noise-free sets exact in single mode stay exact\n", exact_curves,
+  std::printf("\ncurves mode: %zu of the %zu noise-free sets exact in single mode without the smooth reading stay exact\n", exact_curves,
               exact_single);
 }

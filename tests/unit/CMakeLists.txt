@@ -10,6 +10,7 @@ add_executable(connect2d_unit_tests
   denoise_test.cpp
   open_curves_test.cpp
   outliers_test.cpp
+  smooth_test.cpp
 )
 # GMP's rationals are the reference of the exact predicates' tests.
 find_library(CONNECT2D_GMPXX gmpxx REQUIRED)
@@ -22,5 +23,5 @@ gtest_discover_tests(connect2d_unit_tests TEST_PREFIX "unit." DISCOVERY_MODE PRE
 # runs them under ThreadSanitizer.
 add_test(NAME unit.parallel
          COMMAND connect2d_unit_tests
-                 --gtest_filter=Delaunay.LargeInputs*:Reconstruct.LargeRandomInput*:Outliers.OnlyAStray*)
+                 --gtest_filter=Delaunay.LargeInputs*:Reconstruct.LargeRandomInput*:Outliers.OnlyAStray*:Smooth.EverySeedAndEngine*)
 set_tests_properties(unit.parallel PROPERTIES LABELS "unit;parallel" TIMEOUT 900)

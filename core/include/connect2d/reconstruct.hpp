@@ -32,7 +32,8 @@ struct Options {
   // Off gives the paper's Algorithm 1 unchanged.
   bool prune = true;
   // Repair the sculptured boundary toward B_min: insert the points sculpturing left interior and
-  // apply shortening edge exchanges (see refine.hpp). Off gives the paper's B_out unchanged.
+  // apply shortening edge exchanges (see refine.hpp); on sparse samples, read the curve that turns
+  // least when that differs clearly (see smooth.hpp). Off gives the paper's B_out unchanged.
   bool repair = true;
   // Also fit denoised positions for the points with the connectivity found (see denoise.hpp), in
   // Result::fitted. The curves themselves do not change.
@@ -62,7 +63,7 @@ struct StageTimes {
   double enclosing_boundary_ms = 0;
   double inflate_ms = 0;
   double sculpture_ms = 0;
-  double refine_ms = 0;  // the repair stage (refine.hpp)
+  double refine_ms = 0;  // the repair stage (refine.hpp and smooth.hpp)
   double curves_ms = 0;  // Mode::curves: finding the open curves (open_curves.hpp)
   double total_ms = 0;
 };
@@ -84,6 +85,8 @@ struct Stats {
   std::size_t sculptured_triangles = 0;
   std::size_t repairs = 0;   // edge exchanges that shortened the sculptured boundary (see refine.hpp)
   std::size_t inserted = 0;  // points sculpturing left interior that the repair put on the curve
+  // Edges replaced by the smooth reading of sparse samples (see smooth.hpp); 0 when none was needed.
+  std::size_t smoothed_edges = 0;
   std::size_t joined_holes = 0;
   std::size_t outliers = 0;  // stray points left off the curves (see Options::noise)  // holes in BC0 joined to the curve by a channel (see refine.hpp, join_loops)
   std::size_t open_curves = 0;      // Mode::curves: curves that are open

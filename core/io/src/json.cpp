@@ -28,6 +28,7 @@ nlohmann::json stats_json(const Stats& s, bool with_times) {
       {"closing_edges", s.closing_edges},
       {"repairs", s.repairs},
       {"inserted", s.inserted},
+      {"smoothed_edges", s.smoothed_edges},
       {"joined_holes", s.joined_holes},
       {"outliers", s.outliers},
       {"open_curves", s.open_curves},

@@ -132,6 +132,7 @@ Stats read_stats(const Reader& r, const json& v) {
   count_of("closing_edges", s.closing_edges);
   count_of("repairs", s.repairs);
   count_of("inserted", s.inserted);
+  count_of("smoothed_edges", s.smoothed_edges);
   count_of("joined_holes", s.joined_holes);
   count_of("outliers", s.outliers);
   count_of("open_curves", s.open_curves);

@@ -20,8 +20,8 @@ namespace connect2d::io {
 // lists its vertices from one end to the other and may have a single point. "stats" holds the counts of
 // connect2d::Stats under the same names (points, distinct_points, triangles, hull_points, delaunay_flips,
 // boundary_complex_edges, boundary_complex_components, pruned_edges, closing_edges,
-// enclosing_triangles, inflated_triangles, sculptured_triangles, repairs, inserted, joined_holes, outliers,
-// open_curves, replaced_curves, boundary_length), "engine", "fallback_reason" (only when there is one) and
+// enclosing_triangles, inflated_triangles, sculptured_triangles, repairs, inserted, smoothed_edges, joined_holes,
+// outliers, open_curves, replaced_curves, boundary_length), "engine", "fallback_reason" (only when there is one) and
 // "times_ms": {"delaunay", "boundary_complex", "enclosing_boundary", "inflate", "sculpture", "repair",
 // "curves", "total"}. Keys come out in alphabetical order (nlohmann::json objects).
 // Without `with_times` "times_ms" is left out: what remains depends only on the points and the
