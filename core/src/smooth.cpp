@@ -79,20 +79,15 @@ class Random {
 // vertex in it, so that the kind of an exchange is known in constant time.
 class Cycles {
  public:
-  explicit Cycles(std::vector<Index> first) : cycle_(first.size(), 0), pos_(first.size()) {
+  explicit Cycles(std::vector<Index> first)
+      : cycle_(first.size(), 0), pos_(first.size()), succ_(first.size()), pred_(first.size()) {
     cycles_.push_back(std::move(first));
     index(0);
     count_ = 1;
   }
 
-  Index succ(Index v) const {
-    const std::vector<Index>& c = cycles_[cycle_[v]];
-    return c[pos_[v] + 1 == c.size() ? 0 : pos_[v] + 1];
-  }
-  Index pred(Index v) const {
-    const std::vector<Index>& c = cycles_[cycle_[v]];
-    return c[pos_[v] == 0 ? c.size() - 1 : pos_[v] - 1];
-  }
+  Index succ(Index v) const { return succ_[v]; }
+  Index pred(Index v) const { return pred_[v]; }
   bool joined(Index a, Index b) const { return succ(a) == b || pred(a) == b; }
   // The neighbour of v other than w (w a neighbour of v).
   Index other(Index v, Index w) const { return succ(v) == w ? pred(v) : succ(v); }
@@ -134,11 +129,17 @@ class Cycles {
   void reverse(Index from, Index to) {
     std::vector<Index>& c = cycles_[cycle_[from]];
     const std::size_t len = c.size(), k = span(from, to);
-    if (2 * k > len) {
-      detail::reverse_cyclic(c, pos_, (pos_[to] + 1) % len, len - k);
-    } else {
-      detail::reverse_cyclic(c, pos_, pos_[from], k);
-    }
+    const std::size_t first = 2 * k > len ? (pos_[to] + 1) % len : pos_[from];
+    const std::size_t count = 2 * k > len ? len - k : k;
+    detail::reverse_cyclic(c, pos_, first, count);
+    // The neighbours change along the reversed path and at its two ends.
+    for (std::size_t s = 0, i = (first + len - 1) % len; s < count + 2; ++s, i = i + 1 == len ? 0 : i + 1) link(c, i);
+  }
+
+  void link(const std::vector<Index>& c, std::size_t i) {
+    const std::size_t len = c.size();
+    succ_[c[i]] = c[i + 1 == len ? 0 : i + 1];
+    pred_[c[i]] = c[i == 0 ? len - 1 : i - 1];
   }
 
   // The path from `from` forward to `to` becomes a cycle of its own.
@@ -198,6 +199,7 @@ class Cycles {
     for (std::size_t i = 0; i < c.size(); ++i) {
       cycle_[c[i]] = id;
       pos_[c[i]] = static_cast<Index>(i);
+      link(c, i);
     }
   }
 
@@ -205,6 +207,7 @@ class Cycles {
   std::vector<std::uint32_t> free_;
   std::vector<std::uint32_t> cycle_;
   std::vector<Index> pos_;
+  std::vector<Index> succ_, pred_;  // the neighbours in each cycle's order, for constant-time steps
   std::size_t count_ = 0;
 };
 
@@ -261,7 +264,8 @@ std::vector<Index> anneal(const Graph& g, std::uint64_t seed) {
                          g.per_length * (distance(g.at[a], g.at[c]) + distance(g.at[b], g.at[d]) -
                                          distance(g.at[a], g.at[b]) - distance(g.at[c], g.at[d])) +
                          cycle_cost * cycles.change(a, b, c, d);
-    if (delta > 0 && random.unit() >= std::exp(-delta / temperature)) continue;
+    // exp(-40) is below the resolution of unit(): no need to draw.
+    if (delta > 0 && (delta > 40 * temperature || random.unit() >= std::exp(-delta / temperature))) continue;
     cycles.exchange(a, b, c, d);
     turning[a] = ta;
     turning[b] = tb;
