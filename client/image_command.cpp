@@ -29,6 +29,7 @@ ArgParser image_parser() {
   add_sampling_options(p, true);
   p.option("format", 0, "json|geojson", "output format (default json)", {"json", "geojson"})
       .option("svg", 0, "FILE", "also draw the curves and points over the picture into FILE")
+      .flag("stages", 0, "include the intermediate graphs of the reconstruction (BC0, B_e, inflated) in the JSON")
       .flag("pretty", 0, "indent the JSON instead of one compact line")
       .flag("no-times", 0, "leave out the times_ms members, so that equal inputs give byte-identical output")
       .option("output", 'o', "FILE", "write the JSON to FILE instead of standard output")
@@ -192,6 +193,7 @@ sampling::SamplingOptions sampling_options(const ParsedArgs& args) {
 Options geometry_options(const ParsedArgs& args, sampling::Method method) {
   Options o = sampling::image_options(method);
   if (auto mode = args.value("mode")) o.mode = *parse_mode(*mode);
+  o.stages = args.has("stages");
   return o;
 }
 
@@ -216,7 +218,7 @@ int run_image(const std::vector<std::string>& argv) {
   const std::string bytes = read_input(input);
   sampling::ImageReconstruction r;
   try {
-    r = remote ? remote->reconstruct_image(bytes, sampling_opts, geometry.mode, with_times)
+    r = remote ? remote->reconstruct_image(bytes, sampling_opts, geometry.mode, with_times, geometry.stages)
                : sampling::reconstruct_image(bytes, sampling_opts, geometry);
   } catch (const sampling::ImageError& e) {
     rethrow_image_error(e, source);
@@ -227,7 +229,7 @@ int run_image(const std::vector<std::string>& argv) {
   }
 
   const nlohmann::json document = args.value("format") == "geojson" ? io::to_geojson(r.sampled.points, r.result)
-                                                                     : sampling::to_json(r, false, with_times);
+                                                                     : sampling::to_json(r, geometry.stages, with_times);
   std::string serialized = document.dump(indent, ' ', false, nlohmann::json::error_handler_t::replace);
   serialized += '\n';
 

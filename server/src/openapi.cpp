@@ -67,6 +67,7 @@ constexpr const char* document = R"json(
           {"name": "canny_low", "in": "query", "required": false, "description": "edges: lower Canny threshold; default half the upper one; at most canny_high", "schema": {"type": "number", "minimum": 0}},
           {"name": "canny_high", "in": "query", "required": false, "description": "edges: upper Canny threshold; default Otsu's threshold", "schema": {"type": "number", "exclusiveMinimum": 0}},
           {"name": "seed", "in": "query", "required": false, "description": "seed for the order of the points (and the jitter of edge points)", "schema": {"type": "integer", "minimum": 0, "maximum": 9223372036854775807}},
+          {"name": "stages", "in": "query", "required": false, "description": "include the intermediate graphs of the reconstruction (BC0, B_e, inflated and sculptured boundaries) as \"stages\", edges indexing \"points\", as `connect2d image --stages`; ignored for GeoJSON", "schema": {"type": "boolean", "default": false}},
           {"name": "times", "in": "query", "required": false, "description": "include the times_ms members; false gives byte-identical answers for equal requests", "schema": {"type": "boolean", "default": true}},
           {"name": "format", "in": "query", "required": false,
            "description": "json (default) or geojson, as `connect2d image --format`; without it, Accept: application/geo+json selects GeoJSON, in pixel coordinates",

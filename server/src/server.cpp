@@ -488,12 +488,14 @@ sampling::SamplingOptions sampling_params(const ServerState& s, const Request& r
 
 void handle_image(ServerState& s, const Request& req, Response& res) {
   static const std::vector<std::string> accepted = {"method", "mode", "threshold", "invert", "largest_only", "spacing",
-                                                    "max_points", "canny_low", "canny_high", "seed", "times", "format"};
+                                                    "max_points", "canny_low", "canny_high", "seed", "stages", "times",
+                                                    "format"};
   check_param_names(req, accepted);
   const bool geojson = wants_geojson(req);
   const sampling::SamplingOptions options = sampling_params(s, req);
   Options geometry = sampling::image_options(options.method);
   geometry.mode = mode_param(req, geometry.mode);
+  geometry.stages = req.has_param("stages") && bool_param(req, "stages");
   geometry.cancel = s.time_budget();
 
   // The format is read from the bytes (sampling::probe checks the header, and the declared size
@@ -513,7 +515,7 @@ void handle_image(ServerState& s, const Request& req, Response& res) {
   if (geojson) {
     set_body(res, dump(io::to_geojson(r.sampled.points, r.result)), "application/geo+json");
   } else {
-    set_body(res, dump(sampling::to_json(r, false, times)), "application/json");
+    set_body(res, dump(sampling::to_json(r, geometry.stages, times)), "application/json");
   }
 }
 

@@ -138,6 +138,13 @@ TEST_F(LiveServer, ImageGivesTheLocalReconstruction) {
     EXPECT_EQ(remote.mode, cases[k].method == sampling::Method::edges ? Mode::curves : Mode::components);
     expect_same(local, remote, false);
   }
+  // With the intermediate graphs.
+  Options staged = sampling::image_options();
+  staged.stages = true;
+  const sampling::ImageReconstruction local = sampling::reconstruct_image(png, cases[0], staged);
+  const sampling::ImageReconstruction remote = c.reconstruct_image(png, cases[0], staged.mode, false, true);
+  ASSERT_TRUE(local.result.stages && remote.result.stages);
+  EXPECT_EQ(sampling::to_json(remote, true, false), sampling::to_json(local, true, false));
 }
 
 TEST_F(LiveServer, ImageErrorsAreTyped) {

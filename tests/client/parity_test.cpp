@@ -146,6 +146,7 @@ TEST_F(Parity, ImageGeojson) {
 TEST_F(Parity, ImageEdges) {
   expect_parity({"image", "{dir}/shapes.png", "--method", "edges", "--canny-low", "20", "--svg", "{svg}"});
   expect_parity({"image", "{dir}/shapes.png", "--method", "edges", "--mode", "components"});
+  expect_parity({"image", "{dir}/shapes.png", "--stages", "--mode", "single"});
 }
 
 // Without --no-times only the times differ.

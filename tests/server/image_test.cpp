@@ -198,7 +198,7 @@ TEST(Image, BadParametersNameTheParameter) {
     const json details = json::parse(r->body)["error"]["details"];
     const std::string last = query.substr(query.rfind('&') + 1);
     EXPECT_EQ(details["parameter"], last.substr(0, last.find('='))) << query;
-    EXPECT_EQ(details["accepted"].size(), 12u) << query;
+    EXPECT_EQ(details["accepted"].size(), 13u) << query;
   }
   auto dashed = c.Post("/v1/reconstruct/image?largest-only=true", png, "image/png");
   ASSERT_TRUE(dashed);
@@ -268,6 +268,33 @@ TEST(Image, ModeDefaultsToCurvesForEdges) {
   EXPECT_EQ(error["details"]["allowed"], json({"single", "components", "curves"}));
 }
 
+// stages=true: the intermediate graphs, their edges indexing "points", as for point lists.
+TEST(Image, StagesIndexTheSampledPoints) {
+  Running s;
+  auto c = s.client();
+  const std::string png = encode(disc(), ".png");
+  auto plain = c.Post("/v1/reconstruct/image?mode=single", png, "image/png");
+  auto staged = c.Post("/v1/reconstruct/image?mode=single&stages=true", png, "image/png");
+  ASSERT_TRUE(plain && staged);
+  ASSERT_EQ(staged->status, 200) << staged->body;
+  const json a = json::parse(plain->body), b = json::parse(staged->body);
+  EXPECT_FALSE(a.contains("stages"));
+  ASSERT_TRUE(b.contains("stages"));
+  EXPECT_EQ(b["curves"], a["curves"]);
+  const std::size_t n = b["points"].size();
+  for (const char* key : {"boundary_complex", "enclosing_boundary", "inflated_boundary"}) {
+    ASSERT_TRUE(b["stages"].contains(key)) << key;
+    EXPECT_GE(b["stages"][key].size(), n / 2) << key;
+    for (const auto& e : b["stages"][key]) {
+      EXPECT_LT(e[0].get<std::size_t>(), n);
+      EXPECT_LT(e[1].get<std::size_t>(), n);
+    }
+  }
+  auto bad = c.Post("/v1/reconstruct/image?stages=maybe", png, "image/png");
+  ASSERT_TRUE(bad);
+  EXPECT_EQ(bad->status, 400);
+}
+
 TEST(Image, OpenApiListsTheParameters) {
   Running s;
   auto c = s.client();
@@ -278,8 +305,8 @@ TEST(Image, OpenApiListsTheParameters) {
   const json doc = json::parse(r->body);
   for (const auto& p : doc["paths"]["/v1/reconstruct/image"]["post"]["parameters"]) names.push_back(p["name"]);
   EXPECT_EQ(names, (std::vector<std::string>{"method", "mode", "threshold", "invert", "largest_only", "spacing",
-                                             "max_points", "canny_low", "canny_high", "seed", "times", "format",
-                                             "Accept"}));
+                                             "max_points", "canny_low", "canny_high", "seed", "stages", "times",
+                                             "format", "Accept"}));
 }
 
 TEST(Image, WithoutTimesEqualPicturesGetEqualBytes) {
@@ -360,6 +387,7 @@ TEST(Image, SameJsonAsTheCommandLine) {
       {"--method edges --mode components", "method=edges&mode=components"},
       {"--mode curves", "mode=curves"},
       {"--format geojson", "format=geojson"},
+      {"--stages --mode single", "stages=true&mode=single"},
   };
   for (const auto& [flags, query] : cases) {
     const std::string cli = run_cli(flags, path);

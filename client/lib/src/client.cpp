@@ -225,10 +225,11 @@ Result Client::reconstruct(const std::vector<Point>& points, const Options& opti
 
 sampling::ImageReconstruction Client::reconstruct_image(std::string_view encoded,
                                                         const sampling::SamplingOptions& sampling,
-                                                        std::optional<Mode> mode, bool with_times) const {
+                                                        std::optional<Mode> mode, bool with_times,
+                                                        bool with_stages) const {
   // Sent even when it is the default, so that the answer does not depend on the server's default.
   const Mode sent = mode.value_or(sampling::image_options(sampling.method).mode);
-  const std::string path = "/v1/reconstruct/image?" + detail::image_query(sampling, sent, with_times);
+  const std::string path = "/v1/reconstruct/image?" + detail::image_query(sampling, sent, with_times, with_stages);
   const Impl::Answer answer = impl_->post(path, std::string(encoded), detail::image_media_type(encoded));
   const ServerUrl& server = impl_->servers[answer.server];
   const nlohmann::json doc = parse_answer(server, answer.body);

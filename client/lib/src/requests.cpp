@@ -66,7 +66,7 @@ std::string points_request(const std::vector<Point>& points, const Options& opti
   return out;
 }
 
-std::string image_query(const sampling::SamplingOptions& s, Mode mode, bool with_times) {
+std::string image_query(const sampling::SamplingOptions& s, Mode mode, bool with_times, bool with_stages) {
   std::string q = "mode=" + std::string(to_string(mode));
   if (s.method != sampling::Method::silhouette) q += "&method=" + std::string(sampling::to_string(s.method));
   if (s.threshold) q += "&threshold=" + number_text(*s.threshold);
@@ -78,6 +78,7 @@ std::string image_query(const sampling::SamplingOptions& s, Mode mode, bool with
   if (s.canny_low) q += "&canny_low=" + number_text(*s.canny_low);
   if (s.canny_high) q += "&canny_high=" + number_text(*s.canny_high);
   q += "&seed=" + std::to_string(s.seed);
+  if (with_stages) q += "&stages=true";
   if (!with_times) q += "&times=false";
   return q;
 }

@@ -17,7 +17,7 @@ std::string points_request(const std::vector<Point>& points, const Options& opti
 
 // "mode=components&seed=...&..." for POST /v1/reconstruct/image: every sampling option but
 // max_pixels, defaults left out where the server's default is the same.
-std::string image_query(const sampling::SamplingOptions& sampling, Mode mode, bool with_times);
+std::string image_query(const sampling::SamplingOptions& sampling, Mode mode, bool with_times, bool with_stages = false);
 
 // The media type of an encoded image, from its first bytes.
 std::string image_media_type(std::string_view encoded);

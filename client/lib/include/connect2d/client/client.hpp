@@ -90,11 +90,12 @@ class Client {
   // POST /v1/reconstruct/image: what sampling::reconstruct_image(encoded, sampling, geometry)
   // returns, with the geometry options of images (sampling::image_options) in `mode`; without a
   // mode, the default for the method (components, curves for edges). Every sampling option is
-  // sent except max_pixels: the server applies its own --max-image-pixels.
+  // sent except max_pixels: the server applies its own --max-image-pixels. With `with_stages` the
+  // result holds the intermediate graphs (Result::stages), as with Options::stages.
   sampling::ImageReconstruction reconstruct_image(std::string_view encoded,
                                                   const sampling::SamplingOptions& sampling = {},
                                                   std::optional<Mode> mode = std::nullopt,
-                                                  bool with_times = true) const;
+                                                  bool with_times = true, bool with_stages = false) const;
 
   // GET /healthz and GET /readyz (503 while the server drains). Each server is asked once, in the
   // order given, until one answers 200; never throws for a failed or refused request.
