@@ -174,7 +174,10 @@ export interface Result {
   /** Coinciding points as [dropped, kept]. */
   duplicates: [number, number][];
   stats: Stats;
-  /** With options.stages: index pairs per stage (boundary_complex, enclosing_boundary, inflated_boundary). */
+  /**
+   * With options.stages: index pairs per stage (boundary_complex, enclosing_boundary,
+   * inflated_boundary, and sculptured_boundary: right after sculpturing, before the repair).
+   */
   stages?: Record<string, [number, number][]>;
   /** With options.denoise: one [x, y] per input point, fitted along its curve. */
   fitted?: [number, number][];

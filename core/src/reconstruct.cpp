@@ -88,6 +88,7 @@ void run_stages(const Triangulation& t, const std::vector<Point>& points, const 
   check_cancel(options);
 
   stats.sculptured_triangles = sculpture(boundary);
+  if (options.stages) result.stages->sculptured_boundary = boundary.edges();
   result.curves = boundary.loops();
   if (holes && options.mode == Mode::single && result.curves.size() > 1) {
     if (std::optional<Curve> joined = join_loops(t, points, result.curves)) {
@@ -206,7 +207,8 @@ void renumber(Result& r, const std::vector<Index>& kept) {
   }
   if (r.stages) {
     for (std::vector<Edge>* edges :
-         {&r.stages->boundary_complex, &r.stages->enclosing_boundary, &r.stages->inflated_boundary}) {
+         {&r.stages->boundary_complex, &r.stages->enclosing_boundary, &r.stages->inflated_boundary,
+          &r.stages->sculptured_boundary}) {
       for (Edge& e : *edges) e = {kept[e.a], kept[e.b]};
     }
   }

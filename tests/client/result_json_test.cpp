@@ -122,7 +122,7 @@ Result arbitrary_result(Rng& rng) {
   s.times.total_ms = rng.uniform(0, 100);
   if (rng.below(2)) {
     Stages st;
-    for (auto* edges : {&st.boundary_complex, &st.enclosing_boundary, &st.inflated_boundary}) {
+    for (auto* edges : {&st.boundary_complex, &st.enclosing_boundary, &st.inflated_boundary, &st.sculptured_boundary}) {
       edges->resize(rng.below(40));
       for (Edge& e : *edges) e = {index(), index()};
     }
@@ -178,6 +178,9 @@ TEST(ResultJson, RefusesMalformedDocuments) {
   EXPECT_EQ(refused_field(R"({"curves": [], "stats": {"points": "3"}})"), "stats.points");
   EXPECT_EQ(refused_field(R"({"curves": [], "stats": {"times_ms": {"total": "fast"}}})"), "stats.times_ms.total");
   EXPECT_EQ(refused_field(R"({"curves": [], "stages": {"boundary_complex": []}})"), "stages.enclosing_boundary");
+  EXPECT_EQ(refused_field(R"({"curves": [], "stages": {"boundary_complex": [], "enclosing_boundary": [],
+                              "inflated_boundary": []}})"),
+            "stages.sculptured_boundary");
 }
 
 // Indices index the caller's points; one out of range would be read out of bounds by the writers.
@@ -188,7 +191,7 @@ TEST(ResultJson, IndicesAreCheckedAgainstThePointCount) {
   EXPECT_EQ(refused_field(R"({"curves": [], "uncovered": [3], "stats": {"points": 3}})"), "uncovered[0]");
   EXPECT_EQ(refused_field(R"({"curves": [], "duplicates": [[0, 9]]})", 4), "duplicates[0][1]");
   EXPECT_EQ(refused_field(R"({"curves": [], "stages": {"boundary_complex": [[0, 7]], "enclosing_boundary": [],
-                              "inflated_boundary": []}})",
+                              "inflated_boundary": [], "sculptured_boundary": []}})",
                           7),
             "stages.boundary_complex[0][1]");
 }

@@ -57,6 +57,7 @@ inline void expect_same(const Result& a, const Result& b, bool with_times) {
     expect_same_edges(a.stages->boundary_complex, b.stages->boundary_complex, "boundary_complex");
     expect_same_edges(a.stages->enclosing_boundary, b.stages->enclosing_boundary, "enclosing_boundary");
     expect_same_edges(a.stages->inflated_boundary, b.stages->inflated_boundary, "inflated_boundary");
+    expect_same_edges(a.stages->sculptured_boundary, b.stages->sculptured_boundary, "sculptured_boundary");
   }
 }
 

@@ -118,7 +118,8 @@ TEST(ResultJson, StagesOnlyWhenKeptAndRequested) {
   EXPECT_FALSE(to_json(reconstruct(unit_square()), true).contains("stages"));
   const nlohmann::json stages = to_json(r, true)["stages"];
   EXPECT_EQ(keys_of(stages),
-            (std::set<std::string>{"boundary_complex", "enclosing_boundary", "inflated_boundary"}));
+            (std::set<std::string>{"boundary_complex", "enclosing_boundary", "inflated_boundary",
+                                   "sculptured_boundary"}));
   ASSERT_EQ(stages["boundary_complex"].size(), r.stages->boundary_complex.size());
   for (const nlohmann::json& e : stages["boundary_complex"]) {
     ASSERT_TRUE(e.is_array());

@@ -26,7 +26,7 @@ enum class NoiseHandling {
 struct Options {
   Mode mode = Mode::single;
   DelaunayEngine delaunay = DelaunayEngine::automatic;
-  // Keep the intermediate graphs (BC0, enclosing boundary, inflated boundary) in Result::stages.
+  // Keep the intermediate graphs (BC0, enclosing, inflated and sculptured boundary) in Result::stages.
   bool stages = false;
   // Remove edges from BC0 that are redundant under its constraints (see prune_boundary_complex).
   // Off gives the paper's Algorithm 1 unchanged.
@@ -103,6 +103,9 @@ struct Stages {
   std::vector<Edge> boundary_complex;    // BC0
   std::vector<Edge> enclosing_boundary;  // B_e of BC0
   std::vector<Edge> inflated_boundary;   // B_e after inflating (BC_infl without interior points)
+  // B_e right after sculpturing: before the repair of non-conforming vertices (section 4) and,
+  // on sparse samples, before the smooth reading.
+  std::vector<Edge> sculptured_boundary;
 };
 
 struct Result {

@@ -77,6 +77,7 @@ nlohmann::json to_json(const Result& result, bool with_stages, bool with_times) 
         {"boundary_complex", edge_list(result.stages->boundary_complex)},
         {"enclosing_boundary", edge_list(result.stages->enclosing_boundary)},
         {"inflated_boundary", edge_list(result.stages->inflated_boundary)},
+        {"sculptured_boundary", edge_list(result.stages->sculptured_boundary)},
     };
   }
   return out;

@@ -207,6 +207,8 @@ Result result_from_json(const nlohmann::json& document, std::optional<std::size_
     stages.boundary_complex = r.edges(r.member(*st, "stages", "boundary_complex"), "stages.boundary_complex");
     stages.enclosing_boundary = r.edges(r.member(*st, "stages", "enclosing_boundary"), "stages.enclosing_boundary");
     stages.inflated_boundary = r.edges(r.member(*st, "stages", "inflated_boundary"), "stages.inflated_boundary");
+    stages.sculptured_boundary =
+        r.edges(r.member(*st, "stages", "sculptured_boundary"), "stages.sculptured_boundary");
     result.stages = std::move(stages);
   }
   return result;

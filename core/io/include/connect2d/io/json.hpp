@@ -15,8 +15,9 @@ namespace connect2d::io {
 // {"curves": [{"closed": true, "indices": [...]}, ...], "uncovered": [...], "outliers": [...],
 //  "duplicates": [[dropped, kept], ...], "stats": {...}}, plus, when `with_stages` and the result
 // kept them, "stages": {"boundary_complex": [[a, b], ...], "enclosing_boundary": [...],
-// "inflated_boundary": [...]}. Indices refer to the input order. A closed curve lists each vertex
-// once (the last connects back to the first); an open one ("closed": false, Mode::curves only)
+// "inflated_boundary": [...], "sculptured_boundary": [...]} (the last right after sculpturing,
+// before the repair and the smooth reading). Indices refer to the input order. A closed curve
+// lists each vertex once (the last connects back to the first); an open one ("closed": false, Mode::curves only)
 // lists its vertices from one end to the other and may have a single point. "stats" holds the counts of
 // connect2d::Stats under the same names (points, distinct_points, triangles, hull_points, delaunay_flips,
 // boundary_complex_edges, boundary_complex_components, pruned_edges, closing_edges,
