@@ -56,6 +56,8 @@ const ui = {
   imageInvert: $('image-invert'),
   pointsText: $('points-text'),
   tokenSection: $('token-section'),
+  panelToggle: $('panel-toggle'),
+  panelBody: $('panel-body'),
   tokenForm: $('token-form'),
   tokenInput: $('token'),
   numbers: Object.fromEntries(
@@ -273,6 +275,7 @@ function showError(error) {
   if (error instanceof Connect2DError) {
     if (error.status === 401) {
       ui.tokenSection.hidden = false;
+      showControls(true);
       showMessage(
         state.token
           ? `The server refused the token: ${error.message}. Enter the right one below.`
@@ -1231,6 +1234,22 @@ $('download-svg').addEventListener('click', async () => {
   });
   save(text, 'image/svg+xml', `${baseName()}.svg`);
 });
+
+// ---------------------------------------------------------------------------------------------
+// The controls panel: on narrow screens folded under its toggle until asked for, so that the
+// drawing and its numbers fill the screen; on wide ones always open.
+
+const narrow = window.matchMedia('(max-width: 760px)');
+
+function showControls(open) {
+  const shown = open || !narrow.matches;
+  ui.panelToggle.setAttribute('aria-expanded', String(shown));
+  ui.panelBody.hidden = !shown;
+}
+
+ui.panelToggle.addEventListener('click', () => showControls(ui.panelBody.hidden));
+narrow.addEventListener('change', () => showControls(false));
+showControls(false);
 
 // ---------------------------------------------------------------------------------------------
 // Start

@@ -111,6 +111,7 @@ export const STAGES = [
   { key: 'boundary_complex', cls: 'stage-bc0', label: 'BC0 (boundary complex)' },
   { key: 'enclosing_boundary', cls: 'stage-enclosing', label: 'Enclosing boundary' },
   { key: 'inflated_boundary', cls: 'stage-inflated', label: 'Inflated boundary' },
+  { key: 'sculptured_boundary', cls: 'stage-sculptured', label: 'Sculptured boundary' },
 ];
 
 // Colours of the downloaded SVG, which cannot use the page's style sheet.
@@ -125,6 +126,7 @@ const FILE_STYLE = {
   stage_bc0: 'fill="none" stroke="#b45309" stroke-width="1.5"',
   stage_enclosing: 'fill="none" stroke="#047857" stroke-width="1.5" stroke-dasharray="6 4"',
   stage_inflated: 'fill="none" stroke="#8b5cf6" stroke-width="1.5" stroke-dasharray="2 3"',
+  stage_sculptured: 'fill="none" stroke="#be185d" stroke-width="1.5" stroke-dasharray="10 3 2 3"',
 };
 
 const escapeXml = (s) => s.replace(/[<>&"]/g, (c) => ({ '<': '&lt;', '>': '&gt;', '&': '&amp;', '"': '&quot;' })[c]);

@@ -111,6 +111,55 @@ function scattered(random) {
   return lobes(random, 120, 0.8, 60);
 }
 
+// `n` samples, evenly spaced by length, of the closed polyline `corners`.
+function evenly(corners, n) {
+  const lengths = corners.map((a, i) => Math.hypot(...corners[(i + 1) % corners.length].map((v, k) => v - a[k])));
+  const total = lengths.reduce((s, l) => s + l, 0);
+  const out = [];
+  let side = 0;
+  let start = 0;  // the length along the outline where `side` starts
+  for (let k = 0; k < n; k++) {
+    const at = (k * total) / n;
+    while (start + lengths[side] < at) start += lengths[side++];
+    const [ax, ay] = corners[side];
+    const [bx, by] = corners[(side + 1) % corners.length];
+    const t = (at - start) / lengths[side];
+    out.push([round(ax + (bx - ax) * t), round(ay + (by - ay) * t)]);
+  }
+  return out;
+}
+
+// The situation of the paper's section 4 (its figure 8): two diamonds of samples that share one
+// corner, sampled closer there than elsewhere. BC0 takes the four short edges at that corner
+// first, so that the enclosing boundary passes it twice (two umbrellas): it does not conform,
+// and inflating adds a triangle there that makes it manifold. BC0 and the final curve differ at
+// that vertex.
+function nonConforming(random) {
+  const a = 110;
+  const left = along([[0, 0], [-a, a], [-2 * a, 0], [-a, -a]], 20);
+  const right = along([[0, 0], [a, -a], [2 * a, 0], [a, a]], 20).slice(1);  // the shared corner once
+  const near = [[-7, 7], [7, 7], [7, -7], [-7, -7]];
+  return shuffled([...left, ...right, ...near], random);
+}
+
+// A band 3 turns long around r = 0.25 + w / 2 + theta / (2 pi) (width w = 0.5, one unit between
+// the turns), closed by straight caps, sampled by 140 evenly spaced points: about 0.55 apart,
+// more than the 0.5 between the arms. The shortest boundary zigzags from arm to arm there, and
+// the server reads the curve that turns least instead.
+function sparseSpiral() {
+  const scale = 60;
+  const turns = 3 * 2 * Math.PI;
+  const outer = [];
+  const inner = [];
+  for (let k = 0; k <= 600; k++) {
+    const t = (turns * k) / 600;
+    const r = 0.5 + t / (2 * Math.PI);  // the middle of the band
+    outer.push([scale * (r + 0.25) * Math.cos(t), scale * (r + 0.25) * Math.sin(t)]);
+    inner.push([scale * (r - 0.25) * Math.cos(t), scale * (r - 0.25) * Math.sin(t)]);
+  }
+  return evenly([...outer, ...inner.reverse()], 140);
+}
+
 function twoObjects(random) {
   const square = along([[-320, -110], [-100, -110], [-100, 110], [-320, 110]], 24);
   return shuffled([...square, ...ring(30, 120, 170, 0)], random);
@@ -164,6 +213,8 @@ export const examples = [
   { id: 'strokes', label: 'Open strokes', mode: 'curves', make: strokeDrawing },
   { id: 'slot', label: 'Narrow slot', mode: 'single', make: slot },
   { id: 'scattered', label: 'Scattered', mode: 'single', make: scattered },
+  { id: 'nonconforming', label: 'Non-conforming vertex', mode: 'single', make: nonConforming },
+  { id: 'sparse-spiral', label: 'Sparse spiral', mode: 'single', make: sparseSpiral },
 ];
 
 export function makeExample(id, seed = 1) {

@@ -24,9 +24,13 @@ export function stepCaption(step, result) {
       return `${where}Enclosing boundary: ${plural(edges('enclosing_boundary'), 'edge')} around ${plural(s.enclosing_triangles ?? 0, 'triangle')}${sameNote}`;
     case 'inflated_boundary':
       return `${where}Inflated boundary: ${plural(edges('inflated_boundary'), 'edge')}, ${plural(s.inflated_triangles ?? 0, 'triangle')} added by inflating${sameNote}`;
+    case 'sculptured_boundary':
+      return `${where}Sculptured boundary: ${plural(edges('sculptured_boundary'), 'edge')} after sculpturing away ${plural(s.sculptured_triangles ?? 0, 'triangle')}${sameNote}`;
     default:
-      return `${where}Final curve: ${plural(curveEdges(result).length, 'edge')} after sculpturing away ${plural(s.sculptured_triangles ?? 0, 'triangle')}`
-        + ` and ${plural(s.repairs ?? 0, 'repair')}`
+      return `${where}Final curve: ${plural(curveEdges(result).length, 'edge')}, `
+        + (s.repairs || s.inserted
+          ? `the repair of non-conforming vertices made ${plural(s.repairs ?? 0, 'edge exchange')} and put ${plural(s.inserted ?? 0, 'interior point')} on the curve`
+          : 'no repair needed')
         + (s.smoothed_edges ? `; the samples are sparse, so the curve that turns least was read: ${plural(s.smoothed_edges, 'edge')} changed` : '');
   }
 }

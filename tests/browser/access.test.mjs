@@ -1,14 +1,37 @@
 // The page for keyboard and screen reader users: the first Tab offers to skip to the drawing,
 // focus rings and the stage lines stand out at 3:1 or more (WCAG 1.4.11), results are spoken
-// from a live region, and a point can be picked up and moved with the arrow keys.
+// from a live region, a point can be picked up and moved with the arrow keys, and axe-core finds
+// nothing serious at desktop and phone sizes.
 // How to run: see harness.mjs.
 
 import assert from 'node:assert/strict';
+import { readFileSync } from 'node:fs';
+import { createRequire } from 'node:module';
+import path from 'node:path';
 import { describe, test } from 'node:test';
 
 import { displayOf, drawing, expectClean, expectDrawnAsAnswered, open, paste, screenOf, until, useBrowser } from './harness.mjs';
 
 useBrowser();
+
+// axe-core from the packages the browser.install fixture put into the build tree.
+const AXE = readFileSync(
+  createRequire(path.join(process.env.CONNECT2D_BROWSER_DEPS ?? path.join(process.cwd(), 'node'), 'package.json')).resolve('axe-core/axe.min.js'),
+  'utf8',
+);
+
+/**
+ * axe-core's violations on the page as it is now, of impact serious or critical, as one line
+ * each: the rule, its help, and the elements. Run from DevTools, so that the page's
+ * Content-Security-Policy, which allows no inline script, stays as it is.
+ */
+async function seriousViolations(page) {
+  await page.evaluate(AXE);
+  const violations = await page.evaluate(() => window.axe.run(document, { resultTypes: ['violations'] }).then((r) => r.violations.map((v) => ({
+    id: v.id, impact: v.impact, help: v.help, nodes: v.nodes.map((n) => n.target.join(' ')),
+  }))));
+  return violations.filter((v) => v.impact === 'serious' || v.impact === 'critical').map((v) => `${v.id} (${v.impact}): ${v.help}: ${v.nodes.join(', ')}`);
+}
 
 // WCAG's relative luminance and contrast ratio of two 'rgb(r, g, b)' colours.
 function luminance(colour) {
@@ -84,7 +107,7 @@ describe('access', () => {
     await page.click('button[data-example="spiral"]');
     await expectDrawnAsAnswered(page, seen);
     const background = await page.evaluate(() => getComputedStyle(document.getElementById('drop-zone')).backgroundColor);
-    for (const cls of ['stage-bc0', 'stage-enclosing', 'stage-inflated']) {
+    for (const cls of ['stage-bc0', 'stage-enclosing', 'stage-inflated', 'stage-sculptured']) {
       await page.check(`#show-${cls}`);
       const stroke = await until(() => page.locator(`path.${cls}`).evaluate((el) => getComputedStyle(el).stroke).catch(() => null), `${cls} drawn`);
       assert.ok(contrast(stroke, background) >= 3, `${cls}: ${stroke} on ${background} is ${contrast(stroke, background).toFixed(2)}:1`);
@@ -106,6 +129,26 @@ describe('access', () => {
     await until(async () => (await region.textContent()) === '1 closed curve through 36 points', 'the circle spoken');
     await page.click('button[data-example="two"]');
     await until(async () => (await region.textContent()) === `2 closed curves through ${(await expectDrawnAsAnswered(page, seen)).sent.length} points`, 'two objects spoken');
+    await expectClean(page, seen);
+    await page.close();
+  });
+
+  test('axe-core finds no serious or critical violation, with an example and its stages, at desktop and phone size', async () => {
+    const { page, seen } = await open();
+    assert.deepEqual(await seriousViolations(page), [], 'the empty page');
+    await page.click('button[data-example="nonconforming"]');
+    await expectDrawnAsAnswered(page, seen);
+    await page.click('#stage-next');
+    await until(async () => /^1 of 5/.test(await page.textContent('#stage-caption')), 'the first stage');
+    assert.deepEqual(await seriousViolations(page), [], 'desktop, an example stepped through');
+    await page.setViewportSize({ width: 390, height: 844 });
+    await until(async () => (await page.getAttribute('#panel-toggle', 'aria-expanded')) === 'false', 'the controls folded');
+    assert.deepEqual(await seriousViolations(page), [], 'phone, the controls folded');
+    await page.click('#panel-toggle');
+    assert.deepEqual(await seriousViolations(page), [], 'phone, the controls open');
+    // The probe does find one: a button with no name.
+    await page.evaluate(() => document.body.append(document.createElement('button')));
+    assert.match((await seriousViolations(page)).join('\n'), /^button-name \(critical\)/);
     await expectClean(page, seen);
     await page.close();
   });

@@ -282,7 +282,7 @@ export function answerOf(points, curves, request) {
     const path = ix.slice(1).map((b, k) => [ix[k], b]);
     return c.closed ? [...path, [ix.at(-1), ix[0]]] : path;
   });
-  const stages = { boundary_complex: edges, enclosing_boundary: edges, inflated_boundary: edges };
+  const stages = { boundary_complex: edges, enclosing_boundary: edges, inflated_boundary: edges, sculptured_boundary: edges };
   return {
     curves,
     uncovered: [],

@@ -38,6 +38,36 @@ const MIXED = {
   ],
 };
 
+// What the last step of the step-through says of the final curve of `edges` edges: what the
+// repair changed, and the smooth reading when it ran.
+function finalCaption(edges, stats) {
+  const plural = (n, word) => `${n} ${word}${n === 1 ? '' : 's'}`;
+  const repair = stats.repairs || stats.inserted
+    ? `the repair of non-conforming vertices made ${plural(stats.repairs, 'edge exchange')} and put ${plural(stats.inserted, 'interior point')} on the curve`
+    : 'no repair needed';
+  const smooth = stats.smoothed_edges ? `; the samples are sparse, so the curve that turns least was read: ${plural(stats.smoothed_edges, 'edge')} changed` : '';
+  return `${edges} edges, ${repair}${smooth}`;
+}
+
+// Loads example `id`, starts the step-through and waits for the answer with the stages: the
+// answer, and a reader of the caption shown.
+async function stepThrough(page, seen, id) {
+  await page.click(`button[data-example="${id}"]`);
+  await expectDrawnAsAnswered(page, seen);
+  await page.click('#stage-next');
+  const answer = await until(async () => {
+    const last = seen.exchanges.at(-1);
+    return last?.body.stages && last.request.points.length === makeExample(id, 1).points.length ? last.body : false;
+  }, `${id}: the stages asked for`);
+  await until(async () => /^1 of 5 · BC0/.test(await page.textContent('#stage-caption')), `${id}: step 1`);
+  return answer;
+}
+
+const edgeKey = (edges) => edges.map(([a, b]) => (a < b ? `${a} ${b}` : `${b} ${a}`)).sort().join(',');
+const curveEdges = (curve) => curve.indices.map((a, i, ix) => [a, ix[(i + 1) % ix.length]]);
+/** The other ends of `v`'s edges among `edges`, ascending. */
+const edgesAt = (edges, v) => edges.filter((e) => e.includes(v)).map(([a, b]) => (a === v ? b : a)).sort((x, y) => x - y);
+
 // ---- tests
 
 describe('page', () => {
@@ -45,6 +75,8 @@ describe('page', () => {
     const { page, seen } = await open();
     assert.match(await page.title(), /connect2d/);
     assert.ok(await page.locator('#empty-state').isVisible(), 'the empty state says what to do');
+    assert.ok(await page.locator('#panel-body').isVisible(), 'the controls are open on a wide screen');
+    assert.ok(await page.locator('#panel-toggle').isHidden(), 'with no toggle to fold them');
     assert.match(await page.locator('#empty-state').innerText(), /^No points yet\s+Click anywhere/);
     await until(async () => (await page.locator('#server-status').textContent()) === 'server ok', 'server status');
     assert.ok(await page.locator('#message').isHidden());
@@ -152,6 +184,8 @@ describe('page', () => {
       noisy: { mode: 'single', curves: 1, holes: 0, points: 90 },
       two: { mode: 'components', curves: 2, holes: 0 },
       hole: { mode: 'components', curves: 2, holes: 1, points: 72 },
+      nonconforming: { mode: 'single', curves: 1, holes: 0, points: 67 },
+      'sparse-spiral': { mode: 'single', curves: 1, holes: 0, points: 140 },
     };
     for (const [id, want] of Object.entries(expectations)) {
       await page.click(`button[data-example="${id}"]`);
@@ -165,6 +199,7 @@ describe('page', () => {
       assert.equal(r.drawn.curves.filter((c) => c.hole).length, want.holes, `${id}: holes`);
       assert.deepEqual(r.answer.uncovered, [], `${id}: every point on a curve`);
       if (want.points) assert.equal(r.sent.length, want.points, id);
+      if (want.mode === 'single') assert.equal(new Set(r.answer.curves[0].indices).size, r.sent.length, `${id}: the curve goes through every point`);
       const n = await numbers(page);
       assert.deepEqual([n.curves, n.closed, n.open], [String(want.curves), String(want.curves), '0'], id);
     }
@@ -207,12 +242,12 @@ describe('page', () => {
 
     // The stages are edge lists: with every toggle on, still no segment between the C's ends.
     const edges = 8 + 4 + 1;
-    for (const id of ['#show-stage-bc0', '#show-stage-enclosing', '#show-stage-inflated']) await page.check(id);
+    for (const id of ['#show-stage-bc0', '#show-stage-enclosing', '#show-stage-inflated', '#show-stage-sculptured']) await page.check(id);
     await until(async () => {
       if (!seen.exchanges.at(-1)?.request?.options?.stages) return false;
       const ds = await page.locator('#layer-stages path').evaluateAll((els) => els.map((e) => e.getAttribute('d')));
-      return ds.length === 3 && ds.every((d) => (d.match(/M/g) ?? []).length === edges);
-    }, 'three stages of 13 edges each');
+      return ds.length === 4 && ds.every((d) => (d.match(/M/g) ?? []).length === edges);
+    }, 'four stages of 13 edges each');
     await unpainted('stages');
     await page.screenshot({ path: path.join(OUT, 'curves.png') });
 
@@ -293,7 +328,7 @@ describe('page', () => {
     await page.close();
   });
 
-  test('stage toggles draw BC0, the enclosing and the inflated boundary from the answer', async () => {
+  test('stage toggles draw BC0, the enclosing, the inflated and the sculptured boundary from the answer', async () => {
     const { page, seen } = await open();
     await page.click('button[data-example="spiral"]');
     await expectDrawnAsAnswered(page, seen);
@@ -301,6 +336,7 @@ describe('page', () => {
       ['#show-stage-bc0', 'stage-bc0', 'boundary_complex'],
       ['#show-stage-enclosing', 'stage-enclosing', 'enclosing_boundary'],
       ['#show-stage-inflated', 'stage-inflated', 'inflated_boundary'],
+      ['#show-stage-sculptured', 'stage-sculptured', 'sculptured_boundary'],
     ]) {
       await page.check(id);
       const edges = await until(async () => {
@@ -327,37 +363,32 @@ describe('page', () => {
     const { page, seen } = await open();
     const caption = () => page.textContent('#stage-caption');
     const shownStages = () => page.locator('#layer-stages path').evaluateAll((els) => els.map((e) => [e.getAttribute('class'), (e.getAttribute('d').match(/M/g) ?? []).length]));
-    const key = (edges) => edges.map(([a, b]) => (a < b ? `${a} ${b}` : `${b} ${a}`)).sort().join(',');
     for (const id of ['slot', 'scattered']) {
-      await page.click(`button[data-example="${id}"]`);
-      await expectDrawnAsAnswered(page, seen);
-      await page.click('#stage-next');
-      const r = await until(async () => {
-        const last = seen.exchanges.at(-1);
-        return last?.body.stages && last.request.points.length === makeExample(id, 1).points.length ? last.body : false;
-      }, `${id}: the stages asked for`);
+      const r = await stepThrough(page, seen, id);
       const { stages, stats } = r;
       // The examples are there to show stages that differ: BC0 from the enclosing boundary, and
       // the inflated boundary from the final curve.
-      assert.notEqual(key(stages.boundary_complex), key(stages.enclosing_boundary), `${id}: BC0 and the enclosing boundary`);
-      const final = r.curves[0].indices.map((a, i, ix) => [a, ix[(i + 1) % ix.length]]);
-      assert.notEqual(key(stages.inflated_boundary), key(final), `${id}: the inflated boundary and the final curve`);
-      await until(async () => /^1 of 4 · BC0/.test(await caption()), `${id}: step 1`);
-      assert.equal(await caption(), `1 of 4 · BC0, the boundary complex: ${stages.boundary_complex.length} edges in ${stats.boundary_complex_components} component${stats.boundary_complex_components === 1 ? '' : 's'}`);
+      assert.notEqual(edgeKey(stages.boundary_complex), edgeKey(stages.enclosing_boundary), `${id}: BC0 and the enclosing boundary`);
+      const final = curveEdges(r.curves[0]);
+      assert.notEqual(edgeKey(stages.inflated_boundary), edgeKey(final), `${id}: the inflated boundary and the final curve`);
+      assert.equal(await caption(), `1 of 5 · BC0, the boundary complex: ${stages.boundary_complex.length} edges in ${stats.boundary_complex_components} component${stats.boundary_complex_components === 1 ? '' : 's'}`);
       assert.deepEqual(await shownStages(), [['stage stage-bc0', stages.boundary_complex.length]]);
       assert.ok(await page.evaluate(() => document.getElementById('canvas').classList.contains('stepping')), 'the curve is faint');
       await page.click('#stage-next');
-      assert.match(await caption(), new RegExp(`^2 of 4 · Enclosing boundary: ${stages.enclosing_boundary.length} edges around ${stats.enclosing_triangles} triangles`));
+      assert.match(await caption(), new RegExp(`^2 of 5 · Enclosing boundary: ${stages.enclosing_boundary.length} edges around ${stats.enclosing_triangles} triangles`));
       assert.deepEqual(await shownStages(), [['stage stage-enclosing', stages.enclosing_boundary.length]]);
       await page.click('#stage-next');
-      assert.match(await caption(), new RegExp(`^3 of 4 · Inflated boundary: ${stages.inflated_boundary.length} edges, ${stats.inflated_triangles} triangles? added by inflating$`));
+      assert.match(await caption(), new RegExp(`^3 of 5 · Inflated boundary: ${stages.inflated_boundary.length} edges, ${stats.inflated_triangles} triangles? added by inflating$`));
       assert.deepEqual(await shownStages(), [['stage stage-inflated', stages.inflated_boundary.length]]);
       await page.click('#stage-next');
-      assert.match(await caption(), new RegExp(`^4 of 4 · Final curve: ${final.length} edges after sculpturing away ${stats.sculptured_triangles} triangles`));
+      assert.match(await caption(), new RegExp(`^4 of 5 · Sculptured boundary: ${stages.sculptured_boundary.length} edges after sculpturing away ${stats.sculptured_triangles} triangles?`));
+      assert.deepEqual(await shownStages(), [['stage stage-sculptured', stages.sculptured_boundary.length]]);
+      await page.click('#stage-next');
+      assert.equal(await caption(), `5 of 5 · Final curve: ${finalCaption(final.length, stats)}`);
       assert.deepEqual(await shownStages(), []);
       assert.equal(await page.textContent('#stage-next'), 'Done');
       await page.click('#stage-prev');
-      assert.match(await caption(), /^3 of 4/);
+      assert.match(await caption(), /^4 of 5/);
       await page.screenshot({ path: path.join(OUT, `stage-${id}.png`) });
       await page.click('#stage-next');
       await page.click('#stage-next');
@@ -371,7 +402,53 @@ describe('page', () => {
     await until(async () => /the same as the next stage here/.test(await caption()), 'the circle\'s BC0 said to equal the next stage');
     await page.click('#stage-next');
     await page.click('#stage-next');
-    assert.match(await caption(), /the same as the final curve here/);
+    await page.click('#stage-next');
+    assert.match(await caption(), /^4 of 5 · Sculptured boundary: .*\(the same as the final curve here\)$/);
+    await expectClean(page, seen);
+    await page.close();
+  });
+
+  test('the non-conforming vertex example: BC0 passes a vertex twice, the final curve once', async () => {
+    const { page, seen } = await open();
+    const r = await stepThrough(page, seen, 'nonconforming');
+    const { stages, stats } = r;
+    const final = curveEdges(r.curves[0]);
+    // The vertex of the paper's figure 8: four BC0 edges, two umbrellas on the enclosing
+    // boundary, made manifold by inflating; on the final curve two edges, not those of BC0.
+    const v = r.curves[0].indices.find((i) => edgesAt(stages.boundary_complex, i).length === 4);
+    assert.notEqual(v, undefined, 'a vertex with four BC0 edges');
+    assert.equal(edgesAt(stages.enclosing_boundary, v).length, 4, 'it does not conform on the enclosing boundary');
+    assert.equal(edgesAt(stages.inflated_boundary, v).length, 2, 'inflating made it manifold');
+    assert.ok(stats.inflated_triangles >= 1);
+    assert.equal(edgesAt(final, v).length, 2);
+    assert.notDeepEqual(edgesAt(final, v), edgesAt(stages.boundary_complex, v));
+    // Step 1 draws BC0's four segments at that vertex.
+    const at = await displayOf(page, makeExample('nonconforming', 1).points[v]);
+    const d = await page.locator('#layer-stages path.stage-bc0').getAttribute('d');
+    const ends = [...d.matchAll(/[ML](-?[\d.]+) (-?[\d.]+)/g)].map((m) => [Number(m[1]), Number(m[2])]);
+    assert.equal(ends.filter((p) => close(p[0], at[0]) && close(p[1], at[1])).length, 4, 'four BC0 segments end at the vertex');
+    for (let k = 0; k < 4; ++k) await page.click('#stage-next');
+    assert.equal(await page.textContent('#stage-caption'), `5 of 5 · Final curve: ${finalCaption(final.length, stats)}`);
+    await page.screenshot({ path: path.join(OUT, 'stage-nonconforming.png') });
+    await expectClean(page, seen);
+    await page.close();
+  });
+
+  test('the sparse spiral: the smooth reading changes the sculptured boundary, and the last step says so', async () => {
+    const { page, seen } = await open();
+    const r = await stepThrough(page, seen, 'sparse-spiral');
+    const { stages, stats } = r;
+    assert.ok(stats.smoothed_edges > 0, `smoothed edges: ${stats.smoothed_edges}`);
+    assert.equal(r.curves[0].indices.length, 140, 'one curve through all points');
+    const final = curveEdges(r.curves[0]);
+    assert.notEqual(edgeKey(stages.sculptured_boundary), edgeKey(final), 'the sculptured boundary is not the final curve');
+    for (let k = 0; k < 3; ++k) await page.click('#stage-next');
+    assert.match(await page.textContent('#stage-caption'), /^4 of 5 · Sculptured boundary: \d+ edges after sculpturing away \d+ triangles$/);
+    await page.click('#stage-next');
+    const caption = await page.textContent('#stage-caption');
+    assert.match(caption, new RegExp(`the samples are sparse, so the curve that turns least was read: ${stats.smoothed_edges} edges changed$`));
+    assert.equal(caption, `5 of 5 · Final curve: ${finalCaption(final.length, stats)}`);
+    await page.screenshot({ path: path.join(OUT, 'stage-sparse-spiral.png') });
     await expectClean(page, seen);
     await page.close();
   });

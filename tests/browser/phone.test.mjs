@@ -1,5 +1,5 @@
 // The page on a phone (390 x 844 CSS px, touch): the drawing near the top and nothing wider than
-// the screen; a tap adds a point, a finger on a point drags it and holding it deletes it, two
+// the screen, the controls folded under a toggle below it; a tap adds a point, a finger on a point drags it and holding it deletes it, two
 // fingers zoom, and a swipe that starts beside the points scrolls the page. Touches are sent as
 // the touchscreen sends them (Chromium's DevTools input), which scroll the page as a finger does.
 // How to run: see harness.mjs.
@@ -65,6 +65,7 @@ describe('the page on a phone', () => {
     assert.ok(layout.drawing.height > 300 && layout.drawing.bottom < PHONE.height, `drawing ${JSON.stringify(layout.drawing)}`);
     assert.ok(layout.drawing.left >= 0 && layout.drawing.right <= PHONE.width);
     assert.notEqual(layout.help, 'none', 'the help speaks of taps');
+    await page.tap('#panel-toggle');
     await page.tap('button[data-example="hole"]');
     await expectDrawnAsAnswered(page, seen);
     assert.ok((await page.evaluate(() => document.documentElement.scrollWidth)) <= PHONE.width, 'still no wider with a result');
@@ -75,8 +76,51 @@ describe('the page on a phone', () => {
     await page.close();
   });
 
+  test('the controls are folded under a toggle, which opens and closes them by touch and by keyboard', async () => {
+    const { page, seen } = await open();
+    const toggle = page.locator('#panel-toggle');
+    const state = () => page.evaluate(() => {
+      const body = document.getElementById('panel-body');
+      return {
+        expanded: document.getElementById('panel-toggle').getAttribute('aria-expanded'),
+        shown: body.getClientRects().length > 0,
+        width: document.documentElement.scrollWidth,
+      };
+    });
+    assert.equal(await toggle.getAttribute('aria-controls'), 'panel-body');
+    assert.match(await toggle.innerText(), /^Controls/, 'the toggle says what it opens');
+    assert.deepEqual(await state(), { expanded: 'false', shown: false, width: PHONE.width }, 'folded at first');
+    assert.ok(await page.locator('button[data-example="hole"]').isHidden(), 'the examples folded away');
+    // Under the drawing and its numbers, as wide as the screen allows.
+    const box = await toggle.boundingBox();
+    const drawingBox = await canvasBox(page);
+    assert.ok(box.y > drawingBox.y + drawingBox.height, `the toggle at ${box.y}, under the drawing`);
+    assert.ok(box.x >= 0 && box.x + box.width <= PHONE.width && box.height >= 44, `toggle ${JSON.stringify(box)}`);
+
+    await page.tap('#panel-toggle');
+    assert.deepEqual(await state(), { expanded: 'true', shown: true, width: PHONE.width }, 'opened by a tap');
+    await page.tap('button[data-example="hole"]');
+    await expectDrawnAsAnswered(page, seen);
+    assert.equal((await state()).width, PHONE.width, 'nothing wider than the screen, open and with a result');
+    await page.screenshot({ path: path.join(OUT, 'phone-controls.png'), fullPage: true });
+    await page.tap('#panel-toggle');
+    assert.deepEqual(await state(), { expanded: 'false', shown: false, width: PHONE.width }, 'closed by a tap');
+
+    // The keyboard: the toggle is a button, so Tab reaches it and Enter and Space work it.
+    await toggle.focus();
+    await page.keyboard.press('Enter');
+    assert.equal((await state()).expanded, 'true', 'opened by Enter');
+    await page.keyboard.press('Space');
+    assert.equal((await state()).expanded, 'false', 'closed by Space');
+    await expectClean(page, seen);
+    await page.close();
+  });
+
   test('taps add points where tapped, and a swipe beside them scrolls the page', async () => {
     const { page, seen } = await open();
+    // The controls open, so that the page is longer than the screen.
+    await page.tap('#panel-toggle');
+    await page.evaluate(() => window.scrollTo(0, 0));
     const taps = await tapPentagon(page);
     const r = await expectDrawnAsAnswered(page, seen);
     assert.equal(r.sent.length, 5);
@@ -117,6 +161,7 @@ describe('the page on a phone', () => {
     }, 'the held point deleted');
     assert.ok(!after.sent.some((p) => p[0] === moved.sent[0][0] && p[1] === moved.sent[0][1]));
     assert.deepEqual(after.sent, moved.sent.slice(1), 'only the held point');
+    await page.tap('#panel-toggle');
     await page.tap('#undo');
     await until(async () => (await expectDrawnAsAnswered(page, seen)).sent.length === 5, 'undone');
     await expectClean(page, seen);
