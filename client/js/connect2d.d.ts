@@ -10,7 +10,10 @@ export type PointLike = readonly [number, number] | Float64Array | Float32Array 
  */
 export type Points = ReadonlyArray<PointLike> | { readonly x: ArrayLike<number>; readonly y: ArrayLike<number> };
 
-/** The codes this client sets itself; any other code is the server's error.code. */
+/**
+ * The codes this client sets itself; any other code is the server's error.code. timeout and
+ * aborted are the codes of a StopError, the others those of a Connect2DError.
+ */
 export type ClientErrorCode =
   | 'network_error'
   | 'timeout'
@@ -21,14 +24,17 @@ export type ClientErrorCode =
   | 'invalid_parameter'
   | 'invalid_image';
 
+/**
+ * Every failure but a stop (see StopError): a request the server rejected, a server that could
+ * not be reached, an answer that is not what the API promises, input rejected before sending.
+ */
 export class Connect2DError extends Error {
   constructor(
     message: string,
     init?: { status?: number; code?: string; details?: Record<string, unknown>; retryAfter?: number; cause?: unknown },
   );
-  /** AbortError for code aborted and TimeoutError for code timeout, as fetch names them; Connect2DError otherwise. */
-  readonly name: 'Connect2DError' | 'AbortError' | 'TimeoutError';
-  /** HTTP status; 0 when no answer came (network error, timeout, abort) or the input was rejected before sending. */
+  readonly name: 'Connect2DError';
+  /** HTTP status; 0 when no answer came (network error) or the input was rejected before sending. */
   status: number;
   /** The server's error.code (unauthorized, parse_error, too_many_points, collinear, queue_full, ...) or a ClientErrorCode. */
   code: ClientErrorCode | (string & {});
@@ -37,6 +43,17 @@ export class Connect2DError extends Error {
   /** Seconds the server asked to wait (Retry-After), when it said. */
   retryAfter?: number;
 }
+
+/**
+ * How a call stopped by its signal or its deadline rejects: as fetch does, with a DOMException
+ * (`e instanceof DOMException`) named AbortError when the signal aborted, TimeoutError when
+ * timeoutMs passed or the signal came from AbortSignal.timeout(). `code` is the client's code in
+ * place of DOMException's legacy number, `cause` the signal's reason.
+ */
+export type StopError = Omit<DOMException, 'name' | 'code'> & { readonly cause?: unknown } & (
+  | { readonly name: 'AbortError'; readonly code: 'aborted' }
+  | { readonly name: 'TimeoutError'; readonly code: 'timeout' }
+);
 
 export interface ClientSettings {
   /** The daemon's origin, e.g. "http://127.0.0.1:8080"; '' (the default) for the page's own origin. */
@@ -140,7 +157,7 @@ export interface Stats {
   distinct_points: number;
   /** The Delaunay engine used, and why auto chose it or left the other. */
   engine: 'subdiv2d' | 'cgal';
-  fallback_reason: string;
+  fallback_reason?: string;
   triangles: number;
   hull_points: number;
   delaunay_flips: number;

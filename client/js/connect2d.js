@@ -30,8 +30,9 @@ const BACKOFF_BASE_MS = 200;
 const BACKOFF_MAX_MS = 5000;
 
 /**
- * Every failure of this module: rejected requests, unreachable servers, timeouts, aborts, answers
- * that are not what the API promises, and input rejected before sending.
+ * Every failure of this module but aborts and timeouts (see stop_error()): rejected requests,
+ * unreachable servers, answers that are not what the API promises, and input rejected before
+ * sending.
  */
 export class Connect2DError extends Error {
   /**
@@ -40,12 +41,10 @@ export class Connect2DError extends Error {
    */
   constructor(message, { status = 0, code = BAD_RESPONSE, details = {}, retryAfter, cause } = {}) {
     super(message, cause === undefined ? undefined : { cause });
-    // As fetch names its own: code aborted is an AbortError and code timeout a TimeoutError, so
-    // that the usual e.name checks work; every one is still a Connect2DError.
-    this.name = code === ABORTED ? 'AbortError' : code === TIMEOUT ? 'TimeoutError' : 'Connect2DError';
-    /** HTTP status; 0 when no answer came (network error, timeout, abort) or the input was rejected here. */
+    this.name = 'Connect2DError';
+    /** HTTP status; 0 when no answer came (network error) or the input was rejected here. */
     this.status = status;
-    /** The server's error.code, or network_error, timeout, aborted, bad_response, invalid_points, invalid_option, invalid_parameter. */
+    /** The server's error.code, or network_error, bad_response, invalid_points, invalid_option, invalid_parameter, invalid_image. */
     this.code = code;
     /** The server's error.details (e.g. field, index, limits); for input rejected here, field and index. */
     this.details = details;
@@ -85,10 +84,15 @@ function invalid_points(message, details) {
   return new Connect2DError(message, { code: 'invalid_points', details });
 }
 
-function check_coordinate(v, field, index) {
+/**
+ * Throws invalid_points unless `v` is a finite number. The field, `${array}[${index}]${member}`, is
+ * built only on failure: a string per coordinate took several times as long as the check itself.
+ */
+function check_coordinate(v, array, index, member) {
   // NaN and Infinity would be sent as null by JSON.stringify, which the server then reports as a
   // type error far from the cause; a string number would be accepted by nobody.
   if (typeof v !== 'number' || !Number.isFinite(v)) {
+    const field = `${array}[${index}]${member}`;
     throw invalid_points(`${field} is ${describe(v)}; coordinates must be finite numbers`, { field, index });
   }
 }
@@ -103,42 +107,45 @@ function describe(v) {
 }
 
 /**
- * The JSON members of a request for `points` ({points} or {x, y}), after checking every
- * coordinate, pausing for the event loop every SLICE points (see pause()). Throws Connect2DError
- * with code invalid_points and details {field, index}, or the caller's abort.
+ * The JSON members of a request for `points` ({points} or {x, y}, arrays or typed arrays), after
+ * checking every coordinate in slices (see in_slices()). Throws Connect2DError with code
+ * invalid_points and details {field, index}, or the caller's abort.
  * @param {unknown} points
  * @param {AbortSignal} [signal]
  */
 async function points_body(points, signal) {
   if (Array.isArray(points)) {
     let pairs = true;
-    for (let i = 0; i < points.length; ++i) {
-      if (i % SLICE === SLICE - 1) await pause(signal);
-      const p = points[i];
-      if (is_list(p)) {
-        // A typed array pair would be written by JSON.stringify as an object.
-        if (!Array.isArray(p)) pairs = false;
-        if (p.length !== 2) throw invalid_points(`points[${i}] has ${p.length} numbers; a point is [x, y]`, { field: `points[${i}]`, index: i });
-        check_coordinate(p[0], `points[${i}][0]`, i);
-        check_coordinate(p[1], `points[${i}][1]`, i);
-      } else if (p !== null && typeof p === 'object') {
-        pairs = false;
-        check_coordinate(p.x, `points[${i}].x`, i);
-        check_coordinate(p.y, `points[${i}].y`, i);
-      } else {
-        throw invalid_points(`points[${i}] is ${describe(p)}; a point is [x, y] or {x, y}`, { field: `points[${i}]`, index: i });
+    await in_slices(points.length, signal, (from, to) => {
+      for (let i = from; i < to; ++i) {
+        const p = points[i];
+        if (is_list(p)) {
+          // A typed array pair would be written by JSON.stringify as an object.
+          if (!Array.isArray(p)) pairs = false;
+          if (p.length !== 2) throw invalid_points(`points[${i}] has ${p.length} numbers; a point is [x, y]`, { field: `points[${i}]`, index: i });
+          check_coordinate(p[0], 'points', i, '[0]');
+          check_coordinate(p[1], 'points', i, '[1]');
+        } else if (p !== null && typeof p === 'object') {
+          pairs = false;
+          check_coordinate(p.x, 'points', i, '.x');
+          check_coordinate(p.y, 'points', i, '.y');
+        } else {
+          throw invalid_points(`points[${i}] is ${describe(p)}; a point is [x, y] or {x, y}`, { field: `points[${i}]`, index: i });
+        }
       }
-    }
+    });
     if (pairs) return { points };
     // Objects (and a mix, and typed array pairs) travel as two arrays: fewer bytes than
     // [[x, y], ...], and the server does not know the {x, y} form.
     const x = new Array(points.length);
     const y = new Array(points.length);
-    for (let i = 0; i < points.length; ++i) {
-      const p = points[i];
-      x[i] = is_list(p) ? p[0] : p.x;
-      y[i] = is_list(p) ? p[1] : p.y;
-    }
+    await in_slices(points.length, signal, (from, to) => {
+      for (let i = from; i < to; ++i) {
+        const p = points[i];
+        x[i] = is_list(p) ? p[0] : p.x;
+        y[i] = is_list(p) ? p[1] : p.y;
+      }
+    });
     return { x, y };
   }
   if (points !== null && typeof points === 'object' && !ArrayBuffer.isView(points)) {
@@ -149,13 +156,14 @@ async function points_body(points, signal) {
     if (x.length !== y.length) {
       throw invalid_points(`x has ${x.length} numbers and y has ${y.length}; they must be as many`, { field: 'y' });
     }
-    for (let i = 0; i < x.length; ++i) {
-      if (i % SLICE === SLICE - 1) await pause(signal);
-      check_coordinate(x[i], `x[${i}]`, i);
-      check_coordinate(y[i], `y[${i}]`, i);
-    }
-    // JSON.stringify writes a typed array as an object with numbered keys.
-    return { x: Array.isArray(x) ? x : Array.from(x), y: Array.isArray(y) ? y : Array.from(y) };
+    await in_slices(x.length, signal, (from, to) => {
+      for (let i = from; i < to; ++i) {
+        check_coordinate(x[i], 'x', i, '');
+        check_coordinate(y[i], 'y', i, '');
+      }
+    });
+    // Typed arrays as they are: request_json() writes them as JSON arrays.
+    return { x, y };
   }
   throw invalid_points(`points is ${describe(points)}; expected [[x, y], ...], [{x, y}, ...] or {x: [...], y: [...]}`, {
     field: 'points',
@@ -384,6 +392,23 @@ function error_from_answer(res, text) {
 }
 
 /**
+ * The rejection of a call stopped by the caller's signal (code aborted) or by a deadline (code
+ * timeout): as fetch rejects, a DOMException named AbortError or TimeoutError, so that code
+ * written for fetch (`e instanceof DOMException && e.name === 'AbortError'`) handles it. `code`
+ * is the client's code, as on a Connect2DError, in place of DOMException's legacy number.
+ * @param {typeof ABORTED | typeof TIMEOUT} code
+ * @param {string} message
+ * @param {unknown} [cause]
+ */
+function stop_error(code, message, cause) {
+  // The name as the second argument: not every browser takes DOMException's options object.
+  const e = new DOMException(message, code === TIMEOUT ? 'TimeoutError' : 'AbortError');
+  Object.defineProperty(e, 'code', { value: code, enumerable: true, configurable: true });
+  if (cause !== undefined) Object.defineProperty(e, 'cause', { value: cause, writable: true, configurable: true });
+  return e;
+}
+
+/**
  * The error for a call stopped by the caller's signal: code timeout when the signal says it timed
  * out (AbortSignal.timeout() aborts with a TimeoutError), aborted otherwise.
  * @param {AbortSignal | undefined} signal
@@ -392,20 +417,17 @@ function error_from_answer(res, text) {
  */
 function aborted_error(signal, message, cause) {
   const reason = signal?.reason ?? cause;
-  if (reason?.name === 'TimeoutError') {
-    return new Connect2DError(`${message}: its signal timed out`, { code: TIMEOUT, cause: reason });
-  }
-  return new Connect2DError(message, { code: ABORTED, cause: reason });
+  if (reason?.name === 'TimeoutError') return stop_error(TIMEOUT, `${message}: its signal timed out`, reason);
+  return stop_error(ABORTED, message, reason);
 }
 
 /**
- * Lets the event loop run (an abort, a timer) between slices of long synchronous work, then
- * stops with the caller's abort if one came. A message channel does not have the 4 ms minimum
- * of nested timers in browsers.
- * @param {AbortSignal | undefined} signal
+ * Resolves on a later turn of the event loop, so that an abort or a timer can run between slices
+ * of long synchronous work. A message channel does not have the 4 ms minimum of nested timers in
+ * browsers.
  */
-async function pause(signal) {
-  await new Promise((resolve) => {
+function next_turn() {
+  return new Promise((resolve) => {
     if (typeof MessageChannel === 'function') {
       const channel = new MessageChannel();
       channel.port1.onmessage = () => {
@@ -417,16 +439,38 @@ async function pause(signal) {
       setTimeout(resolve, 0);
     }
   });
-  if (signal?.aborted) throw aborted_error(signal, 'the request was aborted before it was sent');
 }
 
-// Points checked or written per slice before the event loop gets a turn.
-const SLICE = 8192;
+// Points checked or written per slice, and the time after which the event loop gets a turn. The
+// clock decides, not a count of points: a slow phone and a fast desktop both answer an abort (or
+// a click) within a few milliseconds, and a small point set is handled without any pause.
+const SLICE = 1024;
+const TURN_MS = 4;
 
 /**
- * JSON.stringify(request), in slices of SLICE points with pause() between them, so that a large
- * point set can be aborted while it is being written. `request` holds the point members first
- * (points, or x and y), then anything else; the text is the one JSON.stringify gives.
+ * Runs work(from, to) over [0, count) in slices of SLICE, lets the event loop run (next_turn())
+ * whenever TURN_MS have passed since it last did, and stops with the caller's abort, which is
+ * checked after every slice: one given right after the call is seen without waiting for a turn.
+ * @param {number} count
+ * @param {AbortSignal | undefined} signal
+ * @param {(from: number, to: number) => void} work
+ */
+async function in_slices(count, signal, work) {
+  let since = performance.now();
+  for (let from = 0; from < count; from += SLICE) {
+    work(from, Math.min(count, from + SLICE));
+    if (performance.now() - since >= TURN_MS) {
+      await next_turn();
+      since = performance.now();
+    }
+    if (signal?.aborted) throw aborted_error(signal, 'the request was aborted before it was sent');
+  }
+}
+
+/**
+ * JSON.stringify(request), writing the point members (points, or x and y) in slices (see
+ * in_slices()), so that a large point set can be aborted while it is being written. A typed
+ * array is written as a JSON array, not as the object with numbered keys JSON.stringify gives.
  * @param {Record<string, unknown>} request
  * @param {AbortSignal | undefined} signal
  */
@@ -434,12 +478,11 @@ async function request_json(request, signal) {
   const parts = [];
   for (const [key, value] of Object.entries(request)) {
     const member = `${JSON.stringify(key)}:`;
-    if ((key === 'points' || key === 'x' || key === 'y') && Array.isArray(value) && value.length > SLICE) {
+    if ((key === 'points' || key === 'x' || key === 'y') && is_list(value)) {
       const slices = [];
-      for (let from = 0; from < value.length; from += SLICE) {
-        slices.push(JSON.stringify(value.slice(from, from + SLICE)).slice(1, -1));
-        await pause(signal);
-      }
+      await in_slices(value.length, signal, (from, to) => {
+        slices.push(JSON.stringify(Array.prototype.slice.call(value, from, to)).slice(1, -1));
+      });
       parts.push(`${member}[${slices.join(',')}]`);
     } else {
       parts.push(member + JSON.stringify(value));
@@ -486,7 +529,7 @@ async function call(settings, request) {
 
   const stopped = (cause) => {
     if (why === TIMEOUT) {
-      return new Connect2DError(`no answer from ${url} within ${settings.timeoutMs} ms`, { code: TIMEOUT, cause });
+      return stop_error(TIMEOUT, `no answer from ${url} within ${settings.timeoutMs} ms`, cause);
     }
     return aborted_error(user_signal, 'the request was aborted', cause);
   };

@@ -27,6 +27,12 @@ function members(name) {
   return [...new Set([...body.matchAll(/^ {2}(\w+)\??[:(]/gm)].map((m) => m[1]))];
 }
 
+/** The members of an interface declared optional (`name?:`). */
+function optionalMembers(name) {
+  const body = interfaceBody(name).replace(/\/\*\*[\s\S]*?\*\//g, '');
+  return [...body.matchAll(/^ {2}(\w+)\?:/gm)].map((m) => m[1]);
+}
+
 /** The string literals of the union type of member `member` in interface `name`. */
 function unionOf(name, member) {
   const line = new RegExp(`^ {2}${member}\\??: (.*);$`, 'm').exec(interfaceBody(name));
@@ -106,6 +112,25 @@ test('the module accepts every declared option, parameter and setting', async ()
   assert.equal(calls.length, 4);
   const query = new URL(calls[2].url).searchParams;
   assert.deepEqual(sorted(query.keys()), sorted(Object.keys(params).filter((k) => k !== 'signal')));
+});
+
+test('Stats and StageTimes declare the members of the daemon\'s stats, and format geojson gives a FeatureCollection', async () => {
+  const client = connect2d.createClient({ baseUrl: daemon.url, retries: 0 });
+  const ring = Array.from({ length: 40 }, (_, i) => [Math.cos(i / 6.4) * (3 + (i % 3) * 0.1), Math.sin(i / 6.4) * 2]);
+  const { stats } = await client.reconstruct(ring);
+  // Members the server leaves out at times (fallback_reason when auto did not fall back, times_ms
+  // with times false) are optional; every other one is in every answer.
+  const keys = Object.keys(stats);
+  const optional = optionalMembers('Stats');
+  assert.deepEqual(sorted(keys.filter((k) => !optional.includes(k))), sorted(members('Stats').filter((k) => !optional.includes(k))));
+  for (const k of keys) assert.ok(members('Stats').includes(k), `stats.${k} is declared`);
+  assert.deepEqual(sorted(Object.keys(stats.times_ms)), sorted(members('StageTimes')));
+  assert.ok(members('Stats').includes('smoothed_edges'));
+  assert.equal(typeof stats.smoothed_edges, 'number');
+
+  const geo = await client.reconstruct(ring, { format: 'geojson' });
+  assert.equal(geo.type, 'FeatureCollection');
+  assert.deepEqual(sorted(Object.keys(geo)), sorted(members('FeatureCollection')));
 });
 
 test('noise is "auto", "off" or a positive number, and goes in the body as given', async () => {

@@ -5,7 +5,7 @@ import { test } from 'node:test';
 import assert from 'node:assert/strict';
 import { createServer } from 'node:http';
 
-import { Connect2DError, createClient, reconstruct } from '../../client/js/connect2d.js';
+import { Connect2DError, createClient, reconstruct, reconstructImage } from '../../client/js/connect2d.js';
 
 const square = [[0, 0], [1, 0], [1, 1], [0, 1]];
 const ANSWER = { curves: [{ closed: true, indices: [0, 1, 2, 3] }], uncovered: [], duplicates: [], stats: {} };
@@ -43,6 +43,23 @@ const busy = (retryAfter) => json(503, { error: { code: 'queue_full', message: '
   retryAfter === undefined ? {} : { 'Retry-After': String(retryAfter) });
 const silent = () => {};
 
+/**
+ * A call stopped by its signal or a deadline rejects as fetch does: with a DOMException named
+ * AbortError or TimeoutError (no Connect2DError), whose code is the client's aborted or timeout.
+ */
+function isStopped(name, check = () => {}) {
+  return (e) => {
+    assert.ok(e instanceof DOMException, `expected a DOMException, got ${e}`);
+    assert.ok(!(e instanceof Connect2DError));
+    assert.equal(e.name, name, e.message);
+    assert.equal(e.code, name === 'AbortError' ? 'aborted' : 'timeout');
+    check(e);
+    return true;
+  };
+}
+const isAbort = (check) => isStopped('AbortError', check);
+const isTimeout = (check) => isStopped('TimeoutError', check);
+
 function isError(code, status, check = () => {}) {
   return (e) => {
     assert.ok(e instanceof Connect2DError, `expected a Connect2DError, got ${e}`);
@@ -61,7 +78,7 @@ test('a server that never answers gives code "timeout" and the fetch is aborted'
     return globalThis.fetch(url, init);
   };
   const client = createClient({ baseUrl: server.url, timeoutMs: 500, fetch });
-  await assert.rejects(client.reconstruct(square), isError('timeout', 0));
+  await assert.rejects(client.reconstruct(square), isTimeout());
   assert.equal(signals.length, 1, 'a timeout is not retried');
   assert.equal(signals[0].aborted, true, 'the fetch was aborted, not left running');
   // How far the request got in 500 ms depends on the machine; if it arrived, its connection is
@@ -79,7 +96,7 @@ test('the timeout also covers an answer whose body never ends', async () => {
       init.signal.addEventListener('abort', () => controller.error(init.signal.reason));
     },
   }), { status: 200, headers: { 'Content-Type': 'application/json' } });
-  await assert.rejects(reconstruct(square, { baseUrl: 'http://unused.invalid', timeoutMs: 200, fetch }), isError('timeout', 0));
+  await assert.rejects(reconstruct(square, { baseUrl: 'http://unused.invalid', timeoutMs: 200, fetch }), isTimeout());
 });
 
 test('a real answer whose body stalls times out too', async (t) => {
@@ -87,7 +104,7 @@ test('a real answer whose body stalls times out too', async (t) => {
     res.writeHead(200, { 'Content-Type': 'application/json', 'Content-Length': '1000' });
     res.write('{"curves": [');
   });
-  await assert.rejects(reconstruct(square, { baseUrl: server.url, timeoutMs: 500 }), isError('timeout', 0));
+  await assert.rejects(reconstruct(square, { baseUrl: server.url, timeoutMs: 500 }), isTimeout());
 });
 
 test('503 with Retry-After is retried until it succeeds', async (t) => {
@@ -181,10 +198,10 @@ test('a signal aborts a request in flight, and an aborted signal sends nothing',
   const pending = client.reconstruct(square, { signal: controller.signal });
   await waitFor(() => server.requests.length === 1);
   controller.abort();
-  await assert.rejects(pending, isError('aborted', 0));
+  await assert.rejects(pending, isAbort());
   await waitFor(() => server.requests[0].closed);
 
-  await assert.rejects(client.reconstruct(square, { signal: AbortSignal.abort() }), isError('aborted', 0));
+  await assert.rejects(client.reconstruct(square, { signal: AbortSignal.abort() }), isAbort());
   assert.equal(server.requests.length, 1);
 });
 
@@ -195,7 +212,7 @@ test('a signal also ends the wait between retries', async (t) => {
   await waitFor(() => server.requests.length === 1);
   // The client now waits 60 s before retrying; the abort must end that wait.
   setTimeout(() => controller.abort(), 50);
-  await assert.rejects(pending, isError('aborted', 0));
+  await assert.rejects(pending, isAbort());
   assert.equal(server.requests.length, 1);
 });
 
@@ -227,35 +244,134 @@ test('retries: 0 makes exactly one attempt', async (t) => {
   assert.equal(server.requests.length, 1);
 });
 
-test('aborts are AbortErrors and timeouts TimeoutErrors, as fetch names them, AbortSignal.timeout() included', async (t) => {
+test('aborts reject with a DOMException named AbortError, deadlines with one named TimeoutError, as fetch does', async (t) => {
   const server = await fakeServer(t, silent);
   const controller = new AbortController();
   const pending = createClient({ baseUrl: server.url, timeoutMs: 0 }).reconstruct(square, { signal: controller.signal });
   await waitFor(() => server.requests.length === 1);
-  controller.abort();
-  await assert.rejects(pending, isError('aborted', 0, (e) => assert.equal(e.name, 'AbortError')));
+  const reason = new Error('the user left the page');
+  controller.abort(reason);
+  // The signal's reason is kept as the cause, as code that aborts with a reason expects to find it.
+  await assert.rejects(pending, isAbort((e) => assert.equal(e.cause, reason)));
   await assert.rejects(createClient({ baseUrl: server.url, timeoutMs: 100 }).reconstruct(square),
-    isError('timeout', 0, (e) => assert.equal(e.name, 'TimeoutError')));
+    isTimeout((e) => assert.match(e.message, /within 100 ms/)));
   await assert.rejects(createClient({ baseUrl: server.url, timeoutMs: 0 }).reconstruct(square, { signal: AbortSignal.timeout(100) }),
-    isError('timeout', 0, (e) => assert.equal(e.name, 'TimeoutError')));
-  await assert.rejects(createClient({ baseUrl: server.url }).reconstruct(square, { signal: AbortSignal.abort() }),
-    isError('aborted', 0, (e) => assert.equal(e.name, 'AbortError')));
-  await assert.rejects(reconstruct(square, { baseUrl: server.url, timeoutMs: 50 }), (e) => e.name === 'TimeoutError');
+    isTimeout((e) => assert.equal(e.cause.name, 'TimeoutError')));
+  await assert.rejects(createClient({ baseUrl: server.url }).reconstruct(square, { signal: AbortSignal.abort() }), isAbort());
+  await assert.rejects(reconstruct(square, { baseUrl: server.url, timeoutMs: 50 }), isTimeout());
+  await assert.rejects(createClient({ baseUrl: server.url }).health({ signal: AbortSignal.abort() }), isAbort());
+  // The image endpoint stops the same way.
+  await assert.rejects(createClient({ baseUrl: server.url, timeoutMs: 100 }).reconstructImage(new Uint8Array(8)), isTimeout());
 });
 
-test('a large point set can be aborted while it is checked and written, before anything is sent', async () => {
-  const points = Array.from({ length: 200000 }, (_, i) => [Math.cos(i), Math.sin(i) + i * 1e-6]);
+/** `n` points on a spiral, as [x, y] pairs. */
+const spiral = (n) => Array.from({ length: n }, (_, i) => [Math.cos(i / 50) * (1 + i / 100), Math.sin(i / 50) * (1 + i / 100)]);
+
+test('50,000 points: an abort 50 ms after the call rejects at once, while they are checked, written or sent', async () => {
+  // A fetch that, as a browser's, does its work off the event loop: what is measured is the
+  // client's own checking and writing. It ends with its signal, as fetch does.
+  let sent_at;
+  const pending_fetch = (url, init) => {
+    sent_at = performance.now();
+    return new Promise((resolve, reject) => init.signal.addEventListener('abort', () => reject(init.signal.reason)));
+  };
+  const answering = async () => new Response(JSON.stringify(ANSWER), { status: 200 });
+  const client = createClient({ baseUrl: 'http://127.0.0.1:1', timeoutMs: 0, fetch: pending_fetch });
+  for (const [form, points] of [['[x, y]', spiral(50000)], ['{x, y}', spiral(50000).map(([x, y]) => ({ x, y }))]]) {
+    // Measured on a second call, as a page makes it: the first one also pays for compiling the
+    // client and for moving the freshly made points out of the young heap.
+    await createClient({ fetch: answering }).reconstruct(points);
+    // The longest the event loop waited for a turn while the call ran.
+    let longest = 0;
+    let last = performance.now();
+    const ticker = setInterval(() => {
+      const now = performance.now();
+      longest = Math.max(longest, now - last);
+      last = now;
+    }, 1);
+    const controller = new AbortController();
+    sent_at = undefined;
+    const start = performance.now();
+    const pending = client.reconstruct(points, { signal: controller.signal });
+    let aborted_at;
+    setTimeout(() => {
+      aborted_at = performance.now();
+      controller.abort();
+    }, 50);
+    await assert.rejects(pending, isAbort());
+    const end = performance.now();
+    clearInterval(ticker);
+    const ms = (t) => `${(t - start).toFixed(1)} ms`;
+    console.log(`${form}: sent after ${sent_at === undefined ? '(not sent)' : ms(sent_at)}, aborted after ${ms(aborted_at)}, ` +
+      `rejected after ${ms(end)} (${(end - aborted_at).toFixed(1)} ms after the abort); longest wait for the event loop ${longest.toFixed(1)} ms`);
+    // A generous bound: a loaded machine runs late, a call that held the event loop would not.
+    assert.ok(end - start < 250, `rejected ${ms(end)} after the call`);
+  }
+});
+
+/** Busy for `ms`, as a slow device is when it checks or writes a point. */
+function spin(ms) {
+  const until = performance.now() + ms;
+  while (performance.now() < until);
+}
+
+/**
+ * Asserts that a call with `points` rejects with an AbortError and sends nothing, when
+ * `controller` aborts: `abort_now` aborts right after the call, else the points do.
+ */
+async function abortsBeforeSending(points, controller, abort_now = false) {
   let sent = 0;
   const fetch = () => {
     ++sent;
     return new Promise(() => {});
   };
-  const controller = new AbortController();
   const pending = createClient({ baseUrl: 'http://127.0.0.1:1', fetch, timeoutMs: 0 }).reconstruct(points, { signal: controller.signal });
-  // The call has run up to its first pause for the event loop: an abort now is seen there.
-  controller.abort();
-  await assert.rejects(pending, isError('aborted', 0, (e) => assert.equal(e.name, 'AbortError')));
+  // An abort right after the call is seen at the end of the slice the call has run up to.
+  if (abort_now) controller.abort();
+  await assert.rejects(pending, isAbort((e) => assert.match(e.message, /before it was sent/)));
   assert.equal(sent, 0);
+}
+
+test('checking a large point set lets the event loop run, and an abort given then stops it before the end', async () => {
+  // Points whose coordinates take 20 us each to read: the check runs long on any machine. A timer
+  // set when the check starts aborts; if the check held the event loop, it would reach the last point.
+  const n = 5000;
+  const controller = new AbortController();
+  let read_last = false;
+  const points = Array.from({ length: n }, (_, i) => ({
+    get x() {
+      if (i === 0) setTimeout(() => controller.abort(), 0);
+      if (i === n - 1) read_last = true;
+      spin(0.02);
+      return i;
+    },
+    y: i % 7,
+  }));
+  await abortsBeforeSending(points, controller);
+  assert.equal(read_last, false, 'the check went on to the last point after the abort');
+});
+
+test('writing a large point set lets the event loop run, and an abort given then stops it before the end', async () => {
+  // JSON.stringify calls a point's toJSON: here it takes 20 us, and the first one sets the timer
+  // that aborts, so that the abort comes while the points are being written, after their check.
+  const n = 5000;
+  const controller = new AbortController();
+  let wrote_last = false;
+  const points = spiral(n).map((p, i) => Object.assign(p, {
+    toJSON() {
+      if (i === 0) setTimeout(() => controller.abort(), 0);
+      if (i === n - 1) wrote_last = true;
+      spin(0.02);
+      return [p[0], p[1]];
+    },
+  }));
+  await abortsBeforeSending(points, controller);
+  assert.equal(wrote_last, false, 'the writing went on to the last point after the abort');
+});
+
+test('a large point set can be aborted while it is checked and written, before anything is sent', async () => {
+  const points = Array.from({ length: 200000 }, (_, i) => [Math.cos(i), Math.sin(i) + i * 1e-6]);
+  await abortsBeforeSending(points, new AbortController(), true);
 });
 
 test('a large point set is written as JSON.stringify writes it', async () => {
@@ -279,6 +395,18 @@ test('a base URL without http:// or https:// is refused when the client is made,
       e.details.field === 'baseUrl' && e.message.includes(JSON.stringify(baseUrl)), baseUrl);
   }
   for (const baseUrl of ['', '/api', 'http://127.0.0.1:8080', 'HTTPS://example.org/connect2d/']) createClient({ baseUrl });
+});
+
+test('the standalone functions refuse such a base URL before sending, once', async () => {
+  let sent = 0;
+  const fetch = () => {
+    ++sent;
+    return Promise.reject(new TypeError('fetch failed'));
+  };
+  for (const call of [() => reconstruct(square, { baseUrl: '127.0.0.1:8080', fetch }), () => reconstructImage(new Uint8Array(8), { baseUrl: 'localhost:8080', fetch })]) {
+    await assert.rejects(call(), isError('invalid_option', 0, (e) => assert.equal(e.details.field, 'baseUrl')));
+  }
+  assert.equal(sent, 0);
 });
 
 /** Resolves once `condition()` holds; the test's own timeout bounds the wait. */

@@ -12,6 +12,7 @@ import {
   type FeatureCollection,
   type ImageResult,
   type Result,
+  type StopError,
 } from '../../client/js/connect2d.js';
 
 export async function usage(file: File): Promise<void> {
@@ -57,8 +58,30 @@ export async function usage(file: File): Promise<void> {
   try {
     await client.reconstruct([[0, 0]], { signal: AbortSignal.timeout(10) });
   } catch (e) {
-    if (e instanceof Connect2DError && (e.name === 'AbortError' || e.name === 'TimeoutError')) console.log(e.code);
+    // As written for fetch.
+    if (e instanceof DOMException && (e.name === 'AbortError' || e.name === 'TimeoutError')) console.log(e.message);
+    const stop = e as StopError;
+    if (stop.name === 'TimeoutError') {
+      const code: 'timeout' = stop.code;
+      console.log(code, stop.cause);
+    }
+    // @ts-expect-error a stop is a DOMException, never a Connect2DError
+    if (e instanceof Connect2DError && e.name === 'AbortError') console.log(e.code);
   }
+  const smoothed: number = result.stats.smoothed_edges;
+  // @ts-expect-error fallback_reason is there only when the engine fell back
+  const reason: string = result.stats.fallback_reason;
+  console.log(smoothed, reason);
+  const standaloneGeo: FeatureCollection = await reconstruct([[0, 0]], { baseUrl: '', format: 'geojson' });
+  const imageGeo: FeatureCollection = await client.reconstructImage(file, { format: 'geojson' });
+  console.log(standaloneGeo.features, imageGeo.features);
+  // @ts-expect-error format geojson gives a FeatureCollection, not a Result
+  const notResult: Result = await client.reconstruct([[0, 0]], { format: 'geojson' });
+  // @ts-expect-error nor for the standalone function
+  const notResultEither: Result = await reconstruct([[0, 0]], { format: 'geojson' });
+  // @ts-expect-error nor for an image
+  const notImage: ImageResult = await reconstructImage(file, { format: 'geojson' });
+  console.log(notResult, notResultEither, notImage);
 
   // @ts-expect-error not a mode
   await client.reconstruct([[0, 0]], { mode: 'all' });
