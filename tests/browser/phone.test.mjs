@@ -8,9 +8,10 @@ import assert from 'node:assert/strict';
 import path from 'node:path';
 import { describe, test } from 'node:test';
 
+import { startDaemon } from '../js/daemon.mjs';
 import {
-  OUT, canvasBox, displayOf, drawing, expectClean, expectDrawnAsAnswered, frameOf, open, screenOf, until, untilPointAt,
-  useBrowser,
+  OUT, START_TIMEOUT_MS, canvasBox, displayOf, drawing, expectClean, expectDrawnAsAnswered, frameOf, open, screenOf, until,
+  untilPointAt, useBrowser,
 } from './harness.mjs';
 
 const PHONE = { width: 390, height: 844 };
@@ -114,6 +115,21 @@ describe('the page on a phone', () => {
     assert.equal((await state()).expanded, 'false', 'closed by Space');
     await expectClean(page, seen);
     await page.close();
+  });
+
+  test('a server that wants a token opens the folded controls at the token field', async () => {
+    const guarded = await startDaemon({ args: ['--token', 'phone-secret'], startTimeoutMs: START_TIMEOUT_MS });
+    try {
+      const { page } = await open(guarded.url);
+      assert.equal(await page.getAttribute('#panel-toggle', 'aria-expanded'), 'false');
+      await tapPentagon(page);
+      await until(() => page.locator('#token').isVisible(), 'the token field shown');
+      assert.equal(await page.getAttribute('#panel-toggle', 'aria-expanded'), 'true', 'the controls opened');
+      assert.ok(await page.locator('#token').evaluate((el) => el === document.activeElement), 'the token field has the focus');
+      await page.close();
+    } finally {
+      await guarded.stop();
+    }
   });
 
   test('taps add points where tapped, and a swipe beside them scrolls the page', async () => {
