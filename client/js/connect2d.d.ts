@@ -111,6 +111,8 @@ export interface ImageParams {
   cannyHigh?: number;
   /** Up to 2^63 - 1: pass a bigint or a string of digits beyond Number.MAX_SAFE_INTEGER. */
   seed?: number | bigint | string;
+  /** Add result.stages, edges indexing result.points (not with format geojson). */
+  stages?: boolean;
   times?: boolean;
   /** geojson: the answer is a FeatureCollection in pixel coordinates. Default json. */
   format?: 'json' | 'geojson';

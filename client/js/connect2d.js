@@ -232,6 +232,7 @@ const IMAGE_PARAMETERS = {
   canny_low: 'number',
   canny_high: 'number',
   seed: 'seed',
+  stages: 'boolean',
   times: 'boolean',
   format: 'format',
 };

@@ -238,6 +238,11 @@ describe('against connect2d-server', () => {
     });
     assert.equal(thresholded.sampling.threshold, 100);
     assert.equal(thresholded.curves.length, 1);
+    // stages: the edges of each stage, indexing the sampled points.
+    const staged = await client.reconstructImage(png, { stages: true, times: false });
+    assert.equal(largest.stages, undefined);
+    assert.ok(staged.stages.boundary_complex.length > 0);
+    for (const [a, b] of Object.values(staged.stages).flat()) assert.ok(a < staged.points.length && b < staged.points.length);
   });
 
   test('400: the server\'s codes and details for bad parameters and bad images', async () => {

@@ -100,7 +100,7 @@ test('the module accepts every declared option, parameter and setting', async ()
   assert.deepEqual(sorted(members('ReconstructOptions')), sorted(Object.keys(options)));
   const params = {
     method: 'edges', mode: 'single', threshold: 10, invert: true, largest_only: true, spacing: 2, max_points: 10,
-    canny_low: 1, canny_high: 2, seed: 5, times: false, format: 'json', signal: new AbortController().signal,
+    canny_low: 1, canny_high: 2, seed: 5, stages: true, times: false, format: 'json', signal: new AbortController().signal,
   };
   const camel = { largestOnly: true, maxPoints: 10, cannyLow: 1, cannyHigh: 2 };
   assert.deepEqual(sorted(members('ImageParams')), sorted([...Object.keys(params), ...Object.keys(camel)]));
