@@ -29,7 +29,7 @@ ArgParser image_parser() {
   add_sampling_options(p, true);
   p.option("format", 0, "json|geojson", "output format (default json)", {"json", "geojson"})
       .option("svg", 0, "FILE", "also draw the curves and points over the picture into FILE")
-      .flag("stages", 0, "include the intermediate graphs of the reconstruction (BC0, B_e, inflated) in the JSON")
+      .flag("stages", 0, "include the intermediate graphs of the reconstruction (BC0, B_e, inflated, sculptured) in the JSON")
       .flag("pretty", 0, "indent the JSON instead of one compact line")
       .flag("no-times", 0, "leave out the times_ms members, so that equal inputs give byte-identical output")
       .option("output", 'o', "FILE", "write the JSON to FILE instead of standard output")

@@ -27,7 +27,7 @@ ArgParser reconstruct_parser() {
            {"single", "components", "curves"})
       .option("delaunay", 0, "auto|subdiv2d|cgal", "Delaunay engine (default auto)",
               {"auto", "subdiv2d", "cgal"})
-      .flag("stages", 0, "include the intermediate graphs (BC0, B_e, inflated) in the JSON and SVG")
+      .flag("stages", 0, "include the intermediate graphs (BC0, B_e, inflated, sculptured) in the JSON and SVG")
       .option("noise", 0, "auto|off|SCALE",
               "auto (default): stray points far from every curve are left off the curves and listed in "
               "\"outliers\" (not in --mode curves); off: every point goes on a curve; SCALE: as auto, the "

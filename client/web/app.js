@@ -35,7 +35,6 @@ const ui = {
   readout: $('readout'),
   undo: $('undo'),
   redo: $('redo'),
-  stagesNote: $('stages-note'),
   stagePrev: $('stage-prev'),
   stageNext: $('stage-next'),
   stageCaption: $('stage-caption'),
@@ -212,6 +211,7 @@ async function run() {
         mode,
         method: ui.imageMethod.value,
         invert: ui.imageInvert.checked,
+        stages: options().stages,
         signal: controller.signal,
       });
     } else {
@@ -254,7 +254,8 @@ async function run() {
     render();
     showNumbers(null, null);
     // No answer at all: the header says so instead of the last health check's "server ok".
-    if (error instanceof Connect2DError && error.status === 0 && ['network_error', 'timeout'].includes(error.code)) {
+    // A deadline rejects with a DOMException named TimeoutError (code timeout), as fetch's does.
+    if ((error instanceof Connect2DError && error.status === 0 && error.code === 'network_error') || error?.code === 'timeout') {
       setServerState(false);
     } else if (error instanceof Connect2DError && error.status > 0) {
       setServerState(true);
@@ -294,7 +295,8 @@ function showError(error) {
     showMessage(`Could not read the points: ${error.message}`, 'bad_file');
     return;
   }
-  showMessage(String(error?.message ?? error), 'error');
+  // The client's DOMExceptions (a deadline: TimeoutError) carry its code.
+  showMessage(String(error?.message ?? error), typeof error?.code === 'string' ? error.code : 'error');
 }
 
 function describeDetails(details) {
@@ -429,11 +431,6 @@ function shownAt(p) {
 
 /** Everything: the result's curves and stages, and the view (with the points unless told not to). */
 function render({ points = true } = {}) {
-  // The image endpoint gives no stages: say so instead of toggles that do nothing.
-  for (const s of STAGES) ui.stageToggles[s.key].disabled = state.pictureIsSource;
-  ui.stagesNote.hidden = !state.pictureIsSource;
-  if (state.pictureIsSource) state.step = -1;
-  ui.stageNext.disabled = state.pictureIsSource;
   renderResult();
   renderView({ points });
   updateDownloads();
@@ -685,8 +682,6 @@ function nearestPoint(display, radiusPx = HIT_RADIUS_PX) {
 function editing() {
   if (!state.pictureIsSource) return;
   state.pictureIsSource = false;
-  for (const s of STAGES) ui.stageToggles[s.key].disabled = false;
-  ui.stagesNote.hidden = true;
 }
 
 // Undo and redo: the points (and which way y points) before each edit. A picture is not kept: undo
@@ -1155,7 +1150,7 @@ ui.imageInvert.addEventListener('change', () => state.picture && state.pictureIs
 for (const s of STAGES) {
   ui.stageToggles[s.key].addEventListener('change', () => {
     // The stages come with the answer only when asked for: ask again when one is turned on.
-    if (ui.stageToggles[s.key].checked && state.result && !state.result.stages && !state.pictureIsSource) schedule(true);
+    if (ui.stageToggles[s.key].checked && state.result && !state.result.stages) schedule(true);
     else render();
   });
 }

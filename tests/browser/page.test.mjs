@@ -533,10 +533,19 @@ describe('page', () => {
     assert.ok(Math.min(...xs) > 10 && Math.max(...xs) < 54, `x from ${Math.min(...xs)} to ${Math.max(...xs)}`);
     assert.equal(await page.inputValue('#mode'), 'components');
     assert.equal((await numbers(page)).points, String(r.answer.points.length));
-    // The image endpoint gives no stages: the toggles say so rather than do nothing.
-    assert.ok(await page.locator('#show-stage-bc0').isDisabled());
-    assert.ok(await page.locator('#stages-note').isVisible());
     assert.ok(await page.locator('#empty-state').isHidden());
+    // The stages of a picture: asked for with stages=true, drawn over the sampled points.
+    const lastImage = () => seen.exchanges.filter((e) => e.url.includes('/v1/reconstruct/image')).at(-1);
+    await page.check('#show-stage-bc0');
+    const staged = await until(async () => {
+      const last = lastImage();
+      if (!last || last.status !== 200 || new URL(last.url).searchParams.get('stages') !== 'true') return false;
+      const d = await page.locator('path.stage-bc0').getAttribute('d', { timeout: 100 }).catch(() => null);
+      return d ? { d, expected: last.body.stages.boundary_complex } : false;
+    }, 'the picture\'s BC0 drawn');
+    assert.ok(staged.expected.length > 0);
+    assert.equal((staged.d.match(/M/g) ?? []).length, staged.expected.length, 'one segment per BC0 edge');
+    await page.uncheck('#show-stage-bc0');
     await page.screenshot({ path: path.join(OUT, 'picture.png') });
     await expectClean(page, seen);
     await page.close();

@@ -85,7 +85,7 @@ TEST(Svg, StageLayersWhenPresent) {
   options.stages = true;
   const Result r = reconstruct(points, options);
   const std::string svg = to_svg(points, r);
-  for (const char* id : {"boundary_complex", "enclosing_boundary", "inflated_boundary"}) {
+  for (const char* id : {"boundary_complex", "enclosing_boundary", "inflated_boundary", "sculptured_boundary"}) {
     EXPECT_EQ(count(svg, std::string("<g id=\"") + id + "\""), 1u) << id;
   }
   EXPECT_LT(svg.find("id=\"boundary_complex\""), svg.find("id=\"curves\""))

@@ -160,7 +160,7 @@ describe('against connect2d-server', () => {
     const points = ellipse(20);
     const r = await client.reconstruct(points, { stages: true, times: false });
     assert.ok(r.stages, 'stages were asked for');
-    for (const name of ['boundary_complex', 'enclosing_boundary', 'inflated_boundary']) {
+    for (const name of ['boundary_complex', 'enclosing_boundary', 'inflated_boundary', 'sculptured_boundary']) {
       const edges = r.stages[name];
       assert.ok(Array.isArray(edges) && edges.length >= points.length, name);
       const segs = segments(points, edges);

@@ -117,7 +117,8 @@ TEST(Outliers, DuplicatesAndStagesKeepTheInputIndices) {
   EXPECT_EQ(r.duplicates[0], (std::pair<Index, Index>{406, 7}));
   ASSERT_TRUE(r.stages.has_value());
   for (const std::vector<Edge>* edges :
-       {&r.stages->boundary_complex, &r.stages->enclosing_boundary, &r.stages->inflated_boundary}) {
+       {&r.stages->boundary_complex, &r.stages->enclosing_boundary, &r.stages->inflated_boundary,
+        &r.stages->sculptured_boundary}) {
     ASSERT_FALSE(edges->empty());
     for (const Edge& e : *edges) {
       EXPECT_LT(e.a, 400u);

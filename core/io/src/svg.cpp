@@ -209,6 +209,8 @@ std::string to_svg(const std::vector<Point>& points, const Result& result, const
         {"enclosing_boundary", "enclosing boundary B_e", "#f4a261", 3.0, &result.stages->enclosing_boundary});
     stages.push_back(
         {"inflated_boundary", "inflated boundary", "#2a9d8f", 2.0, &result.stages->inflated_boundary});
+    stages.push_back({"sculptured_boundary", "sculptured boundary (before the repair)", "#be185d", 1.5,
+                      &result.stages->sculptured_boundary});
     stages.push_back(
         {"boundary_complex", "boundary complex BC0", "#9b5de5", 1.0, &result.stages->boundary_complex});
   }

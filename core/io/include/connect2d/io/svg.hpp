@@ -14,7 +14,8 @@ struct SvgOptions {
   // Empty space around the points, as a fraction of their larger extent.
   double margin = 0.04;
   bool draw_points = true;
-  // Draw Result::stages (BC0, enclosing and inflated boundary) beneath the curves when present.
+  // Draw Result::stages (BC0, enclosing, inflated and sculptured boundary) beneath the curves when
+  // present.
   bool draw_stages = true;
   // Shown at the start of the caption, e.g. the input file name.
   std::string title;
@@ -39,8 +40,8 @@ struct SvgOptions {
 // result) over a light fill (even-odd, so holes stay empty), each open curve as an unfilled path
 // from one end to the other (class "curve open", no closing segment) with its end points marked in
 // the layer "curve_ends" (a one-point curve as a dot), uncovered points ringed in red, duplicates
-// crossed, the stages as layered groups with ids "boundary_complex", "enclosing_boundary" and
-// "inflated_boundary", a legend and a caption with the point count, engine and total time. The
+// crossed, the stages as layered groups with ids "boundary_complex", "enclosing_boundary",
+// "inflated_boundary" and "sculptured_boundary", a legend and a caption with the point count, engine and total time. The
 // data's bounding box is mapped, y up, onto a canvas whose larger side is 1000 units, so that
 // stroke widths follow the data extent and coordinates can be written with fixed precision
 // whatever their magnitude. Linear in the size of the result.
