@@ -60,7 +60,11 @@ export interface ClientSettings {
   baseUrl?: string;
   /** Sent as "Authorization: Bearer TOKEN" (for a daemon started with --token). */
   token?: string;
-  /** Limit for a whole call, retries and their waits included; 0 or Infinity: none. Default 30000. */
+  /**
+   * Limit for the exchange with the server, from the moment the request is sent, retries and their
+   * waits included (checking and writing the points before it are not counted: a signal from
+   * AbortSignal.timeout() bounds them too); 0 or Infinity: none. Default 30000.
+   */
   timeoutMs?: number;
   /** Further attempts after a 502, 503, 504 or a network error, with backoff (Retry-After honoured). Default 2. */
   retries?: number;

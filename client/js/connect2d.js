@@ -655,8 +655,8 @@ async function reconstruct_image_with(settings, image, params, accepted_settings
  *
  * @param {{baseUrl?: string, token?: string, timeoutMs?: number, retries?: number, fetch?: typeof fetch}} [settings]
  *   baseUrl: the daemon's origin, e.g. "http://127.0.0.1:8080" ('' for the page's own origin);
- *   token: sent as "Authorization: Bearer TOKEN"; timeoutMs: limit for a whole call, retries
- *   included (0 or Infinity: none); retries: further attempts after a 502, 503, 504 or a network
+ *   token: sent as "Authorization: Bearer TOKEN"; timeoutMs: limit for the exchange with the
+ *   server from the moment the request is sent, retries included (0 or Infinity: none); retries: further attempts after a 502, 503, 504 or a network
  *   error; fetch: the fetch function to use.
  */
 export function createClient(settings = {}) {
