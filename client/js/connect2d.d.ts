@@ -61,9 +61,8 @@ export interface ClientSettings {
   /** Sent as "Authorization: Bearer TOKEN" (for a daemon started with --token). */
   token?: string;
   /**
-   * Limit for the exchange with the server, from the moment the request is sent, retries and their
-   * waits included (checking and writing the points before it are not counted: a signal from
-   * AbortSignal.timeout() bounds them too); 0 or Infinity: none. Default 30000.
+   * Limit for a whole call, from checking and writing the points to the answer, retries and their
+   * waits included; 0 or Infinity: none. Default 30000.
    */
   timeoutMs?: number;
   /** Further attempts after a 502, 503, 504 or a network error, with backoff (Retry-After honoured). Default 2. */

@@ -109,14 +109,14 @@ function describe(v) {
 /**
  * The JSON members of a request for `points` ({points} or {x, y}, arrays or typed arrays), after
  * checking every coordinate in slices (see in_slices()). Throws Connect2DError with code
- * invalid_points and details {field, index}, or the caller's abort.
+ * invalid_points and details {field, index}, or the stop (the caller's abort, the deadline).
  * @param {unknown} points
- * @param {AbortSignal} [signal]
+ * @param {Stop} [stop]
  */
-async function points_body(points, signal) {
+async function points_body(points, stop) {
   if (Array.isArray(points)) {
     let pairs = true;
-    await in_slices(points.length, signal, (from, to) => {
+    await in_slices(points.length, stop, (from, to) => {
       for (let i = from; i < to; ++i) {
         const p = points[i];
         if (is_list(p)) {
@@ -139,7 +139,7 @@ async function points_body(points, signal) {
     // [[x, y], ...], and the server does not know the {x, y} form.
     const x = new Array(points.length);
     const y = new Array(points.length);
-    await in_slices(points.length, signal, (from, to) => {
+    await in_slices(points.length, stop, (from, to) => {
       for (let i = from; i < to; ++i) {
         const p = points[i];
         x[i] = is_list(p) ? p[0] : p.x;
@@ -156,7 +156,7 @@ async function points_body(points, signal) {
     if (x.length !== y.length) {
       throw invalid_points(`x has ${x.length} numbers and y has ${y.length}; they must be as many`, { field: 'y' });
     }
-    await in_slices(x.length, signal, (from, to) => {
+    await in_slices(x.length, stop, (from, to) => {
       for (let i = from; i < to; ++i) {
         check_coordinate(x[i], 'x', i, '');
         check_coordinate(y[i], 'y', i, '');
@@ -449,14 +449,33 @@ const SLICE = 1024;
 const TURN_MS = 4;
 
 /**
- * Runs work(from, to) over [0, count) in slices of SLICE, lets the event loop run (next_turn())
- * whenever TURN_MS have passed since it last did, and stops with the caller's abort, which is
- * checked after every slice: one given right after the call is seen without waiting for a turn.
- * @param {number} count
+ * What stops a call: the caller's signal, and the deadline of the client's timeoutMs (a
+ * Date.now() time; Infinity for none), which counts from the call, so that checking and writing
+ * a large point set are inside it as well as the exchange with the server.
+ * @typedef {{signal?: AbortSignal, deadline: number, timeoutMs: number}} Stop
+ */
+
+/**
+ * The stop of a call that starts now.
+ * @param {{timeoutMs: number}} settings
  * @param {AbortSignal | undefined} signal
+ * @returns {Stop}
+ */
+function stop_from_now(settings, signal) {
+  const limited = Number.isFinite(settings.timeoutMs) && settings.timeoutMs > 0;
+  return { signal, deadline: limited ? Date.now() + settings.timeoutMs : Infinity, timeoutMs: settings.timeoutMs };
+}
+
+/**
+ * Runs work(from, to) over [0, count) in slices of SLICE, lets the event loop run (next_turn())
+ * whenever TURN_MS have passed since it last did, and ends with the caller's abort or the
+ * deadline, both checked after every slice: an abort given right after the call is seen without
+ * waiting for a turn.
+ * @param {number} count
+ * @param {Stop | undefined} stop
  * @param {(from: number, to: number) => void} work
  */
-async function in_slices(count, signal, work) {
+async function in_slices(count, stop, work) {
   let since = performance.now();
   for (let from = 0; from < count; from += SLICE) {
     work(from, Math.min(count, from + SLICE));
@@ -464,7 +483,10 @@ async function in_slices(count, signal, work) {
       await next_turn();
       since = performance.now();
     }
-    if (signal?.aborted) throw aborted_error(signal, 'the request was aborted before it was sent');
+    if (stop?.signal?.aborted) throw aborted_error(stop.signal, 'the request was aborted before it was sent');
+    if (stop && Date.now() >= stop.deadline) {
+      throw stop_error(TIMEOUT, `the points were still being checked and written after ${stop.timeoutMs} ms`);
+    }
   }
 }
 
@@ -473,15 +495,15 @@ async function in_slices(count, signal, work) {
  * in_slices()), so that a large point set can be aborted while it is being written. A typed
  * array is written as a JSON array, not as the object with numbered keys JSON.stringify gives.
  * @param {Record<string, unknown>} request
- * @param {AbortSignal | undefined} signal
+ * @param {Stop} [stop]
  */
-async function request_json(request, signal) {
+async function request_json(request, stop) {
   const parts = [];
   for (const [key, value] of Object.entries(request)) {
     const member = `${JSON.stringify(key)}:`;
     if ((key === 'points' || key === 'x' || key === 'y') && is_list(value)) {
       const slices = [];
-      await in_slices(value.length, signal, (from, to) => {
+      await in_slices(value.length, stop, (from, to) => {
         slices.push(JSON.stringify(Array.prototype.slice.call(value, from, to)).slice(1, -1));
       });
       parts.push(`${member}[${slices.join(',')}]`);
@@ -496,7 +518,8 @@ async function request_json(request, signal) {
  * One call to the API: attempts, retries and one deadline for all of them.
  *
  * @param {object} settings the client's settings (baseUrl, token, timeoutMs, retries, fetch)
- * @param {{method: string, path: string, query?: URLSearchParams, headers?: object, body?: unknown, signal?: AbortSignal, retries?: number}} request
+ * @param {{method: string, path: string, query?: URLSearchParams, headers?: object, body?: unknown, signal?: AbortSignal, retries?: number, deadline?: number}} request
+ *   deadline: when the call started before this (see Stop), its deadline; else timeoutMs from now
  */
 async function call(settings, request) {
   const retries = request.retries ?? settings.retries;
@@ -519,13 +542,13 @@ async function call(settings, request) {
     if (user_signal.aborted) throw aborted_error(user_signal, 'the request was aborted before it was sent');
     user_signal.addEventListener('abort', on_user_abort, { once: true });
   }
-  const limited = Number.isFinite(settings.timeoutMs) && settings.timeoutMs > 0;
-  const deadline = limited ? Date.now() + settings.timeoutMs : Infinity;
+  const deadline = request.deadline ?? stop_from_now(settings, user_signal).deadline;
+  const limited = Number.isFinite(deadline);
   const timer = limited
     ? setTimeout(() => {
       why ??= TIMEOUT;
       controller.abort(new Error('timeout'));
-    }, settings.timeoutMs)
+    }, Math.max(0, deadline - Date.now()))
     : undefined;
 
   const stopped = (cause) => {
@@ -617,7 +640,8 @@ async function reconstruct_with(settings, points, options, accepted_settings) {
   }
   if (options.signal?.aborted) throw aborted_error(options.signal, 'the request was aborted before it was sent');
   const { body, format } = reconstruct_options(options, accepted_settings);
-  const members = await points_body(points, options.signal);
+  const stop = stop_from_now(settings, options.signal);
+  const members = await points_body(points, stop);
   const request = Object.keys(body).length > 0 ? { ...members, options: body } : members;
   const query = new URLSearchParams();
   if (format === 'geojson') query.set('format', 'geojson');
@@ -629,8 +653,9 @@ async function reconstruct_with(settings, points, options, accepted_settings) {
       'Content-Type': 'application/json',
       Accept: format === 'geojson' ? 'application/geo+json' : 'application/json',
     },
-    body: await request_json(request, options.signal),
+    body: await request_json(request, stop),
     signal: options.signal,
+    deadline: stop.deadline,
   });
 }
 
@@ -655,8 +680,8 @@ async function reconstruct_image_with(settings, image, params, accepted_settings
  *
  * @param {{baseUrl?: string, token?: string, timeoutMs?: number, retries?: number, fetch?: typeof fetch}} [settings]
  *   baseUrl: the daemon's origin, e.g. "http://127.0.0.1:8080" ('' for the page's own origin);
- *   token: sent as "Authorization: Bearer TOKEN"; timeoutMs: limit for the exchange with the
- *   server from the moment the request is sent, retries included (0 or Infinity: none); retries: further attempts after a 502, 503, 504 or a network
+ *   token: sent as "Authorization: Bearer TOKEN"; timeoutMs: limit for a whole call, checking
+ *   and writing the points and retries included (0 or Infinity: none); retries: further attempts after a 502, 503, 504 or a network
  *   error; fetch: the fetch function to use.
  */
 export function createClient(settings = {}) {

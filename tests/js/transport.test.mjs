@@ -369,6 +369,57 @@ test('writing a large point set lets the event loop run, and an abort given then
   assert.equal(wrote_last, false, 'the writing went on to the last point after the abort');
 });
 
+test('timeoutMs counts from the call: a check that runs past it ends with a TimeoutError, and nothing is sent', async () => {
+  // Points whose coordinates take 20 us each to read: 5,000 of them take 100 ms or more to check,
+  // on any machine, against a timeout of 30 ms.
+  const n = 5000;
+  let read_last = false;
+  const points = Array.from({ length: n }, (_, i) => ({
+    get x() {
+      if (i === n - 1) read_last = true;
+      spin(0.02);
+      return i;
+    },
+    y: i % 7,
+  }));
+  let sent = 0;
+  const fetch = () => {
+    ++sent;
+    return new Promise(() => {});
+  };
+  const start = performance.now();
+  const pending = createClient({ baseUrl: 'http://127.0.0.1:1', fetch, timeoutMs: 30 }).reconstruct(points);
+  await assert.rejects(pending, isTimeout((e) => assert.match(e.message, /30 ms/)));
+  const ms = performance.now() - start;
+  console.log(`timeoutMs 30 with a check of 100 ms or more: rejected after ${ms.toFixed(1)} ms`);
+  assert.equal(sent, 0);
+  assert.equal(read_last, false, 'the check went on to the last point after the deadline');
+  assert.ok(ms < 250, `rejected ${ms.toFixed(1)} ms after the call`);
+});
+
+test('the time spent checking counts against the exchange: one deadline for the whole call', async (t) => {
+  // Points whose x takes 20 us to read, read about four times each while they are checked and
+  // copied into two arrays: some 80 ms before the request goes out, then a server that never
+  // answers. With one deadline the call ends 200 ms after it started, some 120 ms after sending,
+  // not a full timeout after sending.
+  const server = await fakeServer(t, silent);
+  const n = 1000;
+  const points = Array.from({ length: n }, (_, i) => ({
+    get x() {
+      spin(0.02);
+      return i;
+    },
+    y: i % 7,
+  }));
+  const start = performance.now();
+  await assert.rejects(createClient({ baseUrl: server.url, timeoutMs: 200, retries: 0 }).reconstruct(points), isTimeout());
+  const end = performance.now();
+  const sent = server.requests[0]?.at;
+  assert.ok(sent !== undefined, 'the request was sent');
+  console.log(`checked and written in ${(sent - start).toFixed(1)} ms, rejected ${(end - start).toFixed(1)} ms after the call`);
+  assert.ok(end - sent < 170, `the call went on ${(end - sent).toFixed(1)} ms after sending: a second full timeout`);
+});
+
 test('a large point set can be aborted while it is checked and written, before anything is sent', async () => {
   const points = Array.from({ length: 200000 }, (_, i) => [Math.cos(i), Math.sin(i) + i * 1e-6]);
   await abortsBeforeSending(points, new AbortController(), true);
