@@ -5,22 +5,10 @@
 
 #include "bounding_box.hpp"
 #include "connect2d/delaunay.hpp"
+#include "splitmix.hpp"
 
 namespace connect2d::detail {
 namespace {
-
-// splitmix64: a small, fully specified generator, so that orders are identical on every platform
-// (std::shuffle and the standard distributions are not).
-struct SplitMix64 {
-  std::uint64_t state;
-  std::uint64_t next() {
-    std::uint64_t z = (state += 0x9e3779b97f4a7c15ULL);
-    z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ULL;
-    z = (z ^ (z >> 27)) * 0x94d049bb133111ebULL;
-    return z ^ (z >> 31);
-  }
-  std::uint64_t below(std::uint64_t bound) { return next() % bound; }
-};
 
 // Position along a Hilbert curve of order 16 for cell (x, y), both in [0, 65536).
 std::uint32_t hilbert_index(std::uint32_t x, std::uint32_t y) {

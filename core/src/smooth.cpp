@@ -10,6 +10,7 @@
 
 #include "cyclic_order.hpp"
 #include "parallel.hpp"
+#include "splitmix.hpp"
 
 namespace connect2d {
 namespace {
@@ -46,34 +47,22 @@ double angle_of(double y, double x) {
   return x < 0 ? 3.141592653589793 - a : a;
 }
 
-double fast_squared_turning_at(const Point& p, const Point& v, const Point& q) {
+// The squared turning angle at v from p to q, with `angle` for atan2 (on a y >= 0).
+template <typename Angle>
+double squared_turning_at(const Point& p, const Point& v, const Point& q, Angle angle) {
   const double ux = v.x - p.x, uy = v.y - p.y, wx = q.x - v.x, wy = q.y - v.y;
-  const double angle = angle_of(std::abs(ux * wy - uy * wx), ux * wx + uy * wy);
-  return angle * angle;
+  const double a = angle(std::abs(ux * wy - uy * wx), ux * wx + uy * wy);
+  return a * a;
 }
 
-double squared_turning_at(const Point& p, const Point& v, const Point& q) {
-  const double ux = v.x - p.x, uy = v.y - p.y, wx = q.x - v.x, wy = q.y - v.y;
-  const double angle = std::atan2(std::abs(ux * wy - uy * wx), ux * wx + uy * wy);
-  return angle * angle;
+double exact_angle(double y, double x) { return std::atan2(y, x); }
+
+using detail::SplitMix64;
+
+// In [0, n): the top 32 bits scaled, which needs no division in the annealing's inner loop.
+std::uint32_t pick(SplitMix64& random, std::uint32_t n) {
+  return static_cast<std::uint32_t>((random.next() >> 32) * n >> 32);
 }
-
-// SplitMix64: small, fast and the same on every platform.
-class Random {
- public:
-  explicit Random(std::uint64_t seed) : state_(seed) {}
-  std::uint64_t next() {
-    std::uint64_t z = (state_ += 0x9e3779b97f4a7c15ULL);
-    z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ULL;
-    z = (z ^ (z >> 27)) * 0x94d049bb133111ebULL;
-    return z ^ (z >> 31);
-  }
-  std::uint32_t below(std::uint32_t n) { return static_cast<std::uint32_t>((next() >> 32) * n >> 32); }
-  double unit() { return static_cast<double>(next() >> 11) * 0x1.0p-53; }
-
- private:
-  std::uint64_t state_;
-};
 
 // Disjoint cycles covering the vertices 0..m-1, each stored as an array with the position of every
 // vertex in it, so that the kind of an exchange is known in constant time.
@@ -223,7 +212,7 @@ struct Graph {
     const auto from = neighbour.begin() + first[a], to = neighbour.begin() + first[a + 1];
     return std::find(from, to, b) != to;
   }
-  double turning(Index v, Index p, Index q) const { return fast_squared_turning_at(at[p], at[v], at[q]); }
+  double turning(Index v, Index p, Index q) const { return squared_turning_at(at[p], at[v], at[q], angle_of); }
   double energy(const std::vector<Index>& cycle) const {
     const std::size_t m = cycle.size();
     double sum = 0;
@@ -243,7 +232,7 @@ std::vector<Index> anneal(const Graph& g, std::uint64_t seed) {
   Cycles cycles(start);
   std::vector<double> turning(m);
   for (Index v = 0; v < m; ++v) turning[v] = g.turning(v, cycles.pred(v), cycles.succ(v));
-  Random random(seed);
+  SplitMix64 random{seed};
   double energy = 0, best = 0;  // relative to the start
   std::vector<Index> best_cycle = std::move(start);
   const std::size_t steps = steps_per_point * m;
@@ -251,10 +240,10 @@ std::vector<Index> anneal(const Graph& g, std::uint64_t seed) {
   double temperature = start_temperature;
   for (std::size_t step = 0; step < steps; ++step, temperature *= cooling) {
     // Edges a-b and c-d give way to a-c and b-d, with a-c a Delaunay edge at a.
-    const Index a = random.below(static_cast<std::uint32_t>(m));
+    const Index a = pick(random, static_cast<std::uint32_t>(m));
     const Index b = random.next() & 1 ? cycles.succ(a) : cycles.pred(a);
     const std::uint32_t degree = g.first[a + 1] - g.first[a];
-    const Index c = g.neighbour[g.first[a] + random.below(degree)];
+    const Index c = g.neighbour[g.first[a] + pick(random, degree)];
     if (c == b || cycles.joined(a, c)) continue;
     const Index d = random.next() & 1 ? cycles.succ(c) : cycles.pred(c);
     if (d == a || d == b || cycles.joined(b, d) || !g.delaunay_edge(b, d)) continue;
@@ -286,7 +275,7 @@ double squared_turning(const std::vector<Point>& points, const std::vector<Index
   const std::size_t m = cycle.size();
   double sum = 0;
   for (std::size_t i = 0; i < m; ++i) {
-    sum += squared_turning_at(points[cycle[(i + m - 1) % m]], points[cycle[i]], points[cycle[(i + 1) % m]]);
+    sum += squared_turning_at(points[cycle[(i + m - 1) % m]], points[cycle[i]], points[cycle[(i + 1) % m]], exact_angle);
   }
   return sum;
 }
@@ -326,7 +315,7 @@ SmoothStats smooth(const Triangulation& t, const std::vector<Point>& points, Cur
   std::vector<std::vector<Index>> runs(smooth_runs);
   const std::size_t threads = std::clamp<std::size_t>(std::thread::hardware_concurrency(), 1, smooth_runs);
   detail::parallel_slices(smooth_runs, threads, [&](std::size_t from, std::size_t to) {
-    for (std::size_t k = from; k < to; ++k) runs[k] = anneal(g, Random(seed + k).next());
+    for (std::size_t k = from; k < to; ++k) runs[k] = anneal(g, SplitMix64{seed + k}.next());
   });
   std::size_t chosen = 0;
   double lowest = g.energy(runs[0]);
