@@ -5,7 +5,6 @@
 #include <cstdint>
 #include <limits>
 
-#include "parallel.hpp"
 
 namespace connect2d {
 
@@ -105,36 +104,43 @@ std::vector<Index> suspects(const Triangulation& t, const std::vector<Point>& po
                             std::vector<double>& second) {
   const std::size_t n = t.vertex_count();
   constexpr double inf = std::numeric_limits<double>::infinity();
-  // The second smallest of value(w) over the Delaunay neighbours w of each vertex u, into out[u]:
-  // each vertex on its own, so that the vertices split over the cores.
+  // The second smallest of value(u, w) over the Delaunay neighbours w of each vertex u, into
+  // out[u] (infinity for fewer than two). One sweep over the edges in the order of the triangles,
+  // each edge once, for both its ends: the engines leave triangles near in the plane near in the
+  // list, so the points and running minima a triangle needs are still in the cache from the
+  // triangles before it. Looping over the vertices instead fetches every neighbour from memory
+  // (their indices are the input's, often shuffled): 3 to 4 times as long at a million points,
+  // even on two cores. The two smallest of a set do not depend on the order they come in.
+  std::vector<double> first(n, inf);
   auto second_smallest = [&](std::vector<double>& out, auto&& value) {
-    detail::parallel_slices(n, detail::worker_count(n), [&](std::size_t from, std::size_t to) {
-      for (std::size_t u = from; u < to; ++u) {
-        double first = inf;
-        double second_value = inf;
-        t.for_each_neighbour(static_cast<Index>(u), [&](Index w) {
-          const double d = value(static_cast<Index>(u), w);
-          if (d < first) {
-            second_value = first;
-            first = d;
-          } else if (d < second_value) {
-            second_value = d;
-          }
-        });
-        out[u] = second_value;
+    std::fill(first.begin(), first.end(), inf);
+    out.assign(n, inf);
+    auto offer = [&](Index u, double d) {
+      if (d < first[u]) {
+        out[u] = first[u];
+        first[u] = d;
+      } else if (d < out[u]) {
+        out[u] = d;
       }
-    });
+    };
+    const auto half_edges = static_cast<Triangulation::HalfEdge>(t.twin.size());
+    for (Triangulation::HalfEdge h = 0; h < half_edges; ++h) {
+      if (t.twin_of(h) > h) continue;  // the other half-edge of the edge does it (or did)
+      const Index u = t.origin(h), w = t.target(h);
+      offer(u, value(u, w));
+      offer(w, value(w, u));
+    }
   };
   // Squared distance to the second-nearest Delaunay neighbour (the nearest neighbour always is
   // one, the second-nearest nearly always; either way an upper bound).
-  second.assign(n, inf);
   second_smallest(second, [&](Index u, Index w) { return distance2(points[u], points[w]); });
 
   // 1. Candidates: against the second smallest of the same distance over the Delaunay neighbours
   // (the lower quartile of six): a stray point's neighbours are partly other stray points, or
   // points of sparse parts; two of them on a curve are enough.
-  std::vector<double> usual(n, inf);
+  std::vector<double> usual;
   second_smallest(usual, [&](Index, Index w) { return second[w]; });
+  first = {};
   const double ratio2 = options.ratio * options.ratio;
   std::vector<Index> candidates;
   for (Index v = 0; v < n; ++v) {

@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <cstddef>
+#include <exception>
 #include <iterator>
 #include <thread>
 #include <vector>
@@ -35,6 +36,33 @@ void parallel_slices(std::size_t n, std::size_t parts, F&& f) {
   }
   f(std::size_t{0}, n / parts);
   for (std::thread& t : threads) t.join();
+}
+
+// f() and g(), g on another thread when there are at least kParallelFrom items and another core;
+// returns when both have, rethrowing what the first of them to throw threw (f's when both do).
+template <typename F, typename G>
+void run_both(std::size_t items, F&& f, G&& g) {
+  if (worker_count(items) <= 1) {
+    f();
+    g();
+    return;
+  }
+  std::exception_ptr g_failed;
+  std::thread other([&] {
+    try {
+      g();
+    } catch (...) {
+      g_failed = std::current_exception();
+    }
+  });
+  try {
+    f();
+  } catch (...) {
+    other.join();
+    throw;
+  }
+  other.join();
+  if (g_failed) std::rethrow_exception(g_failed);
 }
 
 // std::sort with `less` a strict total order (so the result is the one sorted order), on several

@@ -17,6 +17,7 @@
 #include "connect2d/refine.hpp"
 #include "connect2d/sculpture.hpp"
 #include "connect2d/smooth.hpp"
+#include "parallel.hpp"
 
 namespace connect2d {
 namespace {
@@ -253,17 +254,22 @@ Result reconstruct_without_outliers(const std::vector<Point>& points, const Opti
     r.stats.times.total_ms += ms;
     return r;
   };
-  // The suspects among all the points, which round 0 below starts from.
-  std::vector<Index> first_suspects = suspects(current.triangulation, points, oo, scratch);
+  // The suspects among all the points, which round 0 below starts from, and the curves through
+  // every point: where no suspect stands out of them, they are the answer. A point in a chance gap
+  // of the samples sits on the curve between its neighbours; a stray point pulls the curve out to
+  // it, or into a ladder of chords through several. Both are needed whatever the other gives, so
+  // on large inputs the suspects are looked for on another core meanwhile (both only read the
+  // triangulation).
+  std::vector<Index> first_suspects;
   {
+    const double triangulation_ms = clock.lap_ms();
+    detail::run_both(
+        points.size(), [&] { plain = reconstruct_closed(points, options, &current, &current); },
+        [&] { first_suspects = suspects(current.triangulation, points, oo, scratch); });
+    const double waited_ms = clock.lap_ms() - plain.stats.times.total_ms;  // for the suspects
     const std::vector<Index>& suspected = first_suspects;
-    const double before_ms = clock.lap_ms();  // the triangulation and the suspects
-    if (suspected.empty()) return with_search_time(reconstruct_closed(points, options, nullptr, &current), before_ms);
-    // The curves through every point: where no suspect stands out of them, they are the answer.
-    // A point in a chance gap of the samples sits on the curve between its neighbours; a stray
-    // point pulls the curve out to it, or into a ladder of chords through several.
-    plain = reconstruct_closed(points, options, &current, &current);
-    clock.lap_ms();
+    const double before_ms = triangulation_ms + std::max(0.0, waited_ms);
+    if (suspected.empty()) return with_search_time(std::move(plain), before_ms);
     const bool strays = stands_out(points, plain.curves, suspected) &&
                         may_be_far(current.triangulation, points, plain.curves, suspected, oo);
     if (!strays) return with_search_time(std::move(plain), before_ms + clock.lap_ms());

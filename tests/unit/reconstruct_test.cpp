@@ -183,6 +183,27 @@ TEST(Reconstruct, CancelStopsBetweenStagesAndNeverChangesTheResult) {
   }
 }
 
+// On large inputs the stray-point search runs on another core while the curves through every
+// point are found: stopping the one still stops the call, and both finish before it returns.
+TEST(Reconstruct, CancelStopsALargeInputWhileStrayPointsAreSought) {
+  const std::vector<Point> pts = connect2d::testing::dense_curve(80000, 4).points;
+  for (int stop_at = 3; stop_at <= 5; ++stop_at) {
+    int calls = 0;
+    Options stopping;
+    stopping.cancel = [&calls, stop_at] { return ++calls >= stop_at; };
+    try {
+      reconstruct(pts, stopping);
+      ADD_FAILURE() << "not stopped at call " << stop_at;
+    } catch (const Error& e) {
+      EXPECT_EQ(e.code(), ErrorCode::cancelled);
+      EXPECT_EQ(calls, stop_at);
+    }
+  }
+  const Result r = reconstruct(pts);
+  ASSERT_EQ(r.curves.size(), 1u);
+  EXPECT_EQ(r.curves[0].indices.size(), pts.size());
+}
+
 // A large input takes the steps that run on several cores (the duplicate search, the canonical
 // flips, the stray-point tests, the repair's neighbour lists); uniform random points make the
 // repair work at most of them. Also run under ThreadSanitizer (label parallel).
