@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cmath>
 #include <numeric>
+#include <optional>
 #include <string>
 
 #include "connect2d/predicates.hpp"
@@ -15,15 +16,49 @@ namespace {
 struct Prepared {
   std::vector<Index> distinct;  // indices of distinct points, ascending
   std::vector<std::pair<Index, Index>> duplicates;
+  // False when every point was taken as distinct without looking (see presumed_distinct).
+  bool searched = true;
 };
 
-Prepared prepare(const std::vector<Point>& points) {
+void check_finite(const std::vector<Point>& points) {
   for (std::size_t i = 0; i < points.size(); ++i) {
     if (!std::isfinite(points[i].x) || !std::isfinite(points[i].y)) {
       throw Error(ErrorCode::non_finite,
                   "point " + std::to_string(i) + " has a non-finite coordinate", static_cast<Index>(i));
     }
   }
+}
+
+// Every point taken as distinct, for CGAL, which finds exact duplicates itself as it inserts
+// (each position gets one vertex): the sort that finds them beforehand is then needed only when
+// CGAL's vertices are fewer than the points (see run_engine). Empty when the points do not span
+// the plane, or are too few: prepare() then says so.
+std::optional<Prepared> presumed_distinct(const std::vector<Point>& points) {
+  check_finite(points);
+  if (points.size() < 3) return std::nullopt;
+  auto less = [&](std::size_t i, std::size_t j) {
+    return points[i].x != points[j].x ? points[i].x < points[j].x : points[i].y < points[j].y;
+  };
+  std::size_t lowest = 0, highest = 0;  // lexicographic extremes
+  for (std::size_t i = 1; i < points.size(); ++i) {
+    if (less(i, lowest)) lowest = i;
+    if (less(highest, i)) highest = i;
+  }
+  const Point& a = points[lowest];
+  const Point& b = points[highest];
+  if (!less(lowest, highest) ||
+      std::all_of(points.begin(), points.end(), [&](const Point& p) { return orient2d(a, b, p) == 0; })) {
+    return std::nullopt;
+  }
+  Prepared out;
+  out.distinct.resize(points.size());
+  std::iota(out.distinct.begin(), out.distinct.end(), Index{0});
+  out.searched = false;
+  return out;
+}
+
+Prepared prepare(const std::vector<Point>& points) {
+  check_finite(points);
   // Sorted by position (then index) with the coordinates next to the index, not looked up through
   // it: the sort then reads memory in order.
   struct Key {
@@ -217,7 +252,8 @@ std::string check_counts(const Triangulation& t, std::size_t distinct_points) {
 }
 
 // With `strict`, a triangulation valid only at the engine's precision counts as a failure.
-bool run_engine(DelaunayEngine engine, const std::vector<Point>& points, const Prepared& prep,
+// A `prep` not searched for duplicates is made complete here when the engine found some.
+bool run_engine(DelaunayEngine engine, const std::vector<Point>& points, Prepared& prep,
                 const DelaunayOptions& options, bool strict, DelaunayResult& result, std::string& failure) {
   result = DelaunayResult{};
   result.engine = engine;
@@ -243,6 +279,24 @@ bool run_engine(DelaunayEngine engine, const std::vector<Point>& points, const P
     return false;
   }
   result.triangulation.index_vertices(points.size());
+  if (!prep.searched) {
+    const auto present = static_cast<std::size_t>(
+        std::count_if(result.triangulation.vertex_edge.begin(), result.triangulation.vertex_edge.end(),
+                      [](Triangulation::HalfEdge h) { return h != Triangulation::none; }));
+    if (present < prep.distinct.size()) {
+      // Duplicates after all. CGAL kept one of each position's points, whichever it inserted
+      // last: the vertex becomes the position's first point, as with the duplicates known.
+      prep = prepare(points);
+      std::vector<Index> first(points.size());
+      std::iota(first.begin(), first.end(), Index{0});
+      for (const auto& [dropped, kept] : prep.duplicates) first[dropped] = kept;
+      for (auto& triangle : result.triangulation.triangles) {
+        for (Index& v : triangle) v = first[v];
+      }
+      result.triangulation.index_vertices(points.size());
+    }
+    prep.searched = true;
+  }
   const std::size_t distinct = prep.distinct.size() - merged.size();
   // Structural validity is checked exactly in the coordinates the engine used; whether the
   // triangulation also holds in the original coordinates is checked separately.
@@ -298,7 +352,11 @@ DelaunayResult delaunay(const std::vector<Point>& points, const DelaunayOptions&
   if (!engine_available(options.engine)) {
     throw Error(ErrorCode::engine_unavailable, "this build has no CGAL engine (CONNECT2D_WITH_CGAL=OFF)");
   }
-  const Prepared prep = prepare(points);
+  const bool cgal = engine_available(DelaunayEngine::cgal);
+  const bool cgal_first = options.engine == DelaunayEngine::cgal ||
+                          (options.engine == DelaunayEngine::automatic && cgal && points.size() > options.cgal_above);
+  std::optional<Prepared> presumed = cgal_first ? presumed_distinct(points) : std::nullopt;
+  Prepared prep = presumed ? std::move(*presumed) : prepare(points);
   DelaunayResult result;
   std::string failure;
   if (options.engine != DelaunayEngine::automatic) {
@@ -308,7 +366,17 @@ DelaunayResult delaunay(const std::vector<Point>& points, const DelaunayOptions&
     if (!result.exact_geometry) result.fallback_reason = failure;
     return result;
   }
-  const bool cgal = engine_available(DelaunayEngine::cgal);
+  if (!prep.searched) {
+    // CGAL on every point; when the points turn out to be mostly duplicates, with few enough
+    // distinct ones for Subdiv2D, they go the way below like any such input.
+    const std::string reason = "more than " + std::to_string(options.cgal_above) + " points";
+    const bool done = run_engine(DelaunayEngine::cgal, points, prep, options, true, result, failure);
+    if (prep.distinct.size() > options.cgal_above) {
+      if (!done) throw Error(ErrorCode::triangulation_failed, reason + "; " + failure);
+      result.fallback_reason = reason;
+      return result;
+    }
+  }
   if (!cgal || prep.distinct.size() <= options.cgal_above) {
     if (run_engine(DelaunayEngine::subdiv2d, points, prep, options, cgal, result, failure)) {
       if (!result.exact_geometry) result.fallback_reason = failure;

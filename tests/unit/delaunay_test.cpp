@@ -40,6 +40,16 @@ std::vector<Point> random_points(std::size_t n, std::uint64_t seed) {
   return pts;
 }
 
+// Every edge of the triangulation, as a set.
+test::EdgeSet edges_of(const DelaunayResult& d) {
+  test::EdgeSet e;
+  for (std::size_t h = 0; h < d.triangulation.twin.size(); ++h) {
+    const auto he = static_cast<Triangulation::HalfEdge>(h);
+    e.insert(test::key(d.triangulation.origin(he), d.triangulation.target(he)));
+  }
+  return e;
+}
+
 class EngineTest : public ::testing::TestWithParam<DelaunayEngine> {
  protected:
   DelaunayResult run(const std::vector<Point>& pts) { return delaunay(pts, {GetParam()}); }
@@ -114,16 +124,7 @@ TEST(Delaunay, EnginesAgreeOnPointsInGeneralPosition) {
   if (!engine_available(DelaunayEngine::cgal)) GTEST_SKIP() << "built without CGAL";
   // Uniform random points have no co-circular quadruples, so the Delaunay triangulation is unique.
   const auto pts = random_points(3000, 5);
-  auto edges = [&](DelaunayEngine e) {
-    const DelaunayResult r = delaunay(pts, {e});
-    test::EdgeSet s;
-    for (std::size_t h = 0; h < r.triangulation.twin.size(); ++h) {
-      const auto he = static_cast<Triangulation::HalfEdge>(h);
-      s.insert(test::key(r.triangulation.origin(he), r.triangulation.target(he)));
-    }
-    return s;
-  };
-  EXPECT_EQ(edges(DelaunayEngine::subdiv2d), edges(DelaunayEngine::cgal));
+  EXPECT_EQ(edges_of(delaunay(pts, {DelaunayEngine::subdiv2d})), edges_of(delaunay(pts, {DelaunayEngine::cgal})));
 }
 
 TEST(CheckTriangulation, DetectsAMissingHullTriangle) {
@@ -217,15 +218,34 @@ TEST(Delaunay, LargeInputsFindEveryDuplicateAndTheCanonicalTriangulation) {
   const DelaunayResult a = delaunay(g, cgal);
   const DelaunayResult b = delaunay(g, subdiv2d);
   EXPECT_GT(b.flips, 0u);  // Subdiv2D breaks the ties differently
-  auto edges = [](const DelaunayResult& d) {
-    test::EdgeSet e;
-    for (std::size_t h = 0; h < d.triangulation.twin.size(); ++h) {
-      const auto he = static_cast<Triangulation::HalfEdge>(h);
-      e.insert(test::key(d.triangulation.origin(he), d.triangulation.target(he)));
-    }
-    return e;
-  };
-  EXPECT_EQ(edges(a), edges(b));
+  EXPECT_EQ(edges_of(a), edges_of(b));
+}
+
+// `auto` chooses by the number of distinct points: CGAL takes every point as distinct and finds
+// the duplicates as it inserts, and the points go to Subdiv2D when few enough of them are distinct.
+TEST(Delaunay, AutoChoosesTheEngineByTheDistinctPoints) {
+  if (!engine_available(DelaunayEngine::cgal)) GTEST_SKIP() << "no CGAL in this build";
+  const std::vector<Point> once = random_points(3000, 11);
+  std::vector<Point> twice = once;
+  twice.insert(twice.end(), once.rbegin(), once.rend());  // 6,000 points, 3,000 positions
+  std::vector<std::pair<Index, Index>> expected;
+  for (Index i = 0; i < once.size(); ++i) expected.emplace_back(static_cast<Index>(twice.size() - 1 - i), i);
+  std::sort(expected.begin(), expected.end());
+  DelaunayOptions o;
+  o.engine = DelaunayEngine::automatic;
+  o.cgal_above = 4000;
+  const DelaunayResult few = delaunay(twice, o);
+  EXPECT_EQ(few.engine, DelaunayEngine::subdiv2d);
+  EXPECT_EQ(few.duplicates, expected);
+  o.cgal_above = 2000;
+  const DelaunayResult many = delaunay(twice, o);
+  EXPECT_EQ(many.engine, DelaunayEngine::cgal);
+  EXPECT_EQ(many.duplicates, expected);
+  EXPECT_EQ(check_triangulation(many.triangulation, twice, once.size()), "");
+  // The vertices are the first point of each position, as in the triangulation of the points once.
+  const test::EdgeSet expected_edges = edges_of(delaunay(once, {DelaunayEngine::cgal}));
+  EXPECT_EQ(edges_of(many), expected_edges);
+  EXPECT_EQ(edges_of(few), expected_edges);
 }
 
 // verify: CGAL's triangulation checked as Subdiv2D's always is, with the same answer.
