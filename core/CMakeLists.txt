@@ -28,7 +28,10 @@ set_target_properties(connect2d_core PROPERTIES POSITION_INDEPENDENT_CODE ON)
 
 if(CONNECT2D_WITH_CGAL)
   target_compile_definitions(connect2d_core PRIVATE CONNECT2D_HAVE_CGAL)
-  target_link_libraries(connect2d_core PRIVATE CGAL::CGAL)
+  # TBB sorts large inputs on all cores before the insertion (OpenCV's core loads it already).
+  find_package(TBB REQUIRED)
+  target_compile_definitions(connect2d_core PRIVATE CGAL_LINKED_WITH_TBB)
+  target_link_libraries(connect2d_core PRIVATE CGAL::CGAL TBB::tbb)
   # CGAL headers are not clean under the project's strict warnings.
   set_source_files_properties(src/delaunay_cgal.cpp PROPERTIES COMPILE_OPTIONS "-Wno-conversion;-Wno-shadow")
 endif()

@@ -6,6 +6,9 @@
 #include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
 #include <CGAL/Triangulation_face_base_with_info_2.h>
 #include <CGAL/Triangulation_vertex_base_with_info_2.h>
+#include <CGAL/property_map.h>
+#include <CGAL/spatial_sort.h>
+#include <CGAL/Spatial_sort_traits_adapter_2.h>
 #endif
 
 namespace connect2d::detail {
@@ -14,7 +17,12 @@ namespace connect2d::detail {
 namespace {
 using Kernel = CGAL::Exact_predicates_inexact_constructions_kernel;
 using VertexBase = CGAL::Triangulation_vertex_base_with_info_2<Index, Kernel>;
-using FaceBase = CGAL::Triangulation_face_base_with_info_2<std::int32_t, Kernel>;
+// A face's number in the output, none until it has one (CGAL leaves a plain int uninitialised).
+struct FaceId {
+  static constexpr std::int32_t none = -1;
+  std::int32_t id = none;
+};
+using FaceBase = CGAL::Triangulation_face_base_with_info_2<FaceId, Kernel>;
 using DataStructure = CGAL::Triangulation_data_structure_2<VertexBase, FaceBase>;
 using Delaunay = CGAL::Delaunay_triangulation_2<Kernel, DataStructure>;
 }  // namespace
@@ -31,6 +39,7 @@ void triangulate_cgal(const std::vector<Point>& points, const std::vector<Index>
     // first (the first point, the lexicographically largest, and the first point off their line),
     // so that the spatially sorted insertion of the rest walks in two dimensions from its last
     // position. Points inserted twice keep their vertex and index.
+    Delaunay::Face_handle hint;
     if (input.size() >= 3) {
       std::size_t far = 0;
       for (std::size_t i = 1; i < input.size(); ++i)
@@ -42,26 +51,49 @@ void triangulate_cgal(const std::vector<Point>& points, const std::vector<Index>
           break;
         }
       }
-      if (seed.size() == 3) dt.insert(seed.begin(), seed.end());
+      if (seed.size() == 3) {
+        for (const auto& [p, i] : seed) {
+          const auto v = dt.insert(p, hint);
+          v->info() = i;
+          hint = v->face();
+        }
+      }
     }
-    dt.insert(input.begin(), input.end());  // spatially sorted insertion
+    // The rest in CGAL's spatial order (a Hilbert curve with a multiscale start), each located
+    // from the point before, as CGAL's range insertion does; the pairs themselves are sorted,
+    // not indices to them, so that the sort reads memory in order, and large inputs are sorted
+    // on all cores.
+    using Traits = CGAL::Spatial_sort_traits_adapter_2<Kernel, CGAL::First_of_pair_property_map<
+                                                                   std::pair<Kernel::Point_2, Index>>>;
+    if (input.size() > (1u << 14)) {
+      CGAL::spatial_sort<CGAL::Parallel_tag>(input.begin(), input.end(), Traits());
+    } else {
+      CGAL::spatial_sort<CGAL::Sequential_tag>(input.begin(), input.end(), Traits());
+    }
+    for (const auto& [p, i] : input) {
+      const auto v = dt.insert(p, hint);
+      v->info() = i;
+      hint = v->face();
+    }
   }
+  // One pass over the faces: each finite face gets its number, and each edge whose other face is
+  // numbered already links both half-edges (a face not yet reached, or an infinite one, has none).
   out.triangles.clear();
   out.triangles.reserve(dt.number_of_faces());
+  out.twin.assign(3 * dt.number_of_faces(), Triangulation::none);
   std::int32_t id = 0;
-  for (auto f = dt.finite_faces_begin(); f != dt.finite_faces_end(); ++f) {
-    f->info() = id++;
+  for (auto f = dt.finite_faces_begin(); f != dt.finite_faces_end(); ++f, ++id) {
+    f->info().id = id;
     out.triangles.push_back({f->vertex(0)->info(), f->vertex(1)->info(), f->vertex(2)->info()});
-  }
-  out.twin.assign(3 * out.triangles.size(), Triangulation::none);
-  for (auto f = dt.finite_faces_begin(); f != dt.finite_faces_end(); ++f) {
     for (int k = 0; k < 3; ++k) {
       // Our half-edge k is (vertex k, vertex k+1), opposite CGAL's vertex k+2.
       const int opposite = (k + 2) % 3;
       const auto n = f->neighbor(opposite);
-      if (dt.is_infinite(n)) continue;
+      if (n->info().id == FaceId::none) continue;
       const int mirror = dt.mirror_index(f, opposite);
-      out.twin[static_cast<std::size_t>(3 * f->info() + k)] = 3 * n->info() + (mirror + 1) % 3;
+      const Triangulation::HalfEdge h = 3 * id + k, o = 3 * n->info().id + (mirror + 1) % 3;
+      out.twin[static_cast<std::size_t>(h)] = o;
+      out.twin[static_cast<std::size_t>(o)] = h;
     }
   }
 }
