@@ -43,6 +43,7 @@ using connect2d::StageTimes;
 namespace testing = connect2d::testing;
 
 struct Args {
+  std::size_t min_n = 0;
   std::size_t max_n = 1000000;
   std::optional<int> repeat;
   bool quick = false;
@@ -65,7 +66,7 @@ std::vector<std::string> split_list(const std::string& text) {
 }
 
 constexpr const char* kUsage =
-    "usage: connect2d_bench [--max N] [--repeat R] [--quick] [--workloads curve,uniform,fan,band]\n"
+    "usage: connect2d_bench [--min N] [--max N] [--repeat R] [--quick] [--workloads curve,uniform,fan,band]\n"
     "                       [--engines subdiv2d,cgal,auto] [--json FILE]\n"
     "       connect2d_bench --write-points WORKLOAD N FILE\n";
 
@@ -82,7 +83,9 @@ Args parse_args(int argc, char** argv) {
       if (i + 1 >= argc) usage(("missing value for " + a).c_str());
       return argv[++i];
     };
-    if (a == "--max") {
+    if (a == "--min") {
+      args.min_n = static_cast<std::size_t>(std::strtod(value().c_str(), nullptr));  // accepts 1e6
+    } else if (a == "--max") {
       const double v = std::strtod(value().c_str(), nullptr);  // accepts 1e6
       if (!(v >= 3)) usage("--max must be at least 3");
       args.max_n = static_cast<std::size_t>(v);
@@ -115,6 +118,7 @@ Args parse_args(int argc, char** argv) {
     }
   }
   if (args.quick) args.max_n = std::min<std::size_t>(args.max_n, 100000);
+  if (args.min_n > args.max_n) usage("--min must not exceed --max");
   return args;
 }
 
@@ -598,7 +602,7 @@ int main(int argc, char** argv) {
   const std::vector<std::size_t> all_sizes = {1000, 10000, 100000, 300000, 1000000};
   std::vector<std::size_t> sizes;
   for (std::size_t n : all_sizes) {
-    if (n <= args.max_n) sizes.push_back(n);
+    if (n >= args.min_n && n <= args.max_n) sizes.push_back(n);
   }
   if (sizes.empty() || sizes.back() < args.max_n) {
     if (std::find(all_sizes.begin(), all_sizes.end(), args.max_n) == all_sizes.end())
