@@ -22,6 +22,9 @@ std::pair<Index, Index> edge_key(const Triangulation& t, Triangulation::HalfEdge
 struct WeightedEdge {
   double length;
   Triangulation::HalfEdge h;
+  // The ends of h, when the caller keeps them (BC0's greedy pass: edges in length order are
+  // scattered over the triangles, and looking them up there costs a cache miss each).
+  Index a = 0, b = 0;
 };
 
 // Sorts edges by ascending length, ties by their vertex indices: an LSD radix sort on the bits of
@@ -80,7 +83,9 @@ BoundaryComplex boundary_complex(const Triangulation& t, const std::vector<Point
   edges.reserve(t.twin.size() / 2 + t.triangles.size());
   for (HalfEdge h = 0; h < half_edges; ++h) {
     const HalfEdge o = t.twin_of(h);
-    if (o == Triangulation::none || h < o) edges.push_back({distance(points[t.origin(h)], points[t.target(h)]), h});
+    if (o != Triangulation::none && o < h) continue;
+    const Index a = t.origin(h), b = t.target(h);
+    edges.push_back({distance(points[a], points[b]), h, a, b});
   }
   // Ties are broken by the vertex indices, not by the engine's numbering, so that engines that
   // produce the same triangulation also produce the same BC0.
@@ -98,7 +103,7 @@ BoundaryComplex boundary_complex(const Triangulation& t, const std::vector<Point
   const bool connect = mode == Mode::single;
   for (const WeightedEdge& e : edges) {
     if (leaves == 0 && (!connect || components == 1)) break;
-    const Index a = t.origin(e.h), b = t.target(e.h);
+    const Index a = e.a, b = e.b;
     const bool leaf = degree[a] < 2 || degree[b] < 2;
     const bool joins = sets.find(a) != sets.find(b);
     if (!(leaf || (connect && joins))) continue;
@@ -123,14 +128,23 @@ std::size_t prune_boundary_complex(const Triangulation& t, const std::vector<Poi
   const std::size_t n = t.vertex_count();
   std::vector<std::uint32_t> degree(n, 0);
   std::vector<WeightedEdge> taken;
-  taken.reserve(bc.edge_count);
   const auto half_edges = static_cast<HalfEdge>(t.twin.size());
-  for (HalfEdge h = 0; h < half_edges; ++h) {
-    const HalfEdge o = t.twin_of(h);
-    if (!bc.has(h) || (o != Triangulation::none && o < h)) continue;
+  auto each_edge = [&](auto&& f) {
+    for (HalfEdge h = 0; h < half_edges; ++h) {
+      const HalfEdge o = t.twin_of(h);
+      if (bc.has(h) && (o == Triangulation::none || o > h)) f(h);
+    }
+  };
+  each_edge([&](HalfEdge h) {
     ++degree[t.origin(h)];
     ++degree[t.target(h)];
-    taken.push_back({distance(points[t.origin(h)], points[t.target(h)]), h});
+  });
+  // Edges can go, or be exchanged, only at vertices of three edges or more; BC0 of dense samples
+  // often has none (one cycle), and then only the components are found again below.
+  const bool branches = std::any_of(degree.begin(), degree.end(), [](std::uint32_t d) { return d >= 3; });
+  if (branches) {
+    taken.reserve(bc.edge_count);
+    each_edge([&](HalfEdge h) { taken.push_back({distance(points[t.origin(h)], points[t.target(h)]), h}); });
   }
   sort_by_length(taken, t);
   std::reverse(taken.begin(), taken.end());  // longest first
@@ -200,11 +214,11 @@ std::size_t prune_boundary_complex(const Triangulation& t, const std::vector<Poi
   };
   // Only edges between two vertices that each have a removable edge can be exchanged.
   std::vector<std::uint8_t> can_drop(n, 0);
-  for (HalfEdge h = 0; h < half_edges; ++h) {
+  for (HalfEdge h = 0; branches && h < half_edges; ++h) {
     if (bc.has(h) && degree[t.target(h)] >= 3) can_drop[t.origin(h)] = 1;
   }
   std::vector<WeightedEdge> candidates;
-  for (HalfEdge h = 0; h < half_edges; ++h) {
+  for (HalfEdge h = 0; branches && h < half_edges; ++h) {
     const HalfEdge o = t.twin_of(h);
     if ((o != Triangulation::none && o < h) || !can_drop[t.origin(h)] || !can_drop[t.target(h)]) continue;
     const Exchange x = evaluate(h);
