@@ -23,7 +23,10 @@ constexpr Index no_vertex = std::numeric_limits<Index>::max();
 // the search split a zigzag into loops and join them again along the arms.
 constexpr double length_weight = 3;
 constexpr double cycle_cost = 3;
-constexpr double start_temperature = 3;
+// Hot enough for a run to leave the repaired boundary's basin: from 3, about half the runs on the
+// sparsest public set ended above the lowest reading they can reach, and from 6 the sparse spiral
+// rows of the robustness tables read about 2% more of the area right.
+constexpr double start_temperature = 6;
 constexpr double end_temperature = 1e-3;
 constexpr std::size_t steps_per_point = 8000;
 // The mean squared turning per point from which a boundary is searched, and the factor by which
