@@ -144,7 +144,10 @@ std::size_t prune_boundary_complex(const Triangulation& t, const std::vector<Poi
   const bool branches = std::any_of(degree.begin(), degree.end(), [](std::uint32_t d) { return d >= 3; });
   if (branches) {
     taken.reserve(bc.edge_count);
-    each_edge([&](HalfEdge h) { taken.push_back({distance(points[t.origin(h)], points[t.target(h)]), h}); });
+    each_edge([&](HalfEdge h) {
+      const Index a = t.origin(h), b = t.target(h);
+      taken.push_back({distance(points[a], points[b]), h, a, b});
+    });
   }
   sort_by_length(taken, t);
   std::reverse(taken.begin(), taken.end());  // longest first
@@ -155,7 +158,7 @@ std::size_t prune_boundary_complex(const Triangulation& t, const std::vector<Poi
   };
   std::vector<WeightedEdge> removed;
   for (const WeightedEdge& e : taken) {
-    const Index a = t.origin(e.h), b = t.target(e.h);
+    const Index a = e.a, b = e.b;
     if (degree[a] < 3 || degree[b] < 3) continue;
     --degree[a];
     --degree[b];
@@ -238,7 +241,7 @@ std::size_t prune_boundary_complex(const Triangulation& t, const std::vector<Poi
       set(d, 0);
       --degree[t.origin(d)];
       --degree[t.target(d)];
-      removed.push_back({len(d), d});
+      removed.push_back({len(d), d, t.origin(d), t.target(d)});
     }
     ++exchanges;
   }
@@ -253,7 +256,7 @@ std::size_t prune_boundary_complex(const Triangulation& t, const std::vector<Poi
   }
   if (mode == Mode::single) {
     for (auto it = removed.rbegin(); it != removed.rend(); ++it) {  // shortest first
-      if (sets.unite(t.origin(it->h), t.target(it->h))) {
+      if (sets.unite(it->a, it->b)) {
         set(it->h, 1);
         ++restored;
       }
@@ -414,7 +417,7 @@ std::size_t close_boundary_complex(const Triangulation& t, const std::vector<Poi
     const Index a = t.origin(h), b = t.target(h);
     if (block[a] == std::numeric_limits<Index>::max() || block[b] == std::numeric_limits<Index>::max()) continue;
     if (block[a] == block[b] || bc.component[a] != bc.component[b]) continue;
-    candidates.push_back({distance(points[a], points[b]), h});
+    candidates.push_back({distance(points[a], points[b]), h, a, b});
   }
   sort_by_length(candidates, t);
   auto cover = [&](BoundaryComplex& out, bool leaves_first) {
@@ -429,7 +432,7 @@ std::size_t close_boundary_complex(const Triangulation& t, const std::vector<Poi
       if (leaves_only && !leaves_first) continue;
       for (const WeightedEdge& e : candidates) {
         if (open == 0) break;
-        Index a = top[merged.find(block[t.origin(e.h)])], b = top[merged.find(block[t.target(e.h)])];
+        Index a = top[merged.find(block[e.a])], b = top[merged.find(block[e.b])];
         if (a == b || (leaves_only && (tree_degree[a] > 1 || tree_degree[b] > 1))) continue;
         std::uint32_t degree = tree_degree[a] + tree_degree[b], path = 0;
         while (a != b) {
@@ -576,14 +579,14 @@ std::size_t join_leaf_blocks(const Triangulation& t, const std::vector<Point>& p
     const Index a = t.origin(h), b = t.target(h);
     const Index la = leaf_of(a), lb = leaf_of(b);
     if (la == none || lb == none || la == lb || bc.component[a] != bc.component[b]) continue;
-    candidates.push_back({distance(points[a], points[b]), h});
+    candidates.push_back({distance(points[a], points[b]), h, a, b});
   }
   sort_by_length(candidates, t);
   // Shortest first, each leaf joined once: the ends of a chain that is open at a gap meet.
   std::vector<std::uint8_t> used(blocks, 0);
   std::size_t added = 0;
   for (const WeightedEdge& e : candidates) {
-    const Index la = leaf_of(t.origin(e.h)), lb = leaf_of(t.target(e.h));
+    const Index la = leaf_of(e.a), lb = leaf_of(e.b);
     if (used[la] || used[lb]) continue;
     used[la] = used[lb] = 1;
     bc.contains[static_cast<std::size_t>(e.h)] = 1;
