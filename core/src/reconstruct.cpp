@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <mutex>
 #include <optional>
 
 #include "connect2d/boundary.hpp"
@@ -377,12 +378,21 @@ Result reconstruct_closed(const std::vector<Point>& points, const Options& optio
   stats.times.boundary_complex_ms = clock.lap_ms();
   check_cancel(options);
 
-  auto stages = [&](const BoundaryComplex& complex, Result& into) {
-    run_stages(t, points, options, complex, enclosing_boundary(t, complex, options.mode), false, into, clock,
-               stats.times);
+  // The stages of two readings may run at once on two threads (below): the cancel hook, which
+  // need not be thread-safe, is then asked by one of them at a time.
+  std::mutex cancel_mutex;
+  Options staged = options;
+  if (options.cancel) {
+    staged.cancel = [&] {
+      const std::lock_guard<std::mutex> lock(cancel_mutex);
+      return options.cancel();
+    };
+  }
+  auto stages = [&](const BoundaryComplex& complex, Result& into, Stopwatch& watch, StageTimes& times) {
+    run_stages(t, points, staged, complex, enclosing_boundary(t, complex, options.mode), false, into, watch, times);
   };
   if (!options.repair) {
-    stages(bc, result);
+    stages(bc, result, clock, stats.times);
   } else {
     // Where BC0 has bridges there are two ways to close it (see close_boundary_complex): ends of
     // chains first, which closes a chain open at a gap, or shortest edges first, which keeps
@@ -416,17 +426,29 @@ Result reconstruct_closed(const std::vector<Point>& points, const Options& optio
     EnclosingReadings readings = enclosing_readings(t, bc, options.mode, options.mode != Mode::curves && faces >= 2,
                                                     hole_triangles, 16 + t.vertex_count() / 1000);
     const std::size_t largest_region = readings.largest_region;
-    auto stages_of_bc = [&](Result& into) {
-      run_stages(t, points, options, bc, std::move(readings.inside), false, into, clock, stats.times);
+    auto stages_of_bc = [&](Result& into, Stopwatch& watch, StageTimes& times) {
+      run_stages(t, points, staged, bc, std::move(readings.inside), false, into, watch, times);
     };
     if (added == 0) {
-      stages_of_bc(result);
+      stages_of_bc(result, clock, stats.times);
     } else {
       Result local = result;
       local.stats.closing_edges = added;
-      stages_of_bc(local);
       stats.closing_edges = ends.edge_count - edges;
-      stages(ends, result);
+      // The two closings are read independently: on large inputs side by side on two cores, and
+      // each stage then counts the longer of its two times (the time it held the call up).
+      Stopwatch local_clock, ends_clock;
+      StageTimes local_times, ends_times;
+      const bool side_by_side = detail::worker_count(t.vertex_count()) > 1;
+      detail::run_both(
+          t.vertex_count(), [&] { stages_of_bc(local, local_clock, local_times); },
+          [&] { stages(ends, result, ends_clock, ends_times); });
+      clock.lap_ms();
+      for (double StageTimes::*stage : {&StageTimes::enclosing_boundary_ms, &StageTimes::inflate_ms,
+                                        &StageTimes::sculpture_ms, &StageTimes::refine_ms}) {
+        stats.times.*stage += side_by_side ? std::max(local_times.*stage, ends_times.*stage)
+                                           : local_times.*stage + ends_times.*stage;
+      }
       keep_better(local);
     }
     // A complex without bridges can still be a chain of blocks open at a gap (see
@@ -438,7 +460,7 @@ Result reconstruct_closed(const std::vector<Point>& points, const Options& optio
       if (join_leaf_blocks(t, points, chain) > 0) {
         Result joined = candidate();
         joined.stats.closing_edges = chain.edge_count - edges;
-        stages(chain, joined);
+        stages(chain, joined, clock, stats.times);
         keep_better(joined);
       }
     }

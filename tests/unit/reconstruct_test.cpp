@@ -184,10 +184,12 @@ TEST(Reconstruct, CancelStopsBetweenStagesAndNeverChangesTheResult) {
 }
 
 // On large inputs the stray-point search runs on another core while the curves through every
-// point are found: stopping the one still stops the call, and both finish before it returns.
-TEST(Reconstruct, CancelStopsALargeInputWhileStrayPointsAreSought) {
-  const std::vector<Point> pts = connect2d::testing::dense_curve(80000, 4).points;
-  for (int stop_at = 3; stop_at <= 5; ++stop_at) {
+// point are found, and the two closings of a BC0 with bridges are read side by side: stopping
+// still stops the call, both threads finish before it returns, and the hook (not thread-safe
+// here) is asked by one thread at a time.
+TEST(Reconstruct, CancelStopsALargeInputWhileItsPartsRunSideBySide) {
+  const std::vector<Point> pts = connect2d::testing::uniform_random(70000, 8);
+  for (int stop_at : {3, 6, 7, 9}) {
     int calls = 0;
     Options stopping;
     stopping.cancel = [&calls, stop_at] { return ++calls >= stop_at; };
@@ -196,10 +198,18 @@ TEST(Reconstruct, CancelStopsALargeInputWhileStrayPointsAreSought) {
       ADD_FAILURE() << "not stopped at call " << stop_at;
     } catch (const Error& e) {
       EXPECT_EQ(e.code(), ErrorCode::cancelled);
-      EXPECT_EQ(calls, stop_at);
+      EXPECT_GE(calls, stop_at);
     }
   }
-  const Result r = reconstruct(pts);
+  int asked = 0;
+  Options counting;
+  counting.cancel = [&asked] {
+    ++asked;
+    return false;
+  };
+  const Result r = reconstruct(pts, counting);
+  EXPECT_GT(asked, 9);
+  EXPECT_GT(r.stats.closing_edges, 0u);  // BC0 had bridges: both closings were read
   ASSERT_EQ(r.curves.size(), 1u);
   EXPECT_EQ(r.curves[0].indices.size(), pts.size());
 }
