@@ -276,7 +276,7 @@ class ExtraEdges {
 class Repair {
  public:
   Repair(const Triangulation& t, const std::vector<Point>& points)
-      : t_(t), points_(points), graph_(t), vertices_(t.vertex_count()), extra_(points) {}
+      : t_(t), points_(points), graph_(t), vertices_(t.vertex_count()), extra_(points), nearest_(t.vertex_count(), -1.0) {}
 
   // When the repair starts at a large part of the points (random points rather than a boundary
   // that is nearly right), the Delaunay neighbour lists are built in one go.
@@ -467,16 +467,44 @@ class Repair {
   // a slit into the shape or of a spike out of it, not a point of a tidy boundary (detours there
   // are about as long as the spacing) nor of a random tour through scattered points.
   bool spiky(const Tour& tour, Index w) const {
-    constexpr double ratio = 16;
+    constexpr double ratio = 16;  // a power of two: ratio * nearest is the least of ratio * d(w, x)
     const Index u = tour.pred(w), v = tour.succ(w);
     const double detour = d(u, w) + d(w, v) - d(u, v);
-    for (const Index* it = graph_.begin(w); it != graph_.end(w); ++it) {
-      if (ratio * d(w, *it) < detour) return true;
+    return ratio * nearest(w) < detour;
+  }
+
+  // The distance from v to its nearest Delaunay neighbour (infinite when it has none), computed on
+  // first use. No exchange at v can join it by an edge shorter than this, which rules most of them
+  // out before their candidates are looked at.
+  double nearest(Index v) const {
+    double& cached = nearest_[v];
+    if (cached < 0) {
+      cached = std::numeric_limits<double>::infinity();
+      for (const Index* it = graph_.begin(v); it != graph_.end(v); ++it) cached = std::min(cached, d(v, *it));
     }
-    return false;
+    return cached;
+  }
+
+  // The Delaunay neighbours of `a` on the cycle with their distances, in the order of the
+  // neighbour list: the candidates of every exchange at a, computed once for all of them (the
+  // cycle does not change until one is applied).
+  struct Candidate {
+    Index c;
+    double ac;
+  };
+  const std::vector<Candidate>& candidates_at(const Tour& tour, Index a) const {
+    if (candidates_of_ != a) {
+      candidates_.clear();
+      for (const Index* it = graph_.begin(a); it != graph_.end(a); ++it) {
+        if (tour.contains(*it)) candidates_.push_back({*it, d(a, *it)});
+      }
+      candidates_of_ = a;
+    }
+    return candidates_;
   }
 
   bool improve_at(Tour& tour, Index a, std::vector<Index>& touched) const {
+    candidates_of_ = no_vertex;
     for (bool forward : {true, false}) {
       if (two_opt(tour, a, forward, touched)) return true;
     }
@@ -493,11 +521,9 @@ class Repair {
     const Index b = tour.step(a, forward);
     const Index back = tour.step(a, !forward);
     const double ab = d(a, b);
-    for (const Index* it = graph_.begin(a); it != graph_.end(a); ++it) {
-      const Index c = *it;
-      if (c == b || c == back || !tour.contains(c)) continue;
-      const double ac = d(a, c);
-      if (ac >= ab) continue;
+    if (nearest(a) >= ab) return false;  // every candidate has ac >= ab
+    for (const auto& [c, ac] : candidates_at(tour, a)) {
+      if (ac >= ab || c == b || c == back) continue;
       const Index e = tour.step(c, forward);
       if (e == a || e == b || !graph_.adjacent(b, e)) continue;
       const double ce = d(c, e);
@@ -522,7 +548,7 @@ class Repair {
     const double removed = d(p, a) + d(z, q);
     const double shortcut = d(p, q);
     const double saved = removed - shortcut;
-    if (!(saved > 0)) return false;
+    if (!(saved > 0) || nearest(a) >= saved) return false;  // every candidate has ac >= saved
     auto in_segment = [&](Index v) {
       for (std::size_t i = 0; i < k; ++i) {
         if (seg[i] == v) return true;
@@ -530,11 +556,8 @@ class Repair {
       return v == p || v == q;
     };
     bool pq_checked = false;
-    for (const Index* it = graph_.begin(a); it != graph_.end(a); ++it) {
-      const Index c = *it;
-      if (in_segment(c) || !tour.contains(c)) continue;
-      const double ac = d(a, c);
-      if (ac >= saved) continue;
+    for (const auto& [c, ac] : candidates_at(tour, a)) {
+      if (ac >= saved || in_segment(c)) continue;
       for (bool side : {true, false}) {
         const Index c2 = tour.step(c, side);
         if (in_segment(c2) || !graph_.adjacent(z, c2)) continue;
@@ -633,6 +656,9 @@ class Repair {
   // Edges of the cycle that are not Delaunay edges (from insertions that needed one); every later
   // insertion is checked against them.
   mutable ExtraEdges extra_;
+  mutable std::vector<double> nearest_;  // see nearest(); negative until computed
+  mutable std::vector<Candidate> candidates_;
+  mutable Index candidates_of_ = no_vertex;
 };
 
 using detail::oriented;
