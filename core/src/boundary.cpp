@@ -31,29 +31,6 @@ Boundary::Boundary(const Triangulation& t, const std::vector<Point>& points, std
   for (auto f : inside_) inside_count_ += f != 0;
 }
 
-bool Boundary::inside_or_false(HalfEdge h) const {
-  return h != Triangulation::none && inside_[Triangulation::triangle_of(h)] != 0;
-}
-
-bool Boundary::is_wire(HalfEdge h) const {
-  return complex_ != nullptr && complex_->has(h) && !inside_[Triangulation::triangle_of(h)] &&
-         !inside_or_false(t_->twin_of(h));
-}
-
-bool Boundary::on_boundary(HalfEdge h) const {
-  const bool here = inside_[Triangulation::triangle_of(h)] != 0;
-  const bool there = inside_or_false(t_->twin_of(h));
-  return here != there || is_wire(h);
-}
-
-VertexClass Boundary::classify(Index v) const {
-  const HalfEdge h = t_->vertex_edge[v];
-  if (h == Triangulation::none) return VertexClass::unused;
-  const std::uint32_t u = runs_[v] + wires_[v];
-  if (u == 0) return inside_[Triangulation::triangle_of(h)] ? VertexClass::interior : VertexClass::unused;
-  return u == 1 ? VertexClass::manifold : VertexClass::non_conforming;
-}
-
 double Boundary::edge_length(HalfEdge h) const {
   return distance((*points_)[t_->origin(h)], (*points_)[t_->target(h)]);
 }
@@ -66,8 +43,14 @@ double Boundary::delta_length(std::uint32_t tri) const {
     terms[static_cast<std::size_t>(k)] = on_boundary(h) ? -len : len;
   }
   // Summed in an order that does not depend on which corner the engine listed first, so that equal
-  // triangulations give bit-identical keys.
-  std::sort(terms.begin(), terms.end());
+  // triangulations give bit-identical keys: ascending, by three compare-exchanges (equal terms are
+  // interchangeable, so any sort gives the same sum).
+  auto order = [&](std::size_t i, std::size_t j) {
+    if (terms[j] < terms[i]) std::swap(terms[i], terms[j]);
+  };
+  order(0, 1);
+  order(1, 2);
+  order(0, 1);
   return (terms[0] + terms[1]) + terms[2];
 }
 

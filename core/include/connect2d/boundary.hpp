@@ -31,8 +31,18 @@ class Boundary {
 
   const Triangulation& triangulation() const { return *t_; }
   bool inside(std::uint32_t tri) const { return inside_[tri] != 0; }
-  bool on_boundary(Triangulation::HalfEdge h) const;
-  VertexClass classify(Index v) const;
+  bool on_boundary(Triangulation::HalfEdge h) const {
+    const bool here = inside_[Triangulation::triangle_of(h)] != 0;
+    const bool there = inside_or_false(t_->twin_of(h));
+    return here != there || is_wire(h);
+  }
+  VertexClass classify(Index v) const {
+    const Triangulation::HalfEdge h = t_->vertex_edge[v];
+    if (h == Triangulation::none) return VertexClass::unused;
+    const std::uint32_t u = runs_[v] + wires_[v];
+    if (u == 0) return inside_[Triangulation::triangle_of(h)] ? VertexClass::interior : VertexClass::unused;
+    return u == 1 ? VertexClass::manifold : VertexClass::non_conforming;
+  }
   std::uint32_t umbrellas(Index v) const { return runs_[v] + wires_[v]; }
 
   // Change of the boundary length if `tri` were toggled: its boundary edges leave B_e, the others join.
@@ -52,8 +62,15 @@ class Boundary {
   std::vector<Curve> loops() const;
 
  private:
-  bool inside_or_false(Triangulation::HalfEdge h) const;  // inside flag of the triangle of h, false for none
-  bool is_wire(Triangulation::HalfEdge h) const;
+  // The accessors above and these two are defined here so that the stages' inner loops, which call
+  // them a few times per triangle, inline them.
+  bool inside_or_false(Triangulation::HalfEdge h) const {  // inside flag of the triangle of h, false for none
+    return h != Triangulation::none && inside_[Triangulation::triangle_of(h)] != 0;
+  }
+  bool is_wire(Triangulation::HalfEdge h) const {
+    return complex_ != nullptr && complex_->has(h) && !inside_[Triangulation::triangle_of(h)] &&
+           !inside_or_false(t_->twin_of(h));
+  }
   void toggle(std::uint32_t tri, bool add);
 
   const Triangulation* t_;
