@@ -17,14 +17,23 @@ namespace connect2d::detail {
 inline void reverse_cyclic(std::vector<Index>& order, std::vector<Index>& pos, std::size_t first, std::size_t count) {
   const std::size_t m = order.size();
   if (count < 2) return;
-  // l walks forward from the first entry and r back from the last, each wrapping around.
+  // l walks forward from the first entry and r back from the last, each wrapping around: in runs
+  // up to the next wrap of either, so that the inner loop has no wrap tests (the repair spends a
+  // fair part of its time here).
+  Index* const o = order.data();
   std::size_t l = first, r = (first + count - 1) % m;
-  for (std::size_t k = 0; k < count / 2; ++k) {
-    std::swap(order[l], order[r]);
-    pos[order[l]] = static_cast<Index>(l);
-    pos[order[r]] = static_cast<Index>(r);
-    l = l + 1 == m ? 0 : l + 1;
-    r = r == 0 ? m - 1 : r - 1;
+  for (std::size_t steps = count / 2; steps > 0;) {
+    const std::size_t run = std::min({steps, m - l, r + 1});
+    for (std::size_t k = 0; k < run; ++k) {
+      const Index a = o[l + k], b = o[r - k];
+      o[l + k] = b;
+      o[r - k] = a;
+      pos[b] = static_cast<Index>(l + k);
+      pos[a] = static_cast<Index>(r - k);
+    }
+    steps -= run;
+    l = l + run == m ? 0 : l + run;
+    r = r + 1 == run ? m - 1 : r - run;
   }
 }
 
