@@ -35,12 +35,16 @@ double Boundary::edge_length(HalfEdge h) const {
   return distance((*points_)[t_->origin(h)], (*points_)[t_->target(h)]);
 }
 
+// delta_length() and toggle() take the corners of `tri` from its triple: half-edge base + k runs
+// from corner k to corner k + 1 (mod 3), which spares the index arithmetic of origin() and target()
+// on each of them (both run once per triangle the stages look at).
 double Boundary::delta_length(std::uint32_t tri) const {
+  const std::array<Index, 3>& v = t_->triangles[tri];
+  const auto base = 3 * static_cast<HalfEdge>(tri);
   std::array<double, 3> terms{};
-  for (HalfEdge k = 0; k < 3; ++k) {
-    const HalfEdge h = 3 * static_cast<HalfEdge>(tri) + k;
-    const double len = edge_length(h);
-    terms[static_cast<std::size_t>(k)] = on_boundary(h) ? -len : len;
+  for (std::size_t k = 0; k < 3; ++k) {
+    const double len = distance((*points_)[v[k]], (*points_)[v[k == 2 ? 0 : k + 1]]);
+    terms[k] = on_boundary(base + static_cast<HalfEdge>(k)) ? -len : len;
   }
   // Summed in an order that does not depend on which corner the engine listed first, so that equal
   // triangulations give bit-identical keys: ascending, by three compare-exchanges (equal terms are
@@ -55,20 +59,32 @@ double Boundary::delta_length(std::uint32_t tri) const {
 }
 
 void Boundary::toggle(std::uint32_t tri, bool add) {
+  const std::array<Index, 3> v = t_->triangles[tri];
   const auto base = 3 * static_cast<HalfEdge>(tri);
-  for (HalfEdge k = 0; k < 3; ++k) {
-    const HalfEdge h = base + k;
-    if (is_wire(h)) {  // before adding: a wire edge of tri stops being one
-      --wires_[t_->origin(h)];
-      --wires_[t_->target(h)];
+  auto next = [](std::size_t k) { return k == 2 ? std::size_t{0} : k + 1; };
+  // The wire edges of tri (see is_wire) at its corners: taken off before the toggle, counted again
+  // after it (adding tri ends a wire edge of it; removing it may leave a BC0 edge with nothing
+  // inside on either side).
+  auto count_wires = [&](bool counted) {
+    if (complex_ == nullptr) return;
+    for (std::size_t k = 0; k < 3; ++k) {
+      if (!is_wire(base + static_cast<HalfEdge>(k))) continue;
+      for (const Index corner : {v[k], v[next(k)]}) {
+        if (counted) {
+          ++wires_[corner];
+        } else {
+          --wires_[corner];
+        }
+      }
     }
-  }
-  for (HalfEdge k = 0; k < 3; ++k) {
-    const HalfEdge out = base + k;                   // leaves origin(out) on the clockwise side of tri
-    const HalfEdge in = Triangulation::prev(out);    // enters origin(out) on the counter-clockwise side
+  };
+  count_wires(false);
+  for (std::size_t k = 0; k < 3; ++k) {
+    const HalfEdge out = base + static_cast<HalfEdge>(k);                // leaves corner k on the clockwise side of tri
+    const HalfEdge in = base + static_cast<HalfEdge>(k == 0 ? 2 : k - 1);  // enters corner k on the counter-clockwise side
     const bool before = inside_or_false(t_->twin_of(out));  // the triangle clockwise of tri
     const bool after = inside_or_false(t_->twin_of(in));    // the triangle counter-clockwise of tri
-    std::uint32_t& runs = runs_[t_->origin(out)];
+    std::uint32_t& runs = runs_[v[k]];
     // tri starts a run when `before` is outside; `after` starts one exactly when tri is outside.
     if (add) {
       runs = runs + (before ? 0u : 1u) - (after ? 1u : 0u);
@@ -78,13 +94,7 @@ void Boundary::toggle(std::uint32_t tri, bool add) {
   }
   inside_[tri] = add ? 1 : 0;
   inside_count_ = add ? inside_count_ + 1 : inside_count_ - 1;
-  for (HalfEdge k = 0; k < 3; ++k) {
-    const HalfEdge h = base + k;
-    if (is_wire(h)) {  // after removing: a BC0 edge may be left with nothing inside on either side
-      ++wires_[t_->origin(h)];
-      ++wires_[t_->target(h)];
-    }
-  }
+  count_wires(true);
 }
 
 void Boundary::add(std::uint32_t tri) {

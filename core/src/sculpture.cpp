@@ -12,17 +12,16 @@ namespace {
 // is interior: removing it exposes that vertex and keeps B_e manifold.
 bool is_candidate(const Boundary& b, std::uint32_t tri) {
   if (!b.inside(tri)) return false;
-  const Triangulation& t = b.triangulation();
   int on = 0;
-  HalfEdge edge = 0;
-  for (HalfEdge k = 0; k < 3; ++k) {
-    const HalfEdge h = 3 * static_cast<HalfEdge>(tri) + k;
-    if (b.on_boundary(h)) {
+  std::size_t edge = 0;
+  for (std::size_t k = 0; k < 3; ++k) {
+    if (b.on_boundary(3 * static_cast<HalfEdge>(tri) + static_cast<HalfEdge>(k))) {
       ++on;
-      edge = h;
+      edge = k;
     }
   }
-  return on == 1 && b.classify(t.origin(Triangulation::prev(edge))) == VertexClass::interior;
+  // Half-edge k of tri runs from corner k to corner k + 1; the corner opposite it is k + 2 (mod 3).
+  return on == 1 && b.classify(b.triangulation().triangles[tri][edge == 0 ? 2 : edge - 1]) == VertexClass::interior;
 }
 
 }  // namespace
