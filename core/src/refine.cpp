@@ -503,24 +503,40 @@ class Repair {
     return candidates_;
   }
 
+  // The cycle around a point: point(i) is i steps after it (before it for i < 0), length(i) the
+  // edge from point(i) to point(i + 1). Every move at the point reads them (the cycle has at least 8
+  // points, so the seven are distinct).
+  struct Around {
+    std::array<Index, 7> at;
+    std::array<double, 6> edge;
+    Index point(int i) const { return at[static_cast<std::size_t>(3 + i)]; }
+    double length(int i) const { return edge[static_cast<std::size_t>(3 + i)]; }
+  };
+
   bool improve_at(Tour& tour, Index a, std::vector<Index>& touched) const {
     candidates_of_ = no_vertex;
+    Around around{};
+    around.at[3] = a;
+    for (std::size_t i = 4; i < 7; ++i) around.at[i] = tour.succ(around.at[i - 1]);
+    for (std::size_t i = 3; i > 0; --i) around.at[i - 1] = tour.pred(around.at[i]);
+    for (std::size_t i = 0; i < 6; ++i) around.edge[i] = d(around.at[i], around.at[i + 1]);
     for (bool forward : {true, false}) {
-      if (two_opt(tour, a, forward, touched)) return true;
+      if (two_opt(tour, around, forward, touched)) return true;
     }
-    for (std::size_t k = 1; k <= 3; ++k) {
+    for (int k = 1; k <= 3; ++k) {
       for (bool forward : {true, false}) {
-        if (move_segment(tour, a, k, forward, touched)) return true;
+        if (move_segment(tour, around, k, forward, touched)) return true;
       }
     }
     return false;
   }
 
   // Removes {a, b} and {c, e} (b and e the neighbours of a and c on the same side) for {a, c} and {b, e}.
-  bool two_opt(Tour& tour, Index a, bool forward, std::vector<Index>& touched) const {
-    const Index b = tour.step(a, forward);
-    const Index back = tour.step(a, !forward);
-    const double ab = d(a, b);
+  bool two_opt(Tour& tour, const Around& around, bool forward, std::vector<Index>& touched) const {
+    const Index a = around.point(0);
+    const Index b = around.point(forward ? 1 : -1);
+    const Index back = around.point(forward ? -1 : 1);
+    const double ab = around.length(forward ? 0 : -1);  // d(a, b): the distance is symmetric
     if (nearest(a) >= ab) return false;  // every candidate has ac >= ab
     for (const auto& [c, ac] : candidates_at(tour, a)) {
       if (ac >= ab || c == b || c == back) continue;
@@ -539,18 +555,19 @@ class Repair {
 
   // Moves the k points from a onwards (in direction `forward`) between two consecutive points c, c2
   // elsewhere, with a joined to c, when the cycle gets shorter.
-  bool move_segment(Tour& tour, Index a, std::size_t k, bool forward, std::vector<Index>& touched) const {
-    if (tour.size() < k + 5) return false;
-    Index seg[3] = {a, no_vertex, no_vertex};
-    for (std::size_t i = 1; i < k; ++i) seg[i] = tour.step(seg[i - 1], forward);
-    const Index z = seg[k - 1];
-    const Index p = tour.step(a, !forward), q = tour.step(z, forward);
-    const double removed = d(p, a) + d(z, q);
+  bool move_segment(Tour& tour, const Around& around, int k, bool forward, std::vector<Index>& touched) const {
+    const int dir = forward ? 1 : -1;
+    const Index a = around.point(0);
+    const Index seg[3] = {a, k > 1 ? around.point(dir) : no_vertex, k > 2 ? around.point(2 * dir) : no_vertex};
+    const Index z = around.point((k - 1) * dir);
+    const Index p = around.point(-dir), q = around.point(k * dir);
+    // d(p, a) + d(z, q), read off the cycle's edges (the distance is symmetric).
+    const double removed = around.length(forward ? -1 : 0) + around.length(forward ? k - 1 : -k);
     const double shortcut = d(p, q);
     const double saved = removed - shortcut;
     if (!(saved > 0) || nearest(a) >= saved) return false;  // every candidate has ac >= saved
     auto in_segment = [&](Index v) {
-      for (std::size_t i = 0; i < k; ++i) {
+      for (int i = 0; i < k; ++i) {
         if (seg[i] == v) return true;
       }
       return v == p || v == q;
