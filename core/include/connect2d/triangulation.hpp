@@ -26,10 +26,13 @@ struct Triangulation {
   std::size_t triangle_count() const { return triangles.size(); }
   std::size_t vertex_count() const { return vertex_edge.size(); }
 
+  // The corner of h in its triangle. Unsigned: half-edges other than none are non-negative, and the
+  // signed remainder costs a sign correction on every half-edge step of every stage.
+  static std::uint32_t corner_of(HalfEdge h) { return static_cast<std::uint32_t>(h) % 3; }
   static std::uint32_t triangle_of(HalfEdge h) { return static_cast<std::uint32_t>(h) / 3; }
-  static HalfEdge next(HalfEdge h) { return h % 3 == 2 ? h - 2 : h + 1; }
-  static HalfEdge prev(HalfEdge h) { return h % 3 == 0 ? h + 2 : h - 1; }
-  Index origin(HalfEdge h) const { return triangles[triangle_of(h)][static_cast<std::size_t>(h % 3)]; }
+  static HalfEdge next(HalfEdge h) { return corner_of(h) == 2 ? h - 2 : h + 1; }
+  static HalfEdge prev(HalfEdge h) { return corner_of(h) == 0 ? h + 2 : h - 1; }
+  Index origin(HalfEdge h) const { return triangles[triangle_of(h)][corner_of(h)]; }
   Index target(HalfEdge h) const { return origin(next(h)); }
   // The next outgoing half-edge counter-clockwise around origin(h), or none at the hull.
   HalfEdge next_around(HalfEdge h) const { return twin_of(prev(h)); }
