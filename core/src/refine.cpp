@@ -38,34 +38,33 @@ class Neighbours {
   }
   bool adjacent(Index a, Index b) const { return std::binary_search(begin(a), end(a), b); }
 
-  // Builds every list at once, on all cores: cheaper than one by one when most will be needed.
+  // Builds every list at once: cheaper than one by one when most will be needed. The lists come
+  // from one pass over the half-edges in memory order (a hull edge has one half-edge, which gives
+  // both of its directions), then are sorted on all cores; walking around each vertex instead
+  // jumps through the triangle arrays, which on a million points costs a cache miss per step.
   void build_all() {
+    using HalfEdge = Triangulation::HalfEdge;
     const std::size_t n = t_.vertex_count();
-    const std::size_t parts = detail::worker_count(n);
-    detail::parallel_slices(n, parts, [&](std::size_t from, std::size_t to) {
-      for (std::size_t v = from; v < to; ++v) {
-        std::uint32_t degree = 0;
-        t_.for_each_neighbour(static_cast<Index>(v), [&](Index) { ++degree; });
-        size_[v] = degree;
-      }
-    });
-    std::size_t total = 0;
-    for (std::size_t v = 0; v < n; ++v) total += size_[v];
-    all_.reset(new Index[std::max<std::size_t>(total, 1)]);
-    std::vector<std::size_t> offset(n);
-    std::size_t at = 0;
-    for (std::size_t v = 0; v < n; ++v) {
-      offset[v] = at;
-      list_[v] = all_.get() + at;
-      at += size_[v];
+    const auto half_edges = static_cast<HalfEdge>(t_.twin.size());
+    std::vector<std::size_t> offset(n + 1, 0);
+    for (HalfEdge h = 0; h < half_edges; ++h) {
+      ++offset[t_.origin(h) + 1];
+      if (t_.twin_of(h) == Triangulation::none) ++offset[t_.target(h) + 1];
     }
-    detail::parallel_slices(n, parts, [&](std::size_t from, std::size_t to) {
-      for (std::size_t v = from; v < to; ++v) {
-        Index* out = all_.get() + offset[v];
-        std::size_t k = 0;
-        t_.for_each_neighbour(static_cast<Index>(v), [&](Index w) { out[k++] = w; });
-        std::sort(out, out + k);
-      }
+    for (std::size_t v = 0; v < n; ++v) offset[v + 1] += offset[v];
+    all_.reset(new Index[std::max<std::size_t>(offset[n], 1)]);
+    for (std::size_t v = 0; v < n; ++v) {
+      list_[v] = all_.get() + offset[v];
+      size_[v] = static_cast<std::uint32_t>(offset[v + 1] - offset[v]);
+    }
+    for (HalfEdge h = 0; h < half_edges; ++h) {
+      const Index a = t_.origin(h), b = t_.target(h);
+      all_[offset[a]++] = b;
+      if (t_.twin_of(h) == Triangulation::none) all_[offset[b]++] = a;
+    }
+    // offset[v] is now where the list of v ends.
+    detail::parallel_slices(n, detail::worker_count(n), [&](std::size_t from, std::size_t to) {
+      for (std::size_t v = from; v < to; ++v) std::sort(all_.get() + offset[v] - size_[v], all_.get() + offset[v]);
     });
   }
 
