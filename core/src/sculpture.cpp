@@ -21,7 +21,11 @@ bool is_candidate(const Boundary& b, std::uint32_t tri) {
     }
   }
   // Half-edge k of tri runs from corner k to corner k + 1; the corner opposite it is k + 2 (mod 3).
-  return on == 1 && b.classify(b.triangulation().triangles[tri][edge == 0 ? 2 : edge - 1]) == VertexClass::interior;
+  // A corner of an inside triangle without umbrellas is interior (every triangle around it is
+  // inside; at a hull vertex an inside triangle always starts a run), so the umbrella count alone
+  // decides, without the vertex's other entries that classify() reads, each a cache miss on a
+  // large input.
+  return on == 1 && b.umbrellas(b.triangulation().triangles[tri][edge == 0 ? 2 : edge - 1]) == 0;
 }
 
 }  // namespace
