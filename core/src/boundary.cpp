@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <array>
+#include <limits>
 
 #include "connect2d/predicates.hpp"
 
@@ -130,21 +131,24 @@ std::vector<Edge> Boundary::edges() const {
 std::vector<Curve> Boundary::loops() const {
   // Boundary half-edges with the inside on their left are the half-edges of inside triangles whose
   // twin is not inside. On a manifold boundary each vertex has exactly one of them leaving it.
+  // The walk keeps only the target of that half-edge per vertex, and marks a vertex visited by
+  // pointing it at itself: one array read per step of a walk that jumps across the whole input.
+  constexpr Index off = std::numeric_limits<Index>::max();  // not on the boundary
   const auto half_edges = static_cast<HalfEdge>(t_->twin.size());
-  std::vector<HalfEdge> out_edge(t_->vertex_count(), Triangulation::none);
+  std::vector<Index> next(t_->vertex_count(), off);
   for (HalfEdge h = 0; h < half_edges; ++h) {
-    if (inside_[Triangulation::triangle_of(h)] && !inside_or_false(t_->twin_of(h))) out_edge[t_->origin(h)] = h;
+    if (inside_[Triangulation::triangle_of(h)] && !inside_or_false(t_->twin_of(h))) next[t_->origin(h)] = t_->target(h);
   }
   std::vector<Curve> curves;
-  std::vector<std::uint8_t> seen(t_->vertex_count(), 0);
-  for (Index start = 0; start < out_edge.size(); ++start) {
-    if (out_edge[start] == Triangulation::none || seen[start]) continue;
+  for (Index start = 0; start < next.size(); ++start) {
+    if (next[start] == off || next[start] == start) continue;
     Curve curve;
     Index v = start;
-    while (!seen[v]) {
-      seen[v] = 1;
+    while (v != off && next[v] != v) {
       curve.indices.push_back(v);
-      v = t_->target(out_edge[v]);
+      const Index w = next[v];
+      next[v] = v;
+      v = w;
     }
     curves.push_back(std::move(curve));
   }

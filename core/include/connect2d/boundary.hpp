@@ -39,11 +39,13 @@ class Boundary {
   VertexClass classify(Index v) const {
     const Triangulation::HalfEdge h = t_->vertex_edge[v];
     if (h == Triangulation::none) return VertexClass::unused;
-    const std::uint32_t u = runs_[v] + wires_[v];
+    const std::uint32_t u = umbrellas(v);
     if (u == 0) return inside_[Triangulation::triangle_of(h)] ? VertexClass::interior : VertexClass::unused;
     return u == 1 ? VertexClass::manifold : VertexClass::non_conforming;
   }
-  std::uint32_t umbrellas(Index v) const { return runs_[v] + wires_[v]; }
+  // Without a complex every wire count is 0 (see forget_complex), and sculpturing, which asks for
+  // a random vertex per triangle, is spared the second cache miss.
+  std::uint32_t umbrellas(Index v) const { return complex_ == nullptr ? runs_[v] : runs_[v] + wires_[v]; }
 
   // Change of the boundary length if `tri` were toggled: its boundary edges leave B_e, the others join.
   double delta_length(std::uint32_t tri) const;
