@@ -64,9 +64,10 @@ Result collinear_result(const std::vector<Point>& points) {
 // to `times`.
 // With `holes`, `inside` is enclosing_boundary_with_holes: the holes stay open through inflating
 // and sculpturing, and in Mode::single the loops are then joined into one.
+// `neighbours` is shared by the repairs of every reading on `t` (see refine()).
 void run_stages(const Triangulation& t, const std::vector<Point>& points, const Options& options,
                 const BoundaryComplex& bc, std::vector<std::uint8_t> inside, bool holes, Result& result,
-                Stopwatch& clock, StageTimes& times) {
+                Stopwatch& clock, StageTimes& times, DelaunayNeighbours& neighbours) {
   Stats& stats = result.stats;
   stats.boundary_complex_edges = bc.edge_count;
   stats.boundary_complex_components = bc.component_count;
@@ -111,7 +112,7 @@ void run_stages(const Triangulation& t, const std::vector<Point>& points, const 
 
   if (options.repair && options.mode == Mode::single && result.curves.size() == 1) {
     const RefineStats repaired =
-        refine(t, points, result.curves[0], result.uncovered, suspects(t, bc, result.curves[0]));
+        refine(t, points, result.curves[0], result.uncovered, suspects(t, bc, result.curves[0]), &neighbours);
     stats.repairs = repaired.repairs;
     stats.inserted = repaired.inserted;
   }
@@ -371,9 +372,10 @@ Result reconstruct_closed(const std::vector<Point>& points, const Options& optio
   stats.times.boundary_complex_ms = clock.lap_ms();
   check_cancel(options);
 
+  DelaunayNeighbours neighbours;
   auto stages = [&](const BoundaryComplex& complex, Result& into) {
     run_stages(t, points, options, complex, enclosing_boundary(t, complex, options.mode), false, into, clock,
-               stats.times);
+               stats.times, neighbours);
   };
   if (!options.repair) {
     stages(bc, result);
@@ -411,7 +413,7 @@ Result reconstruct_closed(const std::vector<Point>& points, const Options& optio
                                                     hole_triangles, 16 + t.vertex_count() / 1000);
     const std::size_t largest_region = readings.largest_region;
     auto stages_of_bc = [&](Result& into) {
-      run_stages(t, points, options, bc, std::move(readings.inside), false, into, clock, stats.times);
+      run_stages(t, points, options, bc, std::move(readings.inside), false, into, clock, stats.times, neighbours);
     };
     if (added == 0) {
       stages_of_bc(result);
@@ -440,7 +442,8 @@ Result reconstruct_closed(const std::vector<Point>& points, const Options& optio
     // shorter boundary.
     if (!readings.with_holes.empty()) {
       Result holed = candidate();
-      run_stages(t, points, options, bc, std::move(readings.with_holes), true, holed, clock, stats.times);
+      run_stages(t, points, options, bc, std::move(readings.with_holes), true, holed, clock, stats.times,
+                 neighbours);
       if (options.mode != Mode::single || holed.curves.size() == 1) keep_better(holed);
     }
     // On the reading kept: the smooth reading of sparse samples, where length no longer decides.

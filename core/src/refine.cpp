@@ -24,6 +24,36 @@ namespace {
 
 constexpr Index no_vertex = std::numeric_limits<Index>::max();
 
+// Every neighbour list of `t`, from one pass over the half-edges in memory order (a hull edge has
+// one half-edge, which gives both of its directions), then sorted on all cores. Walking around each
+// vertex instead jumps through the triangle arrays, which on a million points costs a cache miss
+// per step.
+void build_neighbours(const Triangulation& t, DelaunayNeighbours& out) {
+  using HalfEdge = Triangulation::HalfEdge;
+  const std::size_t n = t.vertex_count();
+  const auto half_edges = static_cast<HalfEdge>(t.twin.size());
+  std::vector<std::size_t>& first = out.first;
+  first.assign(n + 1, 0);
+  for (HalfEdge h = 0; h < half_edges; ++h) {
+    ++first[t.origin(h) + 1];
+    if (t.twin_of(h) == Triangulation::none) ++first[t.target(h) + 1];
+  }
+  for (std::size_t v = 0; v < n; ++v) first[v + 1] += first[v];
+  out.neighbour.resize(first[n]);
+  {
+    std::vector<std::size_t> fill(first.begin(), first.end() - 1);
+    for (HalfEdge h = 0; h < half_edges; ++h) {
+      const Index a = t.origin(h), b = t.target(h);
+      out.neighbour[fill[a]++] = b;
+      if (t.twin_of(h) == Triangulation::none) out.neighbour[fill[b]++] = a;
+    }
+  }
+  Index* const all = out.neighbour.data();
+  detail::parallel_slices(n, detail::worker_count(n), [&](std::size_t from, std::size_t to) {
+    for (std::size_t v = from; v < to; ++v) std::sort(all + first[v], all + first[v + 1]);
+  });
+}
+
 // The Delaunay graph as sorted neighbour lists, so that an edge test is a binary search even at a
 // vertex of very high degree. Lists are built on first use: the repair looks at few places of a
 // boundary that is nearly right, and a list, once built, never moves.
@@ -38,47 +68,16 @@ class Neighbours {
   }
   bool adjacent(Index a, Index b) const { return std::binary_search(begin(a), end(a), b); }
 
-  // Builds every list at once: cheaper than one by one when most will be needed. The lists come
-  // from one pass over the half-edges in memory order (a hull edge has one half-edge, which gives
-  // both of its directions), then are sorted on all cores; walking around each vertex instead
-  // jumps through the triangle arrays, which on a million points costs a cache miss per step.
-  void build_all() {
-    using HalfEdge = Triangulation::HalfEdge;
-    const std::size_t n = t_.vertex_count();
-    const auto half_edges = static_cast<HalfEdge>(t_.twin.size());
-    std::vector<std::size_t> offset(n + 1, 0);
-    for (HalfEdge h = 0; h < half_edges; ++h) {
-      ++offset[t_.origin(h) + 1];
-      if (t_.twin_of(h) == Triangulation::none) ++offset[t_.target(h) + 1];
+  // Takes every list from `all` (see build_neighbours), which must outlive this.
+  void use(const DelaunayNeighbours& all) {
+    for (std::size_t v = 0; v < list_.size(); ++v) {
+      list_[v] = all.neighbour.data() + all.first[v];
+      size_[v] = static_cast<std::uint32_t>(all.first[v + 1] - all.first[v]);
     }
-    for (std::size_t v = 0; v < n; ++v) offset[v + 1] += offset[v];
-    all_.reset(new Index[std::max<std::size_t>(offset[n], 1)]);
-    for (std::size_t v = 0; v < n; ++v) {
-      list_[v] = all_.get() + offset[v];
-      size_[v] = static_cast<std::uint32_t>(offset[v + 1] - offset[v]);
-    }
-    for (HalfEdge h = 0; h < half_edges; ++h) {
-      const Index a = t_.origin(h), b = t_.target(h);
-      all_[offset[a]++] = b;
-      if (t_.twin_of(h) == Triangulation::none) all_[offset[b]++] = a;
-    }
-    // offset[v] is now where the list of v ends.
-    detail::parallel_slices(n, detail::worker_count(n), [&](std::size_t from, std::size_t to) {
-      for (std::size_t v = from; v < to; ++v) std::sort(all_.get() + offset[v] - size_[v], all_.get() + offset[v]);
-    });
   }
-
-  // Marks a Delaunay edge as crossed by an edge of the cycle that is not a Delaunay edge, so that
-  // no exchange takes it while that edge is there.
-  void block(Index a, Index b) { blocked_.insert(key(a, b)); }
-  bool blocked(Index a, Index b) const { return !blocked_.empty() && blocked_.count(key(a, b)) != 0; }
-  void unblock_all() { blocked_.clear(); }
 
  private:
   static constexpr std::size_t chunk = 1 << 16;
-  static std::uint64_t key(Index a, Index b) {
-    return (static_cast<std::uint64_t>(std::min(a, b)) << 32) | std::max(a, b);
-  }
 
   const Index* list(Index v) const {
     const Index* first = list_[v];
@@ -107,12 +106,10 @@ class Neighbours {
 
   const Triangulation& t_;
   mutable std::vector<const Index*> list_;  // null until built
-  std::unique_ptr<Index[]> all_;            // every list, after build_all()
   mutable std::vector<std::uint32_t> size_;
   mutable std::vector<std::unique_ptr<Index[]>> chunks_;
   mutable std::size_t used_ = 0;
   mutable std::vector<Index> scratch_;
-  std::unordered_set<std::uint64_t> blocked_;
 };
 
 // The cyclic order as an array with positions; a path is reversed on its shorter side.
@@ -278,9 +275,13 @@ class Repair {
       : t_(t), points_(points), graph_(t), vertices_(t.vertex_count()), extra_(points), nearest_(t.vertex_count(), -1.0) {}
 
   // When the repair starts at a large part of the points (random points rather than a boundary
-  // that is nearly right), the Delaunay neighbour lists are built in one go.
-  void expect_work_at(std::size_t points) {
-    if (points > vertices_ / 8) graph_.build_all();
+  // that is nearly right), the Delaunay neighbour lists are built in one go, into `shared` when
+  // given (and taken from it when an earlier repair on the same triangulation built them).
+  void expect_work_at(std::size_t points, DelaunayNeighbours* shared) {
+    if (points <= vertices_ / 8) return;
+    DelaunayNeighbours& all = shared != nullptr ? *shared : own_;
+    if (all.first.empty()) build_neighbours(t_, all);
+    graph_.use(all);
   }
 
   double d(Index a, Index b) const { return distance(points_[a], points_[b]); }
@@ -325,7 +326,7 @@ class Repair {
     for (const Index* it = graph_.begin(p); it != graph_.end(p); ++it) {
       const Index x = *it;
       if (next[x] == no_vertex || !graph_.adjacent(p, next[x])) continue;
-      if (graph_.blocked(x, p) || graph_.blocked(p, next[x])) continue;
+      if (blocked(x, p) || blocked(p, next[x])) continue;
       const double cost = d(x, p) + d(p, next[x]) - d(x, next[x]);
       if (cost < best) {
         best = cost;
@@ -350,7 +351,7 @@ class Repair {
       for (const bool forward : {true, false}) {
         const Index y = forward ? next[x] : prev[x];
         const Index z = forward ? next[y] : prev[y];
-        if (z == x || !graph_.adjacent(p, z) || graph_.blocked(x, p) || graph_.blocked(p, z)) continue;
+        if (z == x || !graph_.adjacent(p, z) || blocked(x, p) || blocked(p, z)) continue;
         const double swap = d(x, p) + d(p, z) - d(x, y) - d(y, z);
         // y goes between a and its successor on the cycle after the swap.
         for (const Index* jt = graph_.begin(y); jt != graph_.end(y); ++jt) {
@@ -358,7 +359,7 @@ class Repair {
           if (next[a] == no_vertex || a == y) continue;
           // The successor of a once p has replaced y.
           const Index b = a == prev[y] ? p : next[a];
-          if (!graph_.adjacent(y, b) || graph_.blocked(a, y) || graph_.blocked(y, b)) continue;
+          if (!graph_.adjacent(y, b) || blocked(a, y) || blocked(y, b)) continue;
           const double cost = swap + d(a, y) + d(y, b) - d(a, b);
           if (cost < best) {
             best = cost;
@@ -389,7 +390,7 @@ class Repair {
     Index best_x = no_vertex, best_y = no_vertex;
     for (const Index* it = graph_.begin(p); it != graph_.end(p); ++it) {
       const Index x = *it;
-      if (next[x] == no_vertex || graph_.blocked(x, p)) continue;
+      if (next[x] == no_vertex || blocked(x, p)) continue;
       for (const Index y : {next[x], prev[x]}) {
         const double cost = d(x, p) + d(p, y) - d(x, y);
         if (cost >= best || graph_.adjacent(p, y) || !clear(p, y, on_cycle)) continue;
@@ -402,7 +403,7 @@ class Repair {
     link(next[best_x] == best_y ? best_x : best_y, p, next, prev);
     extra_.add({std::min(p, best_y), std::max(p, best_y)});
     walk(p, best_y, [&](Index u, Index w) {
-      graph_.block(u, w);
+      block(u, w);
       return true;
     });
     return true;
@@ -544,7 +545,7 @@ class Repair {
       const double ce = d(c, e);
       const double gain = ab + ce - ac - d(b, e);
       if (!better(gain, ab + ce)) continue;
-      if (graph_.blocked(a, c) || graph_.blocked(b, e)) continue;
+      if (blocked(a, c) || blocked(b, e)) continue;
       tour.exchange(a, b, c, e);
       touched = {a, b, c, e};
       return true;
@@ -584,7 +585,7 @@ class Repair {
           if (!graph_.adjacent(p, q)) return false;
           pq_checked = true;
         }
-        if (graph_.blocked(p, q) || graph_.blocked(a, c) || graph_.blocked(z, c2)) continue;
+        if (blocked(p, q) || blocked(a, c) || blocked(z, c2)) continue;
         // In the tour's own direction: P, S1..SK, Q and C, C2' consecutive.
         const Index P = forward ? p : q, Q = forward ? q : p;
         const Index S1 = forward ? a : z, SK = forward ? z : a;
@@ -652,21 +653,31 @@ class Repair {
   // Marks the Delaunay edges crossed by the cycle's non-Delaunay edges, dropping those that
   // exchanges have removed from the cycle.
   void block_crossed(const Tour& tour) const {
-    graph_.unblock_all();
+    unblock_all();
     std::vector<Edge> kept;
     for (const Edge& e : extra_.edges()) {
       if (tour.succ(e.a) != e.b && tour.pred(e.a) != e.b) continue;
       kept.push_back(e);
       walk(e.a, e.b, [&](Index u, Index w) {
-        graph_.block(u, w);
+        block(u, w);
         return true;
       });
     }
     extra_.assign(kept);
   }
 
+  // Marks a Delaunay edge as crossed by an edge of the cycle that is not a Delaunay edge, so that
+  // no exchange takes it while that edge is there.
+  void block(Index a, Index b) const { blocked_.insert(key(a, b)); }
+  bool blocked(Index a, Index b) const { return !blocked_.empty() && blocked_.count(key(a, b)) != 0; }
+  void unblock_all() const { blocked_.clear(); }
+  static std::uint64_t key(Index a, Index b) {
+    return (static_cast<std::uint64_t>(std::min(a, b)) << 32) | std::max(a, b);
+  }
+
   const Triangulation& t_;
   const std::vector<Point>& points_;
+  DelaunayNeighbours own_;  // every list, when built here rather than shared
   mutable Neighbours graph_;
   std::size_t vertices_;
   // Edges of the cycle that are not Delaunay edges (from insertions that needed one); every later
@@ -675,6 +686,7 @@ class Repair {
   mutable std::vector<double> nearest_;  // see nearest(); negative until computed
   mutable std::vector<Candidate> candidates_;
   mutable Index candidates_of_ = no_vertex;
+  mutable std::unordered_set<std::uint64_t> blocked_;
 };
 
 using detail::oriented;
@@ -782,12 +794,12 @@ std::optional<Curve> join_loops(const Triangulation& t, const std::vector<Point>
 }
 
 RefineStats refine(const Triangulation& t, const std::vector<Point>& points, Curve& curve,
-                   std::vector<Index>& uncovered, const std::vector<Index>& suspects) {
+                   std::vector<Index>& uncovered, const std::vector<Index>& suspects, DelaunayNeighbours* shared) {
   RefineStats stats;
   if (curve.indices.size() < 3 || (suspects.empty() && uncovered.empty())) return stats;
   Repair repair(t, points);
   const std::size_t n = t.vertex_count();
-  repair.expect_work_at(suspects.size() + uncovered.size());
+  repair.expect_work_at(suspects.size() + uncovered.size(), shared);
   std::vector<Index> order = curve.indices;
   std::vector<Index> start = suspects;
   // Insertions and exchanges alternate: an exchange can give a stuck point the consecutive

@@ -25,14 +25,26 @@ struct RefineStats {
   std::size_t inserted = 0;  // points put on the boundary that sculpturing had left interior
 };
 
+// The Delaunay neighbours of every point of a triangulation, each list ascending: those of v are
+// neighbour[first[v]] to neighbour[first[v + 1] - 1].
+struct DelaunayNeighbours {
+  std::vector<std::size_t> first;
+  std::vector<Index> neighbour;
+};
+
 // Repairs one closed boundary `curve` (a cycle of Delaunay edges of `t`) in place: points from
 // `uncovered` (ascending) are inserted where they lengthen it least, and those inserted are removed
 // from `uncovered`; then exchanges run, from the `suspects` and the inserted points outwards, until
 // none shortens it further. The curve comes back counter-clockwise, starting at its lowest index.
 // Deterministic; O(n log n), with a bound on the total work of the exchanges that keeps it so on
 // any input, and nothing to do when there are no suspects and no uncovered points.
+//
+// A repair that starts at a large part of the points builds the neighbour lists of all of them;
+// with `shared` (empty, or built for `t`), they are built into it or taken from it, so that the
+// repairs of several boundaries on one triangulation build them once.
 RefineStats refine(const Triangulation& t, const std::vector<Point>& points, Curve& curve,
-                   std::vector<Index>& uncovered, const std::vector<Index>& suspects);
+                   std::vector<Index>& uncovered, const std::vector<Index>& suspects,
+                   DelaunayNeighbours* shared = nullptr);
 
 // Joins closed loops that share no point, each a cycle of Delaunay edges of `t` (an outer boundary
 // and its holes), into one: each step removes one edge from each of two loops and adds the two
