@@ -81,8 +81,9 @@ void Boundary::toggle(std::uint32_t tri, bool add) {
   };
   count_wires(false);
   for (std::size_t k = 0; k < 3; ++k) {
-    const HalfEdge out = base + static_cast<HalfEdge>(k);                // leaves corner k on the clockwise side of tri
-    const HalfEdge in = base + static_cast<HalfEdge>(k == 0 ? 2 : k - 1);  // enters corner k on the counter-clockwise side
+    // out leaves corner k on the clockwise side of tri, in enters it on the counter-clockwise side.
+    const HalfEdge out = base + static_cast<HalfEdge>(k);
+    const HalfEdge in = base + static_cast<HalfEdge>(k == 0 ? 2 : k - 1);
     const bool before = inside_or_false(t_->twin_of(out));  // the triangle clockwise of tri
     const bool after = inside_or_false(t_->twin_of(in));    // the triangle counter-clockwise of tri
     std::uint32_t& runs = runs_[v[k]];
@@ -137,7 +138,9 @@ std::vector<Curve> Boundary::loops() const {
   const auto half_edges = static_cast<HalfEdge>(t_->twin.size());
   std::vector<Index> next(t_->vertex_count(), off);
   for (HalfEdge h = 0; h < half_edges; ++h) {
-    if (inside_[Triangulation::triangle_of(h)] && !inside_or_false(t_->twin_of(h))) next[t_->origin(h)] = t_->target(h);
+    if (inside_[Triangulation::triangle_of(h)] && !inside_or_false(t_->twin_of(h))) {
+      next[t_->origin(h)] = t_->target(h);
+    }
   }
   std::vector<Curve> curves;
   for (Index start = 0; start < next.size(); ++start) {

@@ -111,8 +111,8 @@ void run_stages(const Triangulation& t, const std::vector<Point>& points, const 
   check_cancel(options);
 
   if (options.repair && options.mode == Mode::single && result.curves.size() == 1) {
-    const RefineStats repaired =
-        refine(t, points, result.curves[0], result.uncovered, suspects(t, bc, result.curves[0]), &neighbours);
+    const RefineStats repaired = refine(t, points, result.curves[0], result.uncovered,
+                                        suspects(t, bc, result.curves[0]), &neighbours);
     stats.repairs = repaired.repairs;
     stats.inserted = repaired.inserted;
   }
@@ -413,7 +413,8 @@ Result reconstruct_closed(const std::vector<Point>& points, const Options& optio
                                                     hole_triangles, 16 + t.vertex_count() / 1000);
     const std::size_t largest_region = readings.largest_region;
     auto stages_of_bc = [&](Result& into) {
-      run_stages(t, points, options, bc, std::move(readings.inside), false, into, clock, stats.times, neighbours);
+      run_stages(t, points, options, bc, std::move(readings.inside), false, into, clock, stats.times,
+                 neighbours);
     };
     if (added == 0) {
       stages_of_bc(result);

@@ -272,7 +272,12 @@ class ExtraEdges {
 class Repair {
  public:
   Repair(const Triangulation& t, const std::vector<Point>& points)
-      : t_(t), points_(points), graph_(t), vertices_(t.vertex_count()), extra_(points), nearest_(t.vertex_count(), -1.0) {}
+      : t_(t),
+        points_(points),
+        graph_(t),
+        vertices_(t.vertex_count()),
+        extra_(points),
+        nearest_(t.vertex_count(), -1.0) {}
 
   // When the repair starts at a large part of the points (random points rather than a boundary
   // that is nearly right), the Delaunay neighbour lists are built in one go, into `shared` when
@@ -794,7 +799,8 @@ std::optional<Curve> join_loops(const Triangulation& t, const std::vector<Point>
 }
 
 RefineStats refine(const Triangulation& t, const std::vector<Point>& points, Curve& curve,
-                   std::vector<Index>& uncovered, const std::vector<Index>& suspects, DelaunayNeighbours* shared) {
+                   std::vector<Index>& uncovered, const std::vector<Index>& suspects,
+                   DelaunayNeighbours* shared) {
   RefineStats stats;
   if (curve.indices.size() < 3 || (suspects.empty() && uncovered.empty())) return stats;
   Repair repair(t, points);
