@@ -66,9 +66,10 @@ Result collinear_result(const std::vector<Point>& points) {
 // to `times`.
 // With `holes`, `inside` is enclosing_boundary_with_holes: the holes stay open through inflating
 // and sculpturing, and in Mode::single the loops are then joined into one.
+// `neighbours` is shared by the repairs of every reading on `t` (see refine()).
 void run_stages(const Triangulation& t, const std::vector<Point>& points, const Options& options,
                 const BoundaryComplex& bc, std::vector<std::uint8_t> inside, bool holes, Result& result,
-                Stopwatch& clock, StageTimes& times) {
+                Stopwatch& clock, StageTimes& times, DelaunayNeighbours& neighbours) {
   Stats& stats = result.stats;
   stats.boundary_complex_edges = bc.edge_count;
   stats.boundary_complex_components = bc.component_count;
@@ -112,8 +113,8 @@ void run_stages(const Triangulation& t, const std::vector<Point>& points, const 
   check_cancel(options);
 
   if (options.repair && options.mode == Mode::single && result.curves.size() == 1) {
-    const RefineStats repaired =
-        refine(t, points, result.curves[0], result.uncovered, suspects(t, bc, result.curves[0]));
+    const RefineStats repaired = refine(t, points, result.curves[0], result.uncovered,
+                                        suspects(t, bc, result.curves[0]), &neighbours);
     stats.repairs = repaired.repairs;
     stats.inserted = repaired.inserted;
   }
@@ -388,11 +389,14 @@ Result reconstruct_closed(const std::vector<Point>& points, const Options& optio
       return options.cancel();
     };
   }
-  auto stages = [&](const BoundaryComplex& complex, Result& into, Stopwatch& watch, StageTimes& times) {
-    run_stages(t, points, staged, complex, enclosing_boundary(t, complex, options.mode), false, into, watch, times);
+  DelaunayNeighbours neighbours;
+  auto stages = [&](const BoundaryComplex& complex, Result& into, Stopwatch& watch, StageTimes& times,
+                    DelaunayNeighbours& lists) {
+    run_stages(t, points, staged, complex, enclosing_boundary(t, complex, options.mode), false, into, watch, times,
+               lists);
   };
   if (!options.repair) {
-    stages(bc, result, clock, stats.times);
+    stages(bc, result, clock, stats.times, neighbours);
   } else {
     // Where BC0 has bridges there are two ways to close it (see close_boundary_complex): ends of
     // chains first, which closes a chain open at a gap, or shortest edges first, which keeps
@@ -426,11 +430,11 @@ Result reconstruct_closed(const std::vector<Point>& points, const Options& optio
     EnclosingReadings readings = enclosing_readings(t, bc, options.mode, options.mode != Mode::curves && faces >= 2,
                                                     hole_triangles, 16 + t.vertex_count() / 1000);
     const std::size_t largest_region = readings.largest_region;
-    auto stages_of_bc = [&](Result& into, Stopwatch& watch, StageTimes& times) {
-      run_stages(t, points, staged, bc, std::move(readings.inside), false, into, watch, times);
+    auto stages_of_bc = [&](Result& into, Stopwatch& watch, StageTimes& times, DelaunayNeighbours& lists) {
+      run_stages(t, points, staged, bc, std::move(readings.inside), false, into, watch, times, lists);
     };
     if (added == 0) {
-      stages_of_bc(result, clock, stats.times);
+      stages_of_bc(result, clock, stats.times, neighbours);
     } else {
       Result local = result;
       local.stats.closing_edges = added;
@@ -440,9 +444,12 @@ Result reconstruct_closed(const std::vector<Point>& points, const Options& optio
       Stopwatch local_clock, ends_clock;
       StageTimes local_times, ends_times;
       const bool side_by_side = detail::worker_count(t.vertex_count()) > 1;
+      // The repairs share the neighbour lists they build, except two running at once.
+      DelaunayNeighbours own;
+      DelaunayNeighbours& local_lists = side_by_side ? own : neighbours;
       detail::run_both(
-          t.vertex_count(), [&] { stages_of_bc(local, local_clock, local_times); },
-          [&] { stages(ends, result, ends_clock, ends_times); });
+          t.vertex_count(), [&] { stages_of_bc(local, local_clock, local_times, local_lists); },
+          [&] { stages(ends, result, ends_clock, ends_times, neighbours); });
       clock.lap_ms();
       for (double StageTimes::*stage : {&StageTimes::enclosing_boundary_ms, &StageTimes::inflate_ms,
                                         &StageTimes::sculpture_ms, &StageTimes::refine_ms}) {
@@ -460,7 +467,7 @@ Result reconstruct_closed(const std::vector<Point>& points, const Options& optio
       if (join_leaf_blocks(t, points, chain) > 0) {
         Result joined = candidate();
         joined.stats.closing_edges = chain.edge_count - edges;
-        stages(chain, joined, clock, stats.times);
+        stages(chain, joined, clock, stats.times, neighbours);
         keep_better(joined);
       }
     }
@@ -468,7 +475,8 @@ Result reconstruct_closed(const std::vector<Point>& points, const Options& optio
     // shorter boundary.
     if (!readings.with_holes.empty()) {
       Result holed = candidate();
-      run_stages(t, points, options, bc, std::move(readings.with_holes), true, holed, clock, stats.times);
+      run_stages(t, points, options, bc, std::move(readings.with_holes), true, holed, clock, stats.times,
+                 neighbours);
       if (options.mode != Mode::single || holed.curves.size() == 1) keep_better(holed);
     }
     // On the reading kept: the smooth reading of sparse samples, where length no longer decides.

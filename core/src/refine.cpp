@@ -24,6 +24,36 @@ namespace {
 
 constexpr Index no_vertex = std::numeric_limits<Index>::max();
 
+// Every neighbour list of `t`, from one pass over the half-edges in memory order (a hull edge has
+// one half-edge, which gives both of its directions), then sorted on all cores. Walking around each
+// vertex instead jumps through the triangle arrays, which on a million points costs a cache miss
+// per step.
+void build_neighbours(const Triangulation& t, DelaunayNeighbours& out) {
+  using HalfEdge = Triangulation::HalfEdge;
+  const std::size_t n = t.vertex_count();
+  const auto half_edges = static_cast<HalfEdge>(t.twin.size());
+  std::vector<std::size_t>& first = out.first;
+  first.assign(n + 1, 0);
+  for (HalfEdge h = 0; h < half_edges; ++h) {
+    ++first[t.origin(h) + 1];
+    if (t.twin_of(h) == Triangulation::none) ++first[t.target(h) + 1];
+  }
+  for (std::size_t v = 0; v < n; ++v) first[v + 1] += first[v];
+  out.neighbour.resize(first[n]);
+  {
+    std::vector<std::size_t> fill(first.begin(), first.end() - 1);
+    for (HalfEdge h = 0; h < half_edges; ++h) {
+      const Index a = t.origin(h), b = t.target(h);
+      out.neighbour[fill[a]++] = b;
+      if (t.twin_of(h) == Triangulation::none) out.neighbour[fill[b]++] = a;
+    }
+  }
+  Index* const all = out.neighbour.data();
+  detail::parallel_slices(n, detail::worker_count(n), [&](std::size_t from, std::size_t to) {
+    for (std::size_t v = from; v < to; ++v) std::sort(all + first[v], all + first[v + 1]);
+  });
+}
+
 // The Delaunay graph as sorted neighbour lists, so that an edge test is a binary search even at a
 // vertex of very high degree. Lists are built on first use: the repair looks at few places of a
 // boundary that is nearly right, and a list, once built, never moves.
@@ -38,48 +68,16 @@ class Neighbours {
   }
   bool adjacent(Index a, Index b) const { return std::binary_search(begin(a), end(a), b); }
 
-  // Builds every list at once, on all cores: cheaper than one by one when most will be needed.
-  void build_all() {
-    const std::size_t n = t_.vertex_count();
-    const std::size_t parts = detail::worker_count(n);
-    detail::parallel_slices(n, parts, [&](std::size_t from, std::size_t to) {
-      for (std::size_t v = from; v < to; ++v) {
-        std::uint32_t degree = 0;
-        t_.for_each_neighbour(static_cast<Index>(v), [&](Index) { ++degree; });
-        size_[v] = degree;
-      }
-    });
-    std::size_t total = 0;
-    for (std::size_t v = 0; v < n; ++v) total += size_[v];
-    all_.reset(new Index[std::max<std::size_t>(total, 1)]);
-    std::vector<std::size_t> offset(n);
-    std::size_t at = 0;
-    for (std::size_t v = 0; v < n; ++v) {
-      offset[v] = at;
-      list_[v] = all_.get() + at;
-      at += size_[v];
+  // Takes every list from `all` (see build_neighbours), which must outlive this.
+  void use(const DelaunayNeighbours& all) {
+    for (std::size_t v = 0; v < list_.size(); ++v) {
+      list_[v] = all.neighbour.data() + all.first[v];
+      size_[v] = static_cast<std::uint32_t>(all.first[v + 1] - all.first[v]);
     }
-    detail::parallel_slices(n, parts, [&](std::size_t from, std::size_t to) {
-      for (std::size_t v = from; v < to; ++v) {
-        Index* out = all_.get() + offset[v];
-        std::size_t k = 0;
-        t_.for_each_neighbour(static_cast<Index>(v), [&](Index w) { out[k++] = w; });
-        std::sort(out, out + k);
-      }
-    });
   }
-
-  // Marks a Delaunay edge as crossed by an edge of the cycle that is not a Delaunay edge, so that
-  // no exchange takes it while that edge is there.
-  void block(Index a, Index b) { blocked_.insert(key(a, b)); }
-  bool blocked(Index a, Index b) const { return !blocked_.empty() && blocked_.count(key(a, b)) != 0; }
-  void unblock_all() { blocked_.clear(); }
 
  private:
   static constexpr std::size_t chunk = 1 << 16;
-  static std::uint64_t key(Index a, Index b) {
-    return (static_cast<std::uint64_t>(std::min(a, b)) << 32) | std::max(a, b);
-  }
 
   const Index* list(Index v) const {
     const Index* first = list_[v];
@@ -108,12 +106,10 @@ class Neighbours {
 
   const Triangulation& t_;
   mutable std::vector<const Index*> list_;  // null until built
-  std::unique_ptr<Index[]> all_;            // every list, after build_all()
   mutable std::vector<std::uint32_t> size_;
   mutable std::vector<std::unique_ptr<Index[]>> chunks_;
   mutable std::size_t used_ = 0;
   mutable std::vector<Index> scratch_;
-  std::unordered_set<std::uint64_t> blocked_;
 };
 
 // The cyclic order as an array with positions; a path is reversed on its shorter side.
@@ -276,12 +272,21 @@ class ExtraEdges {
 class Repair {
  public:
   Repair(const Triangulation& t, const std::vector<Point>& points)
-      : t_(t), points_(points), graph_(t), vertices_(t.vertex_count()), extra_(points) {}
+      : t_(t),
+        points_(points),
+        graph_(t),
+        vertices_(t.vertex_count()),
+        extra_(points),
+        nearest_(t.vertex_count(), -1.0) {}
 
   // When the repair starts at a large part of the points (random points rather than a boundary
-  // that is nearly right), the Delaunay neighbour lists are built in one go.
-  void expect_work_at(std::size_t points) {
-    if (points > vertices_ / 8) graph_.build_all();
+  // that is nearly right), the Delaunay neighbour lists are built in one go, into `shared` when
+  // given (and taken from it when an earlier repair on the same triangulation built them).
+  void expect_work_at(std::size_t points, DelaunayNeighbours* shared) {
+    if (points <= vertices_ / 8) return;
+    DelaunayNeighbours& all = shared != nullptr ? *shared : own_;
+    if (all.first.empty()) build_neighbours(t_, all);
+    graph_.use(all);
   }
 
   double d(Index a, Index b) const { return distance(points_[a], points_[b]); }
@@ -326,7 +331,7 @@ class Repair {
     for (const Index* it = graph_.begin(p); it != graph_.end(p); ++it) {
       const Index x = *it;
       if (next[x] == no_vertex || !graph_.adjacent(p, next[x])) continue;
-      if (graph_.blocked(x, p) || graph_.blocked(p, next[x])) continue;
+      if (blocked(x, p) || blocked(p, next[x])) continue;
       const double cost = d(x, p) + d(p, next[x]) - d(x, next[x]);
       if (cost < best) {
         best = cost;
@@ -351,7 +356,7 @@ class Repair {
       for (const bool forward : {true, false}) {
         const Index y = forward ? next[x] : prev[x];
         const Index z = forward ? next[y] : prev[y];
-        if (z == x || !graph_.adjacent(p, z) || graph_.blocked(x, p) || graph_.blocked(p, z)) continue;
+        if (z == x || !graph_.adjacent(p, z) || blocked(x, p) || blocked(p, z)) continue;
         const double swap = d(x, p) + d(p, z) - d(x, y) - d(y, z);
         // y goes between a and its successor on the cycle after the swap.
         for (const Index* jt = graph_.begin(y); jt != graph_.end(y); ++jt) {
@@ -359,7 +364,7 @@ class Repair {
           if (next[a] == no_vertex || a == y) continue;
           // The successor of a once p has replaced y.
           const Index b = a == prev[y] ? p : next[a];
-          if (!graph_.adjacent(y, b) || graph_.blocked(a, y) || graph_.blocked(y, b)) continue;
+          if (!graph_.adjacent(y, b) || blocked(a, y) || blocked(y, b)) continue;
           const double cost = swap + d(a, y) + d(y, b) - d(a, b);
           if (cost < best) {
             best = cost;
@@ -390,7 +395,7 @@ class Repair {
     Index best_x = no_vertex, best_y = no_vertex;
     for (const Index* it = graph_.begin(p); it != graph_.end(p); ++it) {
       const Index x = *it;
-      if (next[x] == no_vertex || graph_.blocked(x, p)) continue;
+      if (next[x] == no_vertex || blocked(x, p)) continue;
       for (const Index y : {next[x], prev[x]}) {
         const double cost = d(x, p) + d(p, y) - d(x, y);
         if (cost >= best || graph_.adjacent(p, y) || !clear(p, y, on_cycle)) continue;
@@ -403,7 +408,7 @@ class Repair {
     link(next[best_x] == best_y ? best_x : best_y, p, next, prev);
     extra_.add({std::min(p, best_y), std::max(p, best_y)});
     walk(p, best_y, [&](Index u, Index w) {
-      graph_.block(u, w);
+      block(u, w);
       return true;
     });
     return true;
@@ -467,43 +472,85 @@ class Repair {
   // a slit into the shape or of a spike out of it, not a point of a tidy boundary (detours there
   // are about as long as the spacing) nor of a random tour through scattered points.
   bool spiky(const Tour& tour, Index w) const {
-    constexpr double ratio = 16;
+    constexpr double ratio = 16;  // a power of two: ratio * nearest is the least of ratio * d(w, x)
     const Index u = tour.pred(w), v = tour.succ(w);
     const double detour = d(u, w) + d(w, v) - d(u, v);
-    for (const Index* it = graph_.begin(w); it != graph_.end(w); ++it) {
-      if (ratio * d(w, *it) < detour) return true;
-    }
-    return false;
+    return ratio * nearest(w) < detour;
   }
 
-  bool improve_at(Tour& tour, Index a, std::vector<Index>& touched) const {
-    for (bool forward : {true, false}) {
-      if (two_opt(tour, a, forward, touched)) return true;
+  // The distance from v to its nearest Delaunay neighbour (infinite when it has none), computed on
+  // first use. No exchange at v can join it by an edge shorter than this, which rules most of them
+  // out before their candidates are looked at.
+  double nearest(Index v) const {
+    double& cached = nearest_[v];
+    if (cached < 0) {
+      cached = std::numeric_limits<double>::infinity();
+      for (const Index* it = graph_.begin(v); it != graph_.end(v); ++it) cached = std::min(cached, d(v, *it));
     }
-    for (std::size_t k = 1; k <= 3; ++k) {
+    return cached;
+  }
+
+  // The Delaunay neighbours of `a` on the cycle with their distances, in the order of the
+  // neighbour list: the candidates of every exchange at a, computed once for all of them (the
+  // cycle does not change until one is applied).
+  struct Candidate {
+    Index c;
+    double ac;
+  };
+  const std::vector<Candidate>& candidates_at(const Tour& tour, Index a) const {
+    if (candidates_of_ != a) {
+      candidates_.clear();
+      for (const Index* it = graph_.begin(a); it != graph_.end(a); ++it) {
+        if (tour.contains(*it)) candidates_.push_back({*it, d(a, *it)});
+      }
+      candidates_of_ = a;
+    }
+    return candidates_;
+  }
+
+  // The cycle around a point: point(i) is i steps after it (before it for i < 0), length(i) the
+  // edge from point(i) to point(i + 1). Every move at the point reads them (the cycle has at least 8
+  // points, so the seven are distinct).
+  struct Around {
+    std::array<Index, 7> at;
+    std::array<double, 6> edge;
+    Index point(int i) const { return at[static_cast<std::size_t>(3 + i)]; }
+    double length(int i) const { return edge[static_cast<std::size_t>(3 + i)]; }
+  };
+
+  bool improve_at(Tour& tour, Index a, std::vector<Index>& touched) const {
+    candidates_of_ = no_vertex;
+    Around around{};
+    around.at[3] = a;
+    for (std::size_t i = 4; i < 7; ++i) around.at[i] = tour.succ(around.at[i - 1]);
+    for (std::size_t i = 3; i > 0; --i) around.at[i - 1] = tour.pred(around.at[i]);
+    for (std::size_t i = 0; i < 6; ++i) around.edge[i] = d(around.at[i], around.at[i + 1]);
+    for (bool forward : {true, false}) {
+      if (two_opt(tour, around, forward, touched)) return true;
+    }
+    for (int k = 1; k <= 3; ++k) {
       for (bool forward : {true, false}) {
-        if (move_segment(tour, a, k, forward, touched)) return true;
+        if (move_segment(tour, around, k, forward, touched)) return true;
       }
     }
     return false;
   }
 
   // Removes {a, b} and {c, e} (b and e the neighbours of a and c on the same side) for {a, c} and {b, e}.
-  bool two_opt(Tour& tour, Index a, bool forward, std::vector<Index>& touched) const {
-    const Index b = tour.step(a, forward);
-    const Index back = tour.step(a, !forward);
-    const double ab = d(a, b);
-    for (const Index* it = graph_.begin(a); it != graph_.end(a); ++it) {
-      const Index c = *it;
-      if (c == b || c == back || !tour.contains(c)) continue;
-      const double ac = d(a, c);
-      if (ac >= ab) continue;
+  bool two_opt(Tour& tour, const Around& around, bool forward, std::vector<Index>& touched) const {
+    const Index a = around.point(0);
+    const Index b = around.point(forward ? 1 : -1);
+    const Index back = around.point(forward ? -1 : 1);
+    const double ab = around.length(forward ? 0 : -1);  // d(a, b): the distance is symmetric
+    if (nearest(a) >= ab) return false;  // every candidate has ac >= ab
+    for (const auto& [c, ac] : candidates_at(tour, a)) {
+      if (ac >= ab || c == b || c == back) continue;
       const Index e = tour.step(c, forward);
       if (e == a || e == b || !graph_.adjacent(b, e)) continue;
       const double ce = d(c, e);
       const double gain = ab + ce - ac - d(b, e);
       if (!better(gain, ab + ce)) continue;
-      if (graph_.blocked(a, c) || graph_.blocked(b, e)) continue;
+      if (blocked(a, c) || blocked(b, e)) continue;
       tour.exchange(a, b, c, e);
       touched = {a, b, c, e};
       return true;
@@ -513,28 +560,26 @@ class Repair {
 
   // Moves the k points from a onwards (in direction `forward`) between two consecutive points c, c2
   // elsewhere, with a joined to c, when the cycle gets shorter.
-  bool move_segment(Tour& tour, Index a, std::size_t k, bool forward, std::vector<Index>& touched) const {
-    if (tour.size() < k + 5) return false;
-    Index seg[3] = {a, no_vertex, no_vertex};
-    for (std::size_t i = 1; i < k; ++i) seg[i] = tour.step(seg[i - 1], forward);
-    const Index z = seg[k - 1];
-    const Index p = tour.step(a, !forward), q = tour.step(z, forward);
-    const double removed = d(p, a) + d(z, q);
+  bool move_segment(Tour& tour, const Around& around, int k, bool forward, std::vector<Index>& touched) const {
+    const int dir = forward ? 1 : -1;
+    const Index a = around.point(0);
+    const Index seg[3] = {a, k > 1 ? around.point(dir) : no_vertex, k > 2 ? around.point(2 * dir) : no_vertex};
+    const Index z = around.point((k - 1) * dir);
+    const Index p = around.point(-dir), q = around.point(k * dir);
+    // d(p, a) + d(z, q), read off the cycle's edges (the distance is symmetric).
+    const double removed = around.length(forward ? -1 : 0) + around.length(forward ? k - 1 : -k);
     const double shortcut = d(p, q);
     const double saved = removed - shortcut;
-    if (!(saved > 0)) return false;
+    if (!(saved > 0) || nearest(a) >= saved) return false;  // every candidate has ac >= saved
     auto in_segment = [&](Index v) {
-      for (std::size_t i = 0; i < k; ++i) {
+      for (int i = 0; i < k; ++i) {
         if (seg[i] == v) return true;
       }
       return v == p || v == q;
     };
     bool pq_checked = false;
-    for (const Index* it = graph_.begin(a); it != graph_.end(a); ++it) {
-      const Index c = *it;
-      if (in_segment(c) || !tour.contains(c)) continue;
-      const double ac = d(a, c);
-      if (ac >= saved) continue;
+    for (const auto& [c, ac] : candidates_at(tour, a)) {
+      if (ac >= saved || in_segment(c)) continue;
       for (bool side : {true, false}) {
         const Index c2 = tour.step(c, side);
         if (in_segment(c2) || !graph_.adjacent(z, c2)) continue;
@@ -545,7 +590,7 @@ class Repair {
           if (!graph_.adjacent(p, q)) return false;
           pq_checked = true;
         }
-        if (graph_.blocked(p, q) || graph_.blocked(a, c) || graph_.blocked(z, c2)) continue;
+        if (blocked(p, q) || blocked(a, c) || blocked(z, c2)) continue;
         // In the tour's own direction: P, S1..SK, Q and C, C2' consecutive.
         const Index P = forward ? p : q, Q = forward ? q : p;
         const Index S1 = forward ? a : z, SK = forward ? z : a;
@@ -613,26 +658,40 @@ class Repair {
   // Marks the Delaunay edges crossed by the cycle's non-Delaunay edges, dropping those that
   // exchanges have removed from the cycle.
   void block_crossed(const Tour& tour) const {
-    graph_.unblock_all();
+    unblock_all();
     std::vector<Edge> kept;
     for (const Edge& e : extra_.edges()) {
       if (tour.succ(e.a) != e.b && tour.pred(e.a) != e.b) continue;
       kept.push_back(e);
       walk(e.a, e.b, [&](Index u, Index w) {
-        graph_.block(u, w);
+        block(u, w);
         return true;
       });
     }
     extra_.assign(kept);
   }
 
+  // Marks a Delaunay edge as crossed by an edge of the cycle that is not a Delaunay edge, so that
+  // no exchange takes it while that edge is there.
+  void block(Index a, Index b) const { blocked_.insert(key(a, b)); }
+  bool blocked(Index a, Index b) const { return !blocked_.empty() && blocked_.count(key(a, b)) != 0; }
+  void unblock_all() const { blocked_.clear(); }
+  static std::uint64_t key(Index a, Index b) {
+    return (static_cast<std::uint64_t>(std::min(a, b)) << 32) | std::max(a, b);
+  }
+
   const Triangulation& t_;
   const std::vector<Point>& points_;
+  DelaunayNeighbours own_;  // every list, when built here rather than shared
   mutable Neighbours graph_;
   std::size_t vertices_;
   // Edges of the cycle that are not Delaunay edges (from insertions that needed one); every later
   // insertion is checked against them.
   mutable ExtraEdges extra_;
+  mutable std::vector<double> nearest_;  // see nearest(); negative until computed
+  mutable std::vector<Candidate> candidates_;
+  mutable Index candidates_of_ = no_vertex;
+  mutable std::unordered_set<std::uint64_t> blocked_;
 };
 
 using detail::oriented;
@@ -740,12 +799,13 @@ std::optional<Curve> join_loops(const Triangulation& t, const std::vector<Point>
 }
 
 RefineStats refine(const Triangulation& t, const std::vector<Point>& points, Curve& curve,
-                   std::vector<Index>& uncovered, const std::vector<Index>& suspects) {
+                   std::vector<Index>& uncovered, const std::vector<Index>& suspects,
+                   DelaunayNeighbours* shared) {
   RefineStats stats;
   if (curve.indices.size() < 3 || (suspects.empty() && uncovered.empty())) return stats;
   Repair repair(t, points);
   const std::size_t n = t.vertex_count();
-  repair.expect_work_at(suspects.size() + uncovered.size());
+  repair.expect_work_at(suspects.size() + uncovered.size(), shared);
   std::vector<Index> order = curve.indices;
   std::vector<Index> start = suspects;
   // Insertions and exchanges alternate: an exchange can give a stuck point the consecutive
