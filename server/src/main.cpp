@@ -156,12 +156,14 @@ int main(int argc, char** argv) {
 
   // Buffers of up to 32 MiB (the most glibc allows) come from the heaps and are reused by the next
   // request instead of being mapped and faulted in afresh (a 10,000-point request: about a quarter
-  // of its time), and up to 64 MiB freed at a heap's top stays there; what large requests leave
-  // behind is given back by malloc_trim after them (see memory.cpp). A fixed threshold also ends
-  // glibc's own adjustment, which made resident memory after a request depend on which buffer
-  // happened to be freed first.
+  // of its time), and up to 16 MiB freed at a heap's top stays there; what large requests leave
+  // behind is given back by malloc_trim after them (see memory.cpp). malloc_trim does not shrink
+  // the top of a worker thread's heap, only this threshold does, so it bounds what a large request
+  // leaves resident (with 64 MiB, two 600,000-point requests left 41 to 77 MiB). A fixed threshold
+  // also ends glibc's own adjustment, which made resident memory after a request depend on which
+  // buffer happened to be freed first.
   mallopt(M_MMAP_THRESHOLD, 32 << 20);
-  mallopt(M_TRIM_THRESHOLD, 64 << 20);
+  mallopt(M_TRIM_THRESHOLD, 16 << 20);
 
   // Signals are taken synchronously by this thread; every thread started later inherits the mask.
   sigset_t signals;
