@@ -19,6 +19,7 @@ add_library(connect2d_core
   src/reconstruct.cpp
   src/denoise.cpp
   src/outliers.cpp
+  src/spatial_order.cpp
 )
 add_library(connect2d::core ALIAS connect2d_core)
 target_include_directories(connect2d_core PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
@@ -28,10 +29,7 @@ set_target_properties(connect2d_core PROPERTIES POSITION_INDEPENDENT_CODE ON)
 
 if(CONNECT2D_WITH_CGAL)
   target_compile_definitions(connect2d_core PRIVATE CONNECT2D_HAVE_CGAL)
-  # TBB sorts large inputs on all cores before the insertion (OpenCV's core loads it already).
-  find_package(TBB REQUIRED)
-  target_compile_definitions(connect2d_core PRIVATE CGAL_LINKED_WITH_TBB)
-  target_link_libraries(connect2d_core PRIVATE CGAL::CGAL TBB::tbb)
+  target_link_libraries(connect2d_core PRIVATE CGAL::CGAL)
   # CGAL headers are not clean under the project's strict warnings.
   set_source_files_properties(src/delaunay_cgal.cpp PROPERTIES COMPILE_OPTIONS "-Wno-conversion;-Wno-shadow")
 endif()

@@ -4,7 +4,7 @@ set -euo pipefail
 
 packages=(
   build-essential cmake ninja-build pkg-config git
-  libopencv-dev libcgal-dev libtbb-dev libgmp-dev libmpfr-dev
+  libopencv-dev libcgal-dev libgmp-dev libmpfr-dev
   nlohmann-json3-dev libcpp-httplib-dev
   libgtest-dev libgmock-dev libbenchmark-dev
   wrk curl

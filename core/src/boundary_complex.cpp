@@ -7,6 +7,7 @@
 
 #include "connect2d/predicates.hpp"
 #include "disjoint_sets.hpp"
+#include "huge_pages.hpp"
 
 namespace connect2d {
 namespace {
@@ -40,7 +41,9 @@ void sort_by_length(std::vector<WeightedEdge>& edges, const Triangulation& t) {
   }
   // Two 16-bit passes on the lengths rounded to float (rounding is monotone), then each run of
   // equal float keys is put in exact order: by the double length, then by vertices.
-  std::vector<WeightedEdge> buffer(edges.size());
+  std::vector<WeightedEdge> buffer;
+  detail::reserve_on_huge_pages(buffer, edges.size());
+  buffer.resize(edges.size());
   auto bits = [](double d) {
     const float f = static_cast<float>(d);
     std::uint32_t u;
@@ -80,7 +83,7 @@ BoundaryComplex boundary_complex(const Triangulation& t, const std::vector<Point
   using HalfEdge = Triangulation::HalfEdge;
   const auto half_edges = static_cast<HalfEdge>(t.twin.size());
   std::vector<WeightedEdge> edges;
-  edges.reserve(t.twin.size() / 2 + t.triangles.size());
+  detail::reserve_on_huge_pages(edges, t.twin.size() / 2 + t.triangles.size());
   for (HalfEdge h = 0; h < half_edges; ++h) {
     const HalfEdge o = t.twin_of(h);
     if (o != Triangulation::none && o < h) continue;

@@ -1,4 +1,4 @@
-// Axis-aligned bounding box of a subset of points.
+// Axis-aligned bounding box of points, or of a subset of them.
 #pragma once
 
 #include <algorithm>
@@ -22,6 +22,18 @@ inline Box bounding_box(const std::vector<Point>& points, const std::vector<Inde
     b.maxx = std::max(b.maxx, points[i].x);
     b.miny = std::min(b.miny, points[i].y);
     b.maxy = std::max(b.maxy, points[i].y);
+  }
+  return b;
+}
+
+// Of all points; `points` must not be empty.
+inline Box bounding_box(const std::vector<Point>& points) {
+  Box b{points[0].x, points[0].x, points[0].y, points[0].y};
+  for (const Point& p : points) {
+    b.minx = std::min(b.minx, p.x);
+    b.maxx = std::max(b.maxx, p.x);
+    b.miny = std::min(b.miny, p.y);
+    b.maxy = std::max(b.maxy, p.y);
   }
   return b;
 }

@@ -211,18 +211,39 @@ std::string check_links(const Triangulation& t, std::size_t distinct_points, std
                         Triangulation::HalfEdge& some_hull_edge) {
   using HalfEdge = Triangulation::HalfEdge;
   const auto half_edges = static_cast<HalfEdge>(t.twin.size());
+  // In slices on all cores, each with its hull edges, its last one and its first inconsistency;
+  // the answer is that of one pass in order.
+  struct Slice {
+    std::size_t hull_edges = 0;
+    HalfEdge last_hull_edge = Triangulation::none;
+    HalfEdge inconsistent = Triangulation::none;
+  };
+  const std::size_t parts = detail::worker_count(t.twin.size());
+  std::vector<Slice> slices(parts);
+  detail::parallel_slices(parts, parts, [&](std::size_t from, std::size_t to) {
+    for (std::size_t k = from; k < to; ++k) {
+      Slice& s = slices[k];
+      const auto end = static_cast<HalfEdge>(t.twin.size() * (k + 1) / parts);
+      for (auto h = static_cast<HalfEdge>(t.twin.size() * k / parts); h < end; ++h) {
+        const HalfEdge o = t.twin_of(h);
+        if (o == Triangulation::none) {
+          ++s.hull_edges;
+          s.last_hull_edge = h;
+        } else if (o < 0 || o >= half_edges || t.twin_of(o) != h || t.origin(o) != t.target(h)) {
+          s.inconsistent = h;
+          break;
+        }
+      }
+    }
+  });
   hull_edges = 0;
   some_hull_edge = Triangulation::none;
-  for (HalfEdge h = 0; h < half_edges; ++h) {
-    const HalfEdge o = t.twin_of(h);
-    if (o == Triangulation::none) {
-      ++hull_edges;
-      some_hull_edge = h;
-      continue;
+  for (const Slice& s : slices) {
+    if (s.inconsistent != Triangulation::none) {
+      return "inconsistent neighbours at half-edge " + std::to_string(s.inconsistent);
     }
-    if (o < 0 || o >= half_edges || t.twin_of(o) != h || t.origin(o) != t.target(h)) {
-      return "inconsistent neighbours at half-edge " + std::to_string(h);
-    }
+    hull_edges += s.hull_edges;
+    if (s.last_hull_edge != Triangulation::none) some_hull_edge = s.last_hull_edge;
   }
   std::size_t present = 0;
   for (HalfEdge h : t.vertex_edge) present += h != Triangulation::none;
@@ -263,7 +284,7 @@ bool run_engine(DelaunayEngine engine, const std::vector<Point>& points, Prepare
     if (engine == DelaunayEngine::subdiv2d) {
       detail::triangulate_subdiv2d(points, prep.distinct, options.seed, result.triangulation, merged, grid);
     } else {
-      detail::triangulate_cgal(points, prep.distinct, result.triangulation);
+      detail::triangulate_cgal(points, prep.distinct, options.presorted, result.triangulation);
     }
   } catch (const Error& e) {
     if (e.code() == ErrorCode::engine_unavailable) throw;

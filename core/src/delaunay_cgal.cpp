@@ -1,6 +1,12 @@
 // The CGAL engine: Delaunay_triangulation_2 with exact predicates. Only this file sees CGAL.
 #include "connect2d/delaunay.hpp"
 
+#include <array>
+#include <cstdint>
+
+#include "huge_pages.hpp"
+#include "splitmix.hpp"
+
 #ifdef CONNECT2D_HAVE_CGAL
 #include <CGAL/Delaunay_triangulation_2.h>
 #include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
@@ -25,13 +31,39 @@ struct FaceId {
 using FaceBase = CGAL::Triangulation_face_base_with_info_2<FaceId, Kernel>;
 using DataStructure = CGAL::Triangulation_data_structure_2<VertexBase, FaceBase>;
 using Delaunay = CGAL::Delaunay_triangulation_2<Kernel, DataStructure>;
+
+// Points already in spatial order put in the rounds of a biased randomised insertion order
+// (Amenta, Choi and Rote), as CGAL's spatial sort does after shuffling: a point is in the last
+// round with probability 3/4, in the one before with 3/16, and so on, seeded by its place; the
+// rounds go in from the sparsest, each in the given order. Linear, where CGAL's sort takes about
+// 190 ms for a million points. Inserting them in plain spatial order instead grows the
+// triangulation from one end of a sampled curve, past a hull from which most of it is visible: a
+// million dense curve samples took 58 s.
+template <typename Item>
+void brio_rounds(std::vector<Item>& items) {
+  constexpr int rounds = 16;
+  std::vector<std::uint8_t> round(items.size());
+  std::array<std::size_t, rounds + 1> first{};
+  for (std::size_t k = 0; k < items.size(); ++k) {
+    const std::uint64_t r = SplitMix64{k}.next() | (std::uint64_t{1} << (2 * rounds - 1));
+    // 2 trailing zero bits more for each round: a quarter of the points of the round before.
+    round[k] = static_cast<std::uint8_t>(rounds - 1 - __builtin_ctzll(r) / 2);
+    ++first[round[k] + 1];
+  }
+  for (int k = 0; k < rounds; ++k) first[k + 1] += first[k];
+  std::vector<Item> out(items.size());
+  for (std::size_t k = 0; k < items.size(); ++k) out[first[round[k]]++] = items[k];
+  items.swap(out);
+}
+
 }  // namespace
 
-void triangulate_cgal(const std::vector<Point>& points, const std::vector<Index>& distinct, Triangulation& out) {
+void triangulate_cgal(const std::vector<Point>& points, const std::vector<Index>& distinct, bool presorted,
+                      Triangulation& out) {
   Delaunay dt;
   {
     std::vector<std::pair<Kernel::Point_2, Index>> input;
-    input.reserve(distinct.size());
+    reserve_on_huge_pages(input, distinct.size());
     for (Index i : distinct) input.emplace_back(Kernel::Point_2(points[i].x, points[i].y), i);
     // While every point inserted so far is collinear the triangulation is one-dimensional, and
     // CGAL locates each new point by walking along the line: quadratic for long collinear runs
@@ -59,16 +91,16 @@ void triangulate_cgal(const std::vector<Point>& points, const std::vector<Index>
         }
       }
     }
-    // The rest in CGAL's spatial order (a Hilbert curve with a multiscale start), each located
-    // from the point before, as CGAL's range insertion does; the pairs themselves are sorted,
-    // not indices to them, so that the sort reads memory in order, and large inputs are sorted
-    // on all cores.
+    // The rest in CGAL's spatial order (a Hilbert curve with a multiscale start), or as they come
+    // when they are in such an order already, each located from the point before, as CGAL's
+    // range insertion does; the pairs themselves are sorted, not indices to them, so that the
+    // sort reads memory in order.
     using Traits = CGAL::Spatial_sort_traits_adapter_2<Kernel, CGAL::First_of_pair_property_map<
                                                                    std::pair<Kernel::Point_2, Index>>>;
-    if (input.size() > (1u << 14)) {
-      CGAL::spatial_sort<CGAL::Parallel_tag>(input.begin(), input.end(), Traits());
+    if (presorted) {
+      brio_rounds(input);
     } else {
-      CGAL::spatial_sort<CGAL::Sequential_tag>(input.begin(), input.end(), Traits());
+      CGAL::spatial_sort(input.begin(), input.end(), Traits());
     }
     for (const auto& [p, i] : input) {
       const auto v = dt.insert(p, hint);
@@ -79,7 +111,9 @@ void triangulate_cgal(const std::vector<Point>& points, const std::vector<Index>
   // One pass over the faces: each finite face gets its number, and each edge whose other face is
   // numbered already links both half-edges (a face not yet reached, or an infinite one, has none).
   out.triangles.clear();
-  out.triangles.reserve(dt.number_of_faces());
+  out.twin.clear();
+  reserve_on_huge_pages(out.triangles, dt.number_of_faces());
+  reserve_on_huge_pages(out.twin, 3 * dt.number_of_faces());
   out.twin.assign(3 * dt.number_of_faces(), Triangulation::none);
   std::int32_t id = 0;
   for (auto f = dt.finite_faces_begin(); f != dt.finite_faces_end(); ++f, ++id) {
@@ -98,7 +132,7 @@ void triangulate_cgal(const std::vector<Point>& points, const std::vector<Index>
   }
 }
 #else
-void triangulate_cgal(const std::vector<Point>&, const std::vector<Index>&, Triangulation&) {
+void triangulate_cgal(const std::vector<Point>&, const std::vector<Index>&, bool, Triangulation&) {
   throw Error(ErrorCode::engine_unavailable, "this build has no CGAL engine (CONNECT2D_WITH_CGAL=OFF)");
 }
 #endif

@@ -5,32 +5,10 @@
 
 #include "bounding_box.hpp"
 #include "connect2d/delaunay.hpp"
+#include "spatial_order.hpp"
 #include "splitmix.hpp"
 
 namespace connect2d::detail {
-namespace {
-
-// Position along a Hilbert curve of order 16 for cell (x, y), both in [0, 65536).
-std::uint32_t hilbert_index(std::uint32_t x, std::uint32_t y) {
-  constexpr std::uint32_t n = 1u << 16;
-  std::uint32_t d = 0;
-  for (std::uint32_t s = n / 2; s > 0; s /= 2) {
-    const std::uint32_t rx = (x & s) ? 1u : 0u;
-    const std::uint32_t ry = (y & s) ? 1u : 0u;
-    d += s * s * ((3u * rx) ^ ry);
-    if (ry == 0) {
-      if (rx == 1) {
-        x = n - 1 - x;
-        y = n - 1 - y;
-      }
-      std::swap(x, y);
-    }
-  }
-  return d;
-}
-
-}  // namespace
-
 std::vector<Index> brio_order(const std::vector<Point>& points, std::vector<Index> ids, std::uint64_t seed) {
   if (ids.empty()) return ids;
   SplitMix64 rng{seed};
@@ -43,7 +21,7 @@ std::vector<Index> brio_order(const std::vector<Point>& points, std::vector<Inde
   for (Index i : ids) {
     const auto cx = static_cast<std::uint32_t>(std::clamp((points[i].x - box.minx) * cells, 0.0, 65535.0));
     const auto cy = static_cast<std::uint32_t>(std::clamp((points[i].y - box.miny) * cells, 0.0, 65535.0));
-    key[i] = hilbert_index(cx, cy);
+    key[i] = static_cast<std::uint32_t>(hilbert_distance(cx, cy, 16));
   }
   // Rounds: the last half, then the quarter before it, ..., each sorted along the curve.
   auto by_key = [&](Index a, Index b) { return key[a] != key[b] ? key[a] < key[b] : a < b; };

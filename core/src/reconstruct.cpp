@@ -19,6 +19,7 @@
 #include "connect2d/sculpture.hpp"
 #include "connect2d/smooth.hpp"
 #include "parallel.hpp"
+#include "spatial_order.hpp"
 
 namespace connect2d {
 namespace {
@@ -128,11 +129,23 @@ constexpr std::size_t hole_triangles = 4;
 
 // The closed pipeline (every mode but Mode::curves); the triangulation is left in *keep when given,
 // and taken from *given (moved from) instead of computed when given.
-Result reconstruct_closed(const std::vector<Point>& points, const Options& options, DelaunayResult* keep,
-                          DelaunayResult* given = nullptr);
+Result reconstruct_closed(const std::vector<Point>& points, const Options& options, bool presorted,
+                          DelaunayResult* keep, DelaunayResult* given = nullptr);
 
 // The closed pipeline with stray points found first and left off the curves (see outliers.hpp).
-Result reconstruct_without_outliers(const std::vector<Point>& points, const Options& options);
+Result reconstruct_without_outliers(const std::vector<Point>& points, const Options& options, bool presorted);
+
+// reconstruct() without the denoising, rescaling and spatial order it does. `presorted`: the points
+// are in spatial order (DelaunayOptions::presorted), and so is every subset of them in their order.
+Result reconstruct_as_given(const std::vector<Point>& points, const Options& options, bool presorted);
+
+// From this many points the pipeline works on them in spatial order (see reconstruct()).
+constexpr std::size_t spatial_order_from = std::size_t{1} << 16;
+
+// `r`, a result for points[order[i]], in the indices of `points`, with the orders a result of
+// reconstruct_as_given(points) has: lists ascending, each closed curve from its lowest index,
+// each open one from its lower-indexed end, curves by their first index.
+void in_input_order(Result& r, const std::vector<Index>& order);
 
 }  // namespace
 
@@ -158,7 +171,35 @@ Result reconstruct(const std::vector<Point>& input, const Options& options) {
     }
     return r;
   }
-  const std::vector<Point>& points = input;
+  // Large inputs are put in the order of a Hilbert curve through them: the input order is often
+  // random (shuffled, or random points), and every stage then fetches each neighbour's data from
+  // memory. In spatial order neighbours are near in every per-point array (a million uniform
+  // random points: 2.8 times as fast end to end). Exact ties (equal lengths, cocircular points),
+  // broken by index, are then broken by that order: a function of the positions, not of the order
+  // the points came in.
+  if (input.size() >= spatial_order_from &&
+      std::all_of(input.begin(), input.end(), [](const Point& p) { return std::isfinite(p.x) && std::isfinite(p.y); })) {
+    check_cancel(options);
+    Stopwatch clock;
+    const std::vector<Index> order = detail::hilbert_order(input);
+    std::vector<Point> sorted(input.size());
+    for (std::size_t k = 0; k < order.size(); ++k) sorted[k] = input[order[k]];
+    double ordering_ms = clock.lap_ms();
+    Result r = reconstruct_as_given(sorted, options, true);
+    clock.lap_ms();
+    in_input_order(r, order);
+    r.stats.boundary_length = total_length(input, r.curves);  // summed from where the curves now start
+    ordering_ms += clock.lap_ms();
+    r.stats.times.delaunay_ms += ordering_ms;  // counted with the triangulation, which it serves
+    r.stats.times.total_ms += ordering_ms;
+    return r;
+  }
+  return reconstruct_as_given(input, options, false);
+}
+
+namespace {
+
+Result reconstruct_as_given(const std::vector<Point>& points, const Options& options, bool presorted) {
   check_cancel(options);
   if (options.mode == Mode::curves) {
     // The closed pipeline runs in Mode::components; its loops around strokes become open curves.
@@ -167,7 +208,7 @@ Result reconstruct(const std::vector<Point>& input, const Options& options) {
     DelaunayResult dg;
     Result result;
     try {
-      result = reconstruct_closed(points, closed, &dg);
+      result = reconstruct_closed(points, closed, presorted, &dg);
     } catch (const Error& e) {
       if (e.code() != ErrorCode::too_few_points && e.code() != ErrorCode::collinear) throw;
       return collinear_result(points);
@@ -184,17 +225,16 @@ Result reconstruct(const std::vector<Point>& input, const Options& options) {
     result.stats.times.total_ms += result.stats.times.curves_ms;
     return result;
   }
-  if (options.noise == NoiseHandling::automatic) return reconstruct_without_outliers(points, options);
-  return reconstruct_closed(points, options, nullptr);
+  if (options.noise == NoiseHandling::automatic) return reconstruct_without_outliers(points, options, presorted);
+  return reconstruct_closed(points, options, presorted, nullptr);
 }
 
-namespace {
-
-DelaunayOptions delaunay_options(const Options& options) {
+DelaunayOptions delaunay_options(const Options& options, bool presorted) {
   DelaunayOptions dopt;
   dopt.engine = options.delaunay;
   dopt.cgal_above = options.cgal_above;
   dopt.seed = options.seed;
+  dopt.presorted = presorted;
   return dopt;
 }
 
@@ -217,10 +257,30 @@ void renumber(Result& r, const std::vector<Index>& kept) {
   }
 }
 
+void in_input_order(Result& r, const std::vector<Index>& order) {
+  renumber(r, order);
+  for (Index& i : r.outliers) i = order[i];
+  std::sort(r.uncovered.begin(), r.uncovered.end());
+  std::sort(r.outliers.begin(), r.outliers.end());
+  std::sort(r.duplicates.begin(), r.duplicates.end());
+  for (Curve& c : r.curves) {
+    std::vector<Index>& v = c.indices;
+    if (v.empty()) continue;
+    if (c.closed) {
+      std::rotate(v.begin(), std::min_element(v.begin(), v.end()), v.end());
+    } else if (v.back() < v.front()) {
+      std::reverse(v.begin(), v.end());
+    }
+  }
+  std::stable_sort(r.curves.begin(), r.curves.end(), [](const Curve& a, const Curve& b) {
+    return !a.indices.empty() && (b.indices.empty() || a.indices.front() < b.indices.front());
+  });
+}
+
 // Rounds of looking for outliers among the points left (see outliers.hpp).
 constexpr int kOutlierRounds = 3;
 
-Result reconstruct_without_outliers(const std::vector<Point>& points, const Options& options) {
+Result reconstruct_without_outliers(const std::vector<Point>& points, const Options& options, bool presorted) {
   check_cancel(options);
   Stopwatch clock;
   OutlierOptions oo;
@@ -248,7 +308,7 @@ Result reconstruct_without_outliers(const std::vector<Point>& points, const Opti
   std::vector<Index> current_kept(points.size());  // the input index of each point of `current`
   for (Index i = 0; i < points.size(); ++i) current_kept[i] = i;
   std::vector<Point> current_points;  // empty for all the points
-  DelaunayResult current = delaunay(points, delaunay_options(options));
+  DelaunayResult current = delaunay(points, delaunay_options(options, presorted));
   double search_ms = 0;  // all but the final reconstruction
   Result plain;             // the curves through every point
   auto with_search_time = [&](Result r, double ms) {
@@ -266,7 +326,7 @@ Result reconstruct_without_outliers(const std::vector<Point>& points, const Opti
   {
     const double triangulation_ms = clock.lap_ms();
     detail::run_both(
-        points.size(), [&] { plain = reconstruct_closed(points, options, &current, &current); },
+        points.size(), [&] { plain = reconstruct_closed(points, options, presorted, &current, &current); },
         [&] { first_suspects = suspects(current.triangulation, points, oo, scratch); });
     const double waited_ms = clock.lap_ms() - plain.stats.times.total_ms;  // for the suspects
     const std::vector<Index>& suspected = first_suspects;
@@ -291,7 +351,7 @@ Result reconstruct_without_outliers(const std::vector<Point>& points, const Opti
     Result first;
     check_cancel(options);
     try {
-      first = reconstruct_closed(others, inner, &others_dg);
+      first = reconstruct_closed(others, inner, presorted, &others_dg);
     } catch (const Error& e) {
       if (e.code() != ErrorCode::too_few_points && e.code() != ErrorCode::collinear) throw;
       break;  // the suspects are most of what there is
@@ -320,7 +380,7 @@ Result reconstruct_without_outliers(const std::vector<Point>& points, const Opti
     if (round + 1 == kOutlierRounds) break;
     current_points = without(outlier, current_kept);
     check_cancel(options);
-    current = delaunay(current_points, delaunay_options(options));
+    current = delaunay(current_points, delaunay_options(options, presorted));
   }
   search_ms += clock.lap_ms();
 
@@ -331,7 +391,7 @@ Result reconstruct_without_outliers(const std::vector<Point>& points, const Opti
     current = {};
     std::vector<Index> kept;
     check_cancel(options);
-    result = reconstruct_closed(without(outlier, kept), inner, nullptr);
+    result = reconstruct_closed(without(outlier, kept), inner, presorted, nullptr);
     renumber(result, kept);
     std::sort(result.duplicates.begin(), result.duplicates.end());
     for (Index i = 0; i < points.size(); ++i) {
@@ -348,8 +408,8 @@ Result reconstruct_without_outliers(const std::vector<Point>& points, const Opti
   return result;
 }
 
-Result reconstruct_closed(const std::vector<Point>& points, const Options& options, DelaunayResult* keep,
-                          DelaunayResult* given) {
+Result reconstruct_closed(const std::vector<Point>& points, const Options& options, bool presorted,
+                          DelaunayResult* keep, DelaunayResult* given) {
   check_cancel(options);
   Stopwatch clock;
   Result result;
@@ -359,7 +419,7 @@ Result reconstruct_closed(const std::vector<Point>& points, const Options& optio
   DelaunayResult local_dg;
   DelaunayResult& dg = keep ? *keep : local_dg;
   if (given == nullptr) {
-    dg = delaunay(points, delaunay_options(options));
+    dg = delaunay(points, delaunay_options(options, presorted));
   } else if (given != &dg) {
     dg = std::move(*given);
   }

@@ -23,5 +23,5 @@ gtest_discover_tests(connect2d_unit_tests TEST_PREFIX "unit." DISCOVERY_MODE PRE
 # runs them under ThreadSanitizer.
 add_test(NAME unit.parallel
          COMMAND connect2d_unit_tests
-                 --gtest_filter=Delaunay.LargeInputs*:Reconstruct.LargeRandomInput*:Reconstruct.CancelStopsALargeInputWhile*:Outliers.OnlyAStray*:Smooth.EverySeedAndEngine*)
+                 --gtest_filter=Delaunay.LargeInputs*:Reconstruct.LargeRandomInput*:Reconstruct.CancelStopsALargeInputWhile*:Reconstruct.LargeInputsGive*:Outliers.OnlyAStray*:Smooth.EverySeedAndEngine*)
 set_tests_properties(unit.parallel PROPERTIES LABELS "unit;parallel" TIMEOUT 900)

@@ -214,6 +214,40 @@ TEST(Reconstruct, CancelStopsALargeInputWhileItsPartsRunSideBySide) {
   EXPECT_EQ(r.curves[0].indices.size(), pts.size());
 }
 
+// Large inputs are worked on in spatial order, so the choices that follow the points' order (the
+// repair's search, exact ties such as equal lengths on rounded coordinates) follow their
+// positions: the curve is the same whatever order the points come in.
+TEST(Reconstruct, LargeInputsGiveTheSameCurveInAnyOrder) {
+  std::vector<Point> pts = connect2d::testing::uniform_random(70000, 12);
+  connect2d::testing::round_to_grid(pts, 1e-3);  // equal lengths, and some points twice
+  std::vector<Point> shuffled = pts;
+  std::uint64_t state = 5;
+  for (std::size_t i = shuffled.size() - 1; i > 0; --i) {
+    state = state * 6364136223846793005ULL + 1442695040888963407ULL;
+    std::swap(shuffled[i], shuffled[static_cast<std::size_t>(state >> 33) % (i + 1)]);
+  }
+  // The curve as positions, from its lexicographically smallest one.
+  auto positions = [](const std::vector<Point>& points, const Result& r) {
+    std::vector<std::pair<double, double>> out;
+    for (Index i : r.curves.at(0).indices) out.emplace_back(points[i].x, points[i].y);
+    std::rotate(out.begin(), std::min_element(out.begin(), out.end()), out.end());
+    return out;
+  };
+  const Result a = reconstruct(pts);
+  const Result b = reconstruct(shuffled);
+  ASSERT_EQ(a.curves.size(), 1u);
+  ASSERT_EQ(b.curves.size(), 1u);
+  EXPECT_GT(a.duplicates.size(), 0u);
+  EXPECT_EQ(a.duplicates.size(), b.duplicates.size());
+  EXPECT_EQ(positions(pts, a), positions(shuffled, b));
+  EXPECT_NEAR(a.stats.boundary_length, b.stats.boundary_length, 1e-9 * a.stats.boundary_length);
+  // Indices are the input's: lists ascending, the curve from its lowest index.
+  EXPECT_TRUE(std::is_sorted(a.duplicates.begin(), a.duplicates.end()));
+  EXPECT_EQ(a.curves[0].indices.front(), *std::min_element(a.curves[0].indices.begin(), a.curves[0].indices.end()));
+  const InvariantReport check = check_invariants(pts, a);
+  EXPECT_TRUE(check.ok()) << check.summary();
+}
+
 // A large input takes the steps that run on several cores (the duplicate search, the canonical
 // flips, the stray-point tests, the repair's neighbour lists); uniform random points make the
 // repair work at most of them. Also run under ThreadSanitizer (label parallel).

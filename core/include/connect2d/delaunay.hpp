@@ -27,6 +27,10 @@ struct DelaunayOptions {
   // predicates are exact, so by default only the counts are checked (points present, twins
   // consistent, number of triangles): the full check costs about 5% of the triangulation.
   bool verify = false;
+  // The points come in an order that keeps neighbours near each other (as along a Hilbert curve;
+  // reconstruct() puts large inputs in one): CGAL then inserts them as they come, each located
+  // from the one before, instead of sorting them first. Any order gives the same triangulation.
+  bool presorted = false;
 };
 
 struct DelaunayResult {
@@ -66,7 +70,8 @@ namespace detail {
 void triangulate_subdiv2d(const std::vector<Point>& points, const std::vector<Index>& order,
                           std::uint64_t seed, Triangulation& out,
                           std::vector<std::pair<Index, Index>>& merged, std::vector<Point>& grid);
-void triangulate_cgal(const std::vector<Point>& points, const std::vector<Index>& order, Triangulation& out);
+void triangulate_cgal(const std::vector<Point>& points, const std::vector<Index>& order, bool presorted,
+                      Triangulation& out);
 // Biased randomised insertion order: seeded shuffle, then rounds of doubling size, each round
 // sorted along a Hilbert curve (Amenta, Choi and Rote, "Incremental constructions con BRIO").
 std::vector<Index> brio_order(const std::vector<Point>& points, std::vector<Index> ids, std::uint64_t seed);
