@@ -39,8 +39,7 @@ using Delaunay = CGAL::Delaunay_triangulation_2<Kernel, DataStructure>;
 // 190 ms for a million points. Inserting them in plain spatial order instead grows the
 // triangulation from one end of a sampled curve, past a hull from which most of it is visible: a
 // million dense curve samples took 58 s.
-template <typename Item>
-void brio_rounds(std::vector<Item>& items) {
+std::vector<Index> brio_rounds(const std::vector<Index>& items) {
   constexpr int rounds = 16;
   std::vector<std::uint8_t> round(items.size());
   std::array<std::size_t, rounds + 1> first{};
@@ -51,9 +50,9 @@ void brio_rounds(std::vector<Item>& items) {
     ++first[round[k] + 1];
   }
   for (int k = 0; k < rounds; ++k) first[k + 1] += first[k];
-  std::vector<Item> out(items.size());
+  std::vector<Index> out(items.size());
   for (std::size_t k = 0; k < items.size(); ++k) out[first[round[k]]++] = items[k];
-  items.swap(out);
+  return out;
 }
 
 }  // namespace
@@ -61,52 +60,46 @@ void brio_rounds(std::vector<Item>& items) {
 void triangulate_cgal(const std::vector<Point>& points, const std::vector<Index>& distinct, bool presorted,
                       Triangulation& out) {
   Delaunay dt;
-  {
+  Delaunay::Face_handle hint;
+  auto insert = [&](const Kernel::Point_2& p, Index i) {
+    const auto v = dt.insert(p, hint);
+    v->info() = i;
+    hint = v->face();
+  };
+  auto point = [&](Index i) { return Kernel::Point_2(points[i].x, points[i].y); };
+  // While every point inserted so far is collinear the triangulation is one-dimensional, and CGAL
+  // locates each new point by walking along the line: quadratic for long collinear runs (150,000
+  // collinear points and one apex took 44 s). Three points that span the plane go in first (the
+  // first point, the lexicographically largest, and the first point off their line), so that the
+  // spatially ordered insertion of the rest walks in two dimensions from its last position.
+  // Points inserted twice keep their vertex and index.
+  if (distinct.size() >= 3) {
+    const Index first = distinct[0];
+    Index far = first;
+    for (Index i : distinct) {
+      if (CGAL::compare_xy(point(i), point(far)) == CGAL::LARGER) far = i;
+    }
+    for (Index i : distinct) {
+      if (CGAL::orientation(point(first), point(far), point(i)) != CGAL::COLLINEAR) {
+        for (Index seed : {first, far, i}) insert(point(seed), seed);
+        break;
+      }
+    }
+  }
+  // The rest each located from the point before, as CGAL's range insertion does: points already
+  // in spatial order in the rounds drawn from it, others in CGAL's spatial order (a Hilbert curve
+  // with a multiscale start), for which the pairs themselves are sorted, not indices to them, so
+  // that the sort reads memory in order.
+  if (presorted) {
+    for (Index i : brio_rounds(distinct)) insert(point(i), i);
+  } else {
     std::vector<std::pair<Kernel::Point_2, Index>> input;
     reserve_on_huge_pages(input, distinct.size());
-    for (Index i : distinct) input.emplace_back(Kernel::Point_2(points[i].x, points[i].y), i);
-    // While every point inserted so far is collinear the triangulation is one-dimensional, and
-    // CGAL locates each new point by walking along the line: quadratic for long collinear runs
-    // (150,000 collinear points and one apex took 44 s). Three points that span the plane go in
-    // first (the first point, the lexicographically largest, and the first point off their line),
-    // so that the spatially sorted insertion of the rest walks in two dimensions from its last
-    // position. Points inserted twice keep their vertex and index.
-    Delaunay::Face_handle hint;
-    if (input.size() >= 3) {
-      std::size_t far = 0;
-      for (std::size_t i = 1; i < input.size(); ++i)
-        if (CGAL::compare_xy(input[i].first, input[far].first) == CGAL::LARGER) far = i;
-      std::vector<std::pair<Kernel::Point_2, Index>> seed{input[0], input[far]};
-      for (const auto& p : input) {
-        if (CGAL::orientation(input[0].first, input[far].first, p.first) != CGAL::COLLINEAR) {
-          seed.push_back(p);
-          break;
-        }
-      }
-      if (seed.size() == 3) {
-        for (const auto& [p, i] : seed) {
-          const auto v = dt.insert(p, hint);
-          v->info() = i;
-          hint = v->face();
-        }
-      }
-    }
-    // The rest in CGAL's spatial order (a Hilbert curve with a multiscale start), or as they come
-    // when they are in such an order already, each located from the point before, as CGAL's
-    // range insertion does; the pairs themselves are sorted, not indices to them, so that the
-    // sort reads memory in order.
+    for (Index i : distinct) input.emplace_back(point(i), i);
     using Traits = CGAL::Spatial_sort_traits_adapter_2<Kernel, CGAL::First_of_pair_property_map<
                                                                    std::pair<Kernel::Point_2, Index>>>;
-    if (presorted) {
-      brio_rounds(input);
-    } else {
-      CGAL::spatial_sort(input.begin(), input.end(), Traits());
-    }
-    for (const auto& [p, i] : input) {
-      const auto v = dt.insert(p, hint);
-      v->info() = i;
-      hint = v->face();
-    }
+    CGAL::spatial_sort(input.begin(), input.end(), Traits());
+    for (const auto& [p, i] : input) insert(p, i);
   }
   // One pass over the faces: each finite face gets its number, and each edge whose other face is
   // numbered already links both half-edges (a face not yet reached, or an infinite one, has none).
