@@ -501,15 +501,21 @@ Result reconstruct_closed(const std::vector<Point>& points, const Options& optio
       stats.closing_edges = ends.edge_count - edges;
       // The two closings are read independently: on large inputs side by side on two cores, and
       // each stage then counts the longer of its two times (the time it held the call up).
-      Stopwatch local_clock, ends_clock;
       StageTimes local_times, ends_times;
       const bool side_by_side = detail::worker_count(t.vertex_count()) > 1;
       // The repairs share the neighbour lists they build, except two running at once.
       DelaunayNeighbours own;
       DelaunayNeighbours& local_lists = side_by_side ? own : neighbours;
       detail::run_both(
-          t.vertex_count(), [&] { stages_of_bc(local, local_clock, local_times, local_lists); },
-          [&] { stages(ends, result, ends_clock, ends_times, neighbours); });
+          t.vertex_count(),
+          [&] {
+            Stopwatch watch;
+            stages_of_bc(local, watch, local_times, local_lists);
+          },
+          [&] {
+            Stopwatch watch;
+            stages(ends, result, watch, ends_times, neighbours);
+          });
       clock.lap_ms();
       for (double StageTimes::*stage : {&StageTimes::enclosing_boundary_ms, &StageTimes::inflate_ms,
                                         &StageTimes::sculpture_ms, &StageTimes::refine_ms}) {
