@@ -107,13 +107,30 @@ Prepared prepare(const std::vector<Point>& points) {
   return out;
 }
 
+// Whether d is inside the circle through the counter-clockwise a, b, c when the four are exactly
+// cocircular, under the symbolic perturbation CGAL's Delaunay_triangulation_2 applies to such ties
+// (Devillers and Teillaud): the lexicographically largest of the four decides, by the orientation
+// that takes its place in the circle test, falling back to the next largest while that is
+// collinear.
+bool inside_perturbed(const Point& a, const Point& b, const Point& c, const Point& d) {
+  const Point* order[4] = {&a, &b, &c, &d};
+  std::sort(order, order + 4, [](const Point* p, const Point* q) { return p->x != q->x ? p->x < q->x : p->y < q->y; });
+  for (int i = 3; i > 0; --i) {
+    const Point* p = order[i];
+    if (p == &d) return false;
+    const int o = p == &c ? orient2d(a, b, d) : p == &b ? orient2d(a, d, c) : orient2d(d, b, c);
+    if (o != 0) return o > 0;
+  }
+  return false;
+}
+
 // Brings a valid triangulation to the one Delaunay triangulation of `points` that every engine
 // agrees on, by Lawson flips with exact incircle tests. Where four points are cocircular, either
-// diagonal is Delaunay; the one kept is the one not incident to the lowest index of the four. That
-// rule is what lifting each point by a tiny amount decreasing with its index (a symbolic
-// perturbation) gives, so the flips end at a unique triangulation whatever the engine produced:
-// CGAL and Subdiv2D break such ties differently, and Subdiv2D's float grid can also miss the
-// Delaunay diagonal of nearly cocircular points. Returns the number of flips.
+// diagonal is Delaunay; the one kept is the one CGAL keeps (inside_perturbed), a symbolic
+// perturbation under which the flips end at a unique triangulation whatever the engine produced:
+// Subdiv2D breaks such ties otherwise, and its float grid can also miss the Delaunay diagonal of
+// nearly cocircular points. CGAL's own triangulation is that one already. Returns the number of
+// flips.
 std::size_t canonical_delaunay(Triangulation& t, const std::vector<Point>& points) {
   using HalfEdge = Triangulation::HalfEdge;
   // Degree-four terms of the incircle test must neither overflow nor underflow.
@@ -137,7 +154,7 @@ std::size_t canonical_delaunay(Triangulation& t, const std::vector<Point>& point
     const Index c = t.origin(Triangulation::prev(h)), d = t.origin(Triangulation::prev(o));
     const int in = incircle(points[a], points[b], points[c], points[d]);
     if (in != 0) return in > 0;
-    return std::min(a, b) < std::min(c, d);
+    return inside_perturbed(points[a], points[b], points[c], points[d]);
   };
   auto set_twin = [&](HalfEdge h, HalfEdge o) {
     t.twin[static_cast<std::size_t>(h)] = o;
@@ -336,7 +353,11 @@ bool run_engine(DelaunayEngine engine, const std::vector<Point>& points, Prepare
       if (strict) return false;
     }
   }
-  if (result.exact_geometry) result.flips = canonical_delaunay(result.triangulation, points);
+  // CGAL breaks cocircular ties as the canonical triangulation does: its triangulation is checked
+  // for that only with `verify`.
+  if (result.exact_geometry && (engine != DelaunayEngine::cgal || options.verify)) {
+    result.flips = canonical_delaunay(result.triangulation, points);
+  }
   std::size_t hull = 0;
   for (auto h : result.triangulation.twin) hull += h == Triangulation::none;
   result.hull_vertices = hull;

@@ -248,6 +248,36 @@ TEST(Delaunay, AutoChoosesTheEngineByTheDistinctPoints) {
   EXPECT_EQ(edges_of(few), expected_edges);
 }
 
+// CGAL breaks cocircular ties as the canonical triangulation does, so its triangulation needs no
+// flips (which `verify` checks by running them); Subdiv2D's is flipped to the same one.
+TEST(Delaunay, CgalsTiesAreTheCanonicalOnes) {
+  if (!engine_available(DelaunayEngine::cgal)) GTEST_SKIP() << "no CGAL in this build";
+  std::vector<std::vector<Point>> inputs{grid(40, 30), grid(25, 25, 0.5, {3, -7})};
+  // The 36 integer points on the circle of radius 65, and its centre.
+  std::vector<Point> circle{{0, 0}};
+  for (const auto& [x, y] : std::vector<std::pair<double, double>>{
+           {65, 0}, {63, 16}, {60, 25}, {56, 33}, {52, 39}, {39, 52}, {33, 56}, {25, 60}, {16, 63}}) {
+    circle.insert(circle.end(), {{x, y}, {-y, x}, {-x, -y}, {y, -x}});
+  }
+  inputs.push_back(circle);
+  std::vector<Point> sparse_grid;  // a grid with points missing: ties of every shape
+  for (const Point& p : grid(30, 30)) {
+    if ((static_cast<int>(p.x) * 7 + static_cast<int>(p.y) * 13) % 5 != 0) sparse_grid.push_back(p);
+  }
+  inputs.push_back(sparse_grid);
+  for (std::size_t i = 0; i < inputs.size(); ++i) {
+    DelaunayOptions checked;
+    checked.engine = DelaunayEngine::cgal;
+    checked.verify = true;
+    const DelaunayResult c = delaunay(inputs[i], checked);
+    EXPECT_EQ(c.flips, 0u) << "input " << i;
+    const DelaunayResult s = delaunay(inputs[i], {DelaunayEngine::subdiv2d});
+    if (s.exact_geometry) {
+      EXPECT_EQ(edges_of(s), edges_of(c)) << "input " << i;
+    }
+  }
+}
+
 // verify: CGAL's triangulation checked as Subdiv2D's always is, with the same answer.
 TEST(Delaunay, VerifyChecksCgalsTriangulationFully) {
   if (!engine_available(DelaunayEngine::cgal)) GTEST_SKIP() << "no CGAL in this build";

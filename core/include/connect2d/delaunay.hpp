@@ -44,8 +44,9 @@ struct DelaunayResult {
   bool exact_geometry = true;
   std::size_t hull_vertices = 0;
   // Edges flipped to reach the canonical Delaunay triangulation of the input coordinates (ties
-  // between cocircular points broken by index), so that every engine gives the same one: CGAL
-  // and Subdiv2D differ on ties, and Subdiv2D's float grid can get nearly cocircular ones wrong.
+  // between cocircular points broken as CGAL breaks them), so that every engine gives the same
+  // one: Subdiv2D breaks ties otherwise, and its float grid can get nearly cocircular ones wrong.
+  // Always 0 with CGAL.
   std::size_t flips = 0;
 };
 
