@@ -8,6 +8,7 @@
 #include "connect2d/predicates.hpp"
 #include "disjoint_sets.hpp"
 #include "huge_pages.hpp"
+#include "radix_sort.hpp"
 
 namespace connect2d {
 namespace {
@@ -43,26 +44,13 @@ void sort_by_length(std::vector<WeightedEdge>& edges, const Triangulation& t) {
   // equal float keys is put in exact order: by the double length, then by vertices.
   std::vector<WeightedEdge> buffer;
   detail::reserve_on_huge_pages(buffer, edges.size());
-  buffer.resize(edges.size());
   auto bits = [](double d) {
     const float f = static_cast<float>(d);
     std::uint32_t u;
     std::memcpy(&u, &f, sizeof u);
     return u;
   };
-  std::vector<std::size_t> count(1u << 16);
-  for (int shift = 0; shift < 32; shift += 16) {
-    std::fill(count.begin(), count.end(), 0);
-    for (const WeightedEdge& e : edges) ++count[(bits(e.length) >> shift) & 0xffff];
-    std::size_t sum = 0;
-    for (auto& c : count) {
-      const std::size_t here = c;
-      c = sum;
-      sum += here;
-    }
-    for (const WeightedEdge& e : edges) buffer[count[(bits(e.length) >> shift) & 0xffff]++] = e;
-    edges.swap(buffer);
-  }
+  detail::radix_sort(edges, buffer, 32, 16, 1, [&](const WeightedEdge& e) { return bits(e.length); });
   for (std::size_t i = 0; i < edges.size();) {
     std::size_t j = i + 1;
     const std::uint32_t run = bits(edges[i].length);

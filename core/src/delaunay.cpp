@@ -20,6 +20,9 @@ struct Prepared {
   bool searched = true;
 };
 
+// x, then y: the order along the line for collinear points, and the order CGAL's tie rule uses.
+bool lexicographically_less(const Point& p, const Point& q) { return p.x != q.x ? p.x < q.x : p.y < q.y; }
+
 void check_finite(const std::vector<Point>& points) {
   for (std::size_t i = 0; i < points.size(); ++i) {
     if (!std::isfinite(points[i].x) || !std::isfinite(points[i].y)) {
@@ -36,9 +39,7 @@ void check_finite(const std::vector<Point>& points) {
 std::optional<Prepared> presumed_distinct(const std::vector<Point>& points) {
   check_finite(points);
   if (points.size() < 3) return std::nullopt;
-  auto less = [&](std::size_t i, std::size_t j) {
-    return points[i].x != points[j].x ? points[i].x < points[j].x : points[i].y < points[j].y;
-  };
+  auto less = [&](std::size_t i, std::size_t j) { return lexicographically_less(points[i], points[j]); };
   std::size_t lowest = 0, highest = 0;  // lexicographic extremes
   for (std::size_t i = 1; i < points.size(); ++i) {
     if (less(i, lowest)) lowest = i;
@@ -114,7 +115,7 @@ Prepared prepare(const std::vector<Point>& points) {
 // collinear.
 bool inside_perturbed(const Point& a, const Point& b, const Point& c, const Point& d) {
   const Point* order[4] = {&a, &b, &c, &d};
-  std::sort(order, order + 4, [](const Point* p, const Point* q) { return p->x != q->x ? p->x < q->x : p->y < q->y; });
+  std::sort(order, order + 4, [](const Point* p, const Point* q) { return lexicographically_less(*p, *q); });
   for (int i = 3; i > 0; --i) {
     const Point* p = order[i];
     if (p == &d) return false;

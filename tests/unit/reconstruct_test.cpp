@@ -42,6 +42,21 @@ std::vector<Index> permutation(std::size_t n, std::uint64_t seed) {
   return p;
 }
 
+// Reconstructs `pts` with a cancel hook that says stop from its `stop_at`-th call on, expects the
+// call to throw cancelled, and returns how often the hook was asked.
+int calls_until_stopped(const std::vector<Point>& pts, int stop_at) {
+  int calls = 0;
+  Options stopping;
+  stopping.cancel = [&calls, stop_at] { return ++calls >= stop_at; };
+  try {
+    reconstruct(pts, stopping);
+    ADD_FAILURE() << "not stopped at call " << stop_at;
+  } catch (const Error& e) {
+    EXPECT_EQ(e.code(), ErrorCode::cancelled);
+  }
+  return calls;
+}
+
 }  // namespace
 
 TEST(Reconstruct, RegularPolygonInOrder) {
@@ -169,18 +184,7 @@ TEST(Reconstruct, CancelStopsBetweenStagesAndNeverChangesTheResult) {
   EXPECT_EQ(counted.stats.boundary_length, plain.stats.boundary_length);
   EXPECT_GE(asked, 6);
   // Stopping at any of those points throws cancelled.
-  for (int stop_at = 1; stop_at <= asked; ++stop_at) {
-    int calls = 0;
-    Options stopping;
-    stopping.cancel = [&calls, stop_at] { return ++calls >= stop_at; };
-    try {
-      reconstruct(pts, stopping);
-      ADD_FAILURE() << "not stopped at call " << stop_at;
-    } catch (const Error& e) {
-      EXPECT_EQ(e.code(), ErrorCode::cancelled);
-      EXPECT_EQ(calls, stop_at);
-    }
-  }
+  for (int stop_at = 1; stop_at <= asked; ++stop_at) EXPECT_EQ(calls_until_stopped(pts, stop_at), stop_at);
 }
 
 // On large inputs the stray-point search runs on another core while the curves through every
@@ -189,18 +193,7 @@ TEST(Reconstruct, CancelStopsBetweenStagesAndNeverChangesTheResult) {
 // here) is asked by one thread at a time.
 TEST(Reconstruct, CancelStopsALargeInputWhileItsPartsRunSideBySide) {
   const std::vector<Point> pts = connect2d::testing::uniform_random(70000, 8);
-  for (int stop_at : {3, 6, 7, 9}) {
-    int calls = 0;
-    Options stopping;
-    stopping.cancel = [&calls, stop_at] { return ++calls >= stop_at; };
-    try {
-      reconstruct(pts, stopping);
-      ADD_FAILURE() << "not stopped at call " << stop_at;
-    } catch (const Error& e) {
-      EXPECT_EQ(e.code(), ErrorCode::cancelled);
-      EXPECT_GE(calls, stop_at);
-    }
-  }
+  for (int stop_at : {3, 6, 7, 9}) EXPECT_GE(calls_until_stopped(pts, stop_at), stop_at);
   int asked = 0;
   Options counting;
   counting.cancel = [&asked] {
