@@ -24,64 +24,130 @@ std::pair<Index, Index> edge_key(const Triangulation& t, Triangulation::HalfEdge
 struct WeightedEdge {
   double length;
   Triangulation::HalfEdge h;
-  // The ends of h, when the caller keeps them (BC0's greedy pass: edges in length order are
-  // scattered over the triangles, and looking them up there costs a cache miss each).
   Index a = 0, b = 0;
 };
 
-// Sorts edges by ascending length, ties by their vertex indices: an LSD radix sort on the bits of
-// the (non-negative) lengths as floats, whose order matches the order of the values. The edge sort
-// dominates BC0; a comparison sort was several times slower on a million points.
+// Sorts edges by ascending length, ties by their vertex indices (a strict total order).
 void sort_by_length(std::vector<WeightedEdge>& edges, const Triangulation& t) {
-  auto key = [&](Triangulation::HalfEdge h) { return edge_key(t, h); };
-  if (edges.size() < 8192) {  // below this the radix passes cost more than they save
-    std::sort(edges.begin(), edges.end(), [&](const WeightedEdge& l, const WeightedEdge& r) {
-      return l.length != r.length ? l.length < r.length : key(l.h) < key(r.h);
-    });
-    return;
+  std::sort(edges.begin(), edges.end(), [&](const WeightedEdge& l, const WeightedEdge& r) {
+    return l.length != r.length ? l.length < r.length : edge_key(t, l.h) < edge_key(t, r.h);
+  });
+}
+
+// The bits of a non-negative float, whose order as unsigned integers is the order of the values.
+std::uint32_t float_bits(float f) {
+  std::uint32_t u;
+  std::memcpy(&u, &f, sizeof u);
+  return u;
+}
+
+// Appends to `out` the edges of `by_length` for which keep(edge) holds, in their order; on both
+// cores for long lists (each half filtered on its own, then joined in order).
+template <typename Keep>
+void filter_by_length(const std::vector<EdgeByLength>& by_length, std::vector<EdgeByLength>& out, Keep keep) {
+  const std::size_t parts = detail::worker_count(by_length.size()) > 1 ? 2 : 1;
+  std::vector<EdgeByLength> second;
+  detail::parallel_slices(by_length.size(), parts, [&](std::size_t from, std::size_t to) {
+    std::vector<EdgeByLength>& into = from == 0 ? out : second;
+    for (std::size_t i = from; i < to; ++i) {
+      if (keep(by_length[i])) into.push_back(by_length[i]);
+    }
+  });
+  out.insert(out.end(), second.begin(), second.end());
+}
+
+// Sorts edges by ascending length in double precision, ties by their vertex indices (a strict total
+// order, so the result is the one sorted order). First by the lengths rounded to float (rounding is
+// monotone): a radix sort on both cores for long lists, whose passes cost more than they save
+// below a few thousand edges. Then each run of equal float lengths is put in exact order.
+void sort_by_length(std::vector<EdgeByLength>& edges, const Triangulation& t,
+                    const std::vector<Point>& points) {
+  if (edges.size() < 8192) {
+    std::sort(edges.begin(), edges.end(),
+              [](const EdgeByLength& l, const EdgeByLength& r) { return l.length < r.length; });
+  } else {
+    std::vector<EdgeByLength> buffer;
+    detail::reserve_on_huge_pages(buffer, edges.size());
+    detail::radix_sort(edges, buffer, 32, 16, detail::worker_count(edges.size()),
+                       [](const EdgeByLength& e) { return float_bits(e.length); });
   }
-  // Two 16-bit passes on the lengths rounded to float (rounding is monotone), then each run of
-  // equal float keys is put in exact order: by the double length, then by vertices.
-  std::vector<WeightedEdge> buffer;
-  detail::reserve_on_huge_pages(buffer, edges.size());
-  auto bits = [](double d) {
-    const float f = static_cast<float>(d);
-    std::uint32_t u;
-    std::memcpy(&u, &f, sizeof u);
-    return u;
-  };
-  detail::radix_sort(edges, buffer, 32, 16, 1, [&](const WeightedEdge& e) { return bits(e.length); });
+  std::vector<WeightedEdge> run;
   for (std::size_t i = 0; i < edges.size();) {
     std::size_t j = i + 1;
-    const std::uint32_t run = bits(edges[i].length);
-    while (j < edges.size() && bits(edges[j].length) == run) ++j;
+    while (j < edges.size() && edges[j].length == edges[i].length) ++j;
     if (j - i > 1) {
-      std::sort(edges.begin() + static_cast<std::ptrdiff_t>(i), edges.begin() + static_cast<std::ptrdiff_t>(j),
-                [&](const WeightedEdge& l, const WeightedEdge& r) {
-                  return l.length != r.length ? l.length < r.length : key(l.h) < key(r.h);
-                });
+      run.clear();
+      for (std::size_t k = i; k < j; ++k) {
+        run.push_back({distance(points[edges[k].a], points[edges[k].b]), edges[k].h, edges[k].a, edges[k].b});
+      }
+      sort_by_length(run, t);
+      for (std::size_t k = i; k < j; ++k)
+        edges[k] = {edges[i].length, run[k - i].h, run[k - i].a, run[k - i].b};
     }
     i = j;
   }
 }
 
+// The edges h of the triangulation (each once, by its half-edge with the lower number) for which
+// keep(h) holds, sorted by length as above. On both cores for large triangulations: each slice of
+// half-edges marks and counts its edges, then writes them at its place in the list, which is
+// allocated at its exact size (the heap's pages are reused, so room reserved is memory used).
+template <typename Keep>
+std::vector<EdgeByLength> edges_by_length_where(const Triangulation& t, const std::vector<Point>& points,
+                                                Keep keep) {
+  using HalfEdge = Triangulation::HalfEdge;
+  const std::size_t half_edges = t.twin.size();
+  const std::size_t parts = detail::worker_count(half_edges);
+  auto slice = [&](std::size_t p) {
+    return std::make_pair(static_cast<HalfEdge>(half_edges * p / parts),
+                          static_cast<HalfEdge>(half_edges * (p + 1) / parts));
+  };
+  std::vector<std::uint8_t> kept(half_edges);
+  std::vector<std::size_t> place(parts + 1, 0);
+  detail::parallel_slices(parts, parts, [&](std::size_t from, std::size_t to) {
+    for (std::size_t p = from; p < to; ++p) {
+      std::size_t count = 0;
+      for (auto [h, end] = slice(p); h < end; ++h) {
+        const HalfEdge o = t.twin_of(h);
+        const bool k = (o == Triangulation::none || h < o) && keep(h);
+        kept[static_cast<std::size_t>(h)] = k;
+        count += k;
+      }
+      place[p + 1] = count;
+    }
+  });
+  for (std::size_t p = 0; p < parts; ++p) place[p + 1] += place[p];
+  std::vector<EdgeByLength> edges;
+  detail::reserve_on_huge_pages(edges, place[parts]);
+  edges.resize(place[parts]);
+  detail::parallel_slices(parts, parts, [&](std::size_t from, std::size_t to) {
+    for (std::size_t p = from; p < to; ++p) {
+      std::size_t i = place[p];
+      for (auto [h, end] = slice(p); h < end; ++h) {
+        if (!kept[static_cast<std::size_t>(h)]) continue;
+        const Index a = t.origin(h), b = t.target(h);
+        edges[i++] = {static_cast<float>(distance(points[a], points[b])), h, a, b};
+      }
+    }
+  });
+  std::vector<std::uint8_t>().swap(kept);
+  sort_by_length(edges, t, points);
+  return edges;
+}
+
 }  // namespace
 
-BoundaryComplex boundary_complex(const Triangulation& t, const std::vector<Point>& points, Mode mode) {
-  using HalfEdge = Triangulation::HalfEdge;
-  const auto half_edges = static_cast<HalfEdge>(t.twin.size());
-  std::vector<WeightedEdge> edges;
-  detail::reserve_on_huge_pages(edges, t.twin.size() / 2 + t.triangles.size());
-  for (HalfEdge h = 0; h < half_edges; ++h) {
-    const HalfEdge o = t.twin_of(h);
-    if (o != Triangulation::none && o < h) continue;
-    const Index a = t.origin(h), b = t.target(h);
-    edges.push_back({distance(points[a], points[b]), h, a, b});
-  }
-  // Ties are broken by the vertex indices, not by the engine's numbering, so that engines that
-  // produce the same triangulation also produce the same BC0.
-  sort_by_length(edges, t);
+std::vector<EdgeByLength> edges_by_length(const Triangulation& t, const std::vector<Point>& points) {
+  return edges_by_length_where(t, points, [](Triangulation::HalfEdge) { return true; });
+}
 
+BoundaryComplex boundary_complex(const Triangulation& t, const std::vector<Point>& points, Mode mode) {
+  return boundary_complex(t, edges_by_length(t, points), mode);
+}
+
+BoundaryComplex boundary_complex(const Triangulation& t, const std::vector<EdgeByLength>& by_length,
+                                 Mode mode) {
+  using HalfEdge = Triangulation::HalfEdge;
   BoundaryComplex bc;
   bc.contains.assign(t.twin.size(), 0);
   const std::size_t n = t.vertex_count();
@@ -92,7 +158,7 @@ BoundaryComplex boundary_complex(const Triangulation& t, const std::vector<Point
   std::size_t leaves = vertices;  // vertices with fewer than two edges
   std::size_t components = vertices;
   const bool connect = mode == Mode::single;
-  for (const WeightedEdge& e : edges) {
+  for (const EdgeByLength& e : by_length) {
     if (leaves == 0 && (!connect || components == 1)) break;
     const Index a = e.a, b = e.b;
     const bool leaf = degree[a] < 2 || degree[b] < 2;
@@ -115,46 +181,42 @@ BoundaryComplex boundary_complex(const Triangulation& t, const std::vector<Point
 
 std::size_t prune_boundary_complex(const Triangulation& t, const std::vector<Point>& points, Mode mode,
                                    BoundaryComplex& bc) {
+  return prune_boundary_complex(t, points, edges_by_length(t, points), mode, bc);
+}
+
+std::size_t prune_boundary_complex(const Triangulation& t, const std::vector<Point>& points,
+                                   const std::vector<EdgeByLength>& by_length, Mode mode,
+                                   BoundaryComplex& bc) {
   using HalfEdge = Triangulation::HalfEdge;
   const std::size_t n = t.vertex_count();
   std::vector<std::uint32_t> degree(n, 0);
-  std::vector<WeightedEdge> taken;
   const auto half_edges = static_cast<HalfEdge>(t.twin.size());
-  auto each_edge = [&](auto&& f) {
-    for (HalfEdge h = 0; h < half_edges; ++h) {
-      const HalfEdge o = t.twin_of(h);
-      if (bc.has(h) && (o == Triangulation::none || o > h)) f(h);
+  for (HalfEdge h = 0; h < half_edges; ++h) {
+    const HalfEdge o = t.twin_of(h);
+    if (bc.has(h) && (o == Triangulation::none || o > h)) {
+      ++degree[t.origin(h)];
+      ++degree[t.target(h)];
     }
-  };
-  each_edge([&](HalfEdge h) {
-    ++degree[t.origin(h)];
-    ++degree[t.target(h)];
-  });
+  }
   // Edges can go, or be exchanged, only at vertices of three edges or more; BC0 of dense samples
   // often has none (one cycle), and then only the components are found again below.
   const bool branches = std::any_of(degree.begin(), degree.end(), [](std::uint32_t d) { return d >= 3; });
-  if (branches) {
-    taken.reserve(bc.edge_count);
-    each_edge([&](HalfEdge h) {
-      const Index a = t.origin(h), b = t.target(h);
-      taken.push_back({distance(points[a], points[b]), h, a, b});
-    });
-  }
-  sort_by_length(taken, t);
-  std::reverse(taken.begin(), taken.end());  // longest first
   auto set = [&](HalfEdge h, std::uint8_t value) {
     bc.contains[static_cast<std::size_t>(h)] = value;
     const HalfEdge o = t.twin_of(h);
     if (o != Triangulation::none) bc.contains[static_cast<std::size_t>(o)] = value;
   };
-  std::vector<WeightedEdge> removed;
-  for (const WeightedEdge& e : taken) {
-    const Index a = e.a, b = e.b;
-    if (degree[a] < 3 || degree[b] < 3) continue;
-    --degree[a];
-    --degree[b];
-    set(e.h, 0);
-    removed.push_back(e);
+  // Every edge taken out (by either step below) is marked on its listed half-edge, to be put back
+  // where the complex needs it for connectedness.
+  std::vector<std::uint8_t> dropped(branches ? t.twin.size() : 0, 0);
+  std::size_t removals = 0;
+  for (auto e = by_length.rbegin(); branches && e != by_length.rend(); ++e) {  // longest first
+    if (!bc.has(e->h) || degree[e->a] < 3 || degree[e->b] < 3) continue;
+    --degree[e->a];
+    --degree[e->b];
+    set(e->h, 0);
+    dropped[static_cast<std::size_t>(e->h)] = 1;
+    ++removals;
   }
   // Exchanges: take a Delaunay edge (a, b) that is not in the complex when that lets one edge at a
   // and one at b go (their far ends keep two edges) and the complex gets shorter. This closes the
@@ -211,13 +273,20 @@ std::size_t prune_boundary_complex(const Triangulation& t, const std::vector<Poi
   for (HalfEdge h = 0; branches && h < half_edges; ++h) {
     if (bc.has(h) && degree[t.target(h)] >= 3) can_drop[t.origin(h)] = 1;
   }
-  std::vector<WeightedEdge> candidates;
-  for (HalfEdge h = 0; branches && h < half_edges; ++h) {
-    const HalfEdge o = t.twin_of(h);
-    if ((o != Triangulation::none && o < h) || !can_drop[t.origin(h)] || !can_drop[t.target(h)]) continue;
-    const Exchange x = evaluate(h);
-    if (x.gain > 1e-12 * len(h)) candidates.push_back({x.gain, h});
-  }
+  // Evaluated on both cores for large inputs (nothing changes while they are), each slice's
+  // candidates kept apart and then joined; their order comes from the sort below.
+  std::vector<WeightedEdge> candidates, more;
+  const std::size_t parts = branches && detail::worker_count(t.twin.size()) > 1 ? 2 : 1;
+  detail::parallel_slices(branches ? t.twin.size() : 0, parts, [&](std::size_t from, std::size_t to) {
+    std::vector<WeightedEdge>& into = from == 0 ? candidates : more;
+    for (auto h = static_cast<HalfEdge>(from); h < static_cast<HalfEdge>(to); ++h) {
+      const HalfEdge o = t.twin_of(h);
+      if ((o != Triangulation::none && o < h) || !can_drop[t.origin(h)] || !can_drop[t.target(h)]) continue;
+      const Exchange x = evaluate(h);
+      if (x.gain > 1e-12 * len(h)) into.push_back({x.gain, h});
+    }
+  });
+  candidates.insert(candidates.end(), more.begin(), more.end());
   std::sort(candidates.begin(), candidates.end(), [&t](const WeightedEdge& l, const WeightedEdge& r) {
     return l.length != r.length ? l.length > r.length : edge_key(t, l.h) < edge_key(t, r.h);
   });
@@ -232,23 +301,34 @@ std::size_t prune_boundary_complex(const Triangulation& t, const std::vector<Poi
       set(d, 0);
       --degree[t.origin(d)];
       --degree[t.target(d)];
-      removed.push_back({len(d), d, t.origin(d), t.target(d)});
+      const HalfEdge o = t.twin_of(d);
+      dropped[static_cast<std::size_t>(o != Triangulation::none && o < d ? o : d)] = 1;
+      ++removals;
     }
     ++exchanges;
   }
-  std::sort(removed.begin(), removed.end(), [&t](const WeightedEdge& l, const WeightedEdge& r) {
-    return l.length != r.length ? l.length > r.length : edge_key(t, l.h) < edge_key(t, r.h);
-  });
 
   std::size_t restored = 0;
   DisjointSets sets(n);
   for (HalfEdge h = 0; h < half_edges; ++h) {
     if (bc.has(h)) sets.unite(t.origin(h), t.target(h));
   }
-  if (mode == Mode::single) {
-    for (auto it = removed.rbegin(); it != removed.rend(); ++it) {  // shortest first
-      if (sets.unite(it->a, it->b)) {
-        set(it->h, 1);
+  if (mode == Mode::single && removals > 0) {
+    // Shortest first; edges of equal length with the higher vertex indices first.
+    std::vector<EdgeByLength> removed;
+    filter_by_length(by_length, removed,
+                     [&](const EdgeByLength& e) { return dropped[static_cast<std::size_t>(e.h)] != 0; });
+    for (std::size_t i = 0; i < removed.size();) {
+      const double l = distance(points[removed[i].a], points[removed[i].b]);
+      std::size_t j = i + 1;
+      while (j < removed.size() && distance(points[removed[j].a], points[removed[j].b]) == l) ++j;
+      std::reverse(removed.begin() + static_cast<std::ptrdiff_t>(i),
+                   removed.begin() + static_cast<std::ptrdiff_t>(j));
+      i = j;
+    }
+    for (const EdgeByLength& e : removed) {
+      if (sets.unite(e.a, e.b)) {
+        set(e.h, 1);
         ++restored;
       }
     }
@@ -259,12 +339,12 @@ std::size_t prune_boundary_complex(const Triangulation& t, const std::vector<Poi
     components += t.vertex_edge[v] != Triangulation::none && bc.component[v] == v;
   }
   bc.component_count = components;
-  bc.edge_count = bc.edge_count + exchanges - (removed.size() - restored);
-  return removed.size() - restored - exchanges;
+  bc.edge_count = bc.edge_count + exchanges - (removals - restored);
+  return removals - restored - exchanges;
 }
 
-std::size_t close_boundary_complex(const Triangulation& t, const std::vector<Point>& points, BoundaryComplex& bc,
-                                  BoundaryComplex* ends_first) {
+std::size_t close_boundary_complex(const Triangulation& t, const std::vector<Point>& points,
+                                   BoundaryComplex& bc, BoundaryComplex* ends_first) {
   using HalfEdge = Triangulation::HalfEdge;
   const std::size_t n = t.vertex_count();
   const auto half_edges = static_cast<HalfEdge>(t.twin.size());
@@ -283,7 +363,8 @@ std::size_t close_boundary_complex(const Triangulation& t, const std::vector<Poi
   });
   // Every point with exactly two edges: a union of cycles, which has no bridge.
   bool cycles = true;
-  for (Index v = 0; v < n && cycles; ++v) cycles = first[v + 1] == 2 || t.vertex_edge[v] == Triangulation::none;
+  for (Index v = 0; v < n && cycles; ++v)
+    cycles = first[v + 1] == 2 || t.vertex_edge[v] == Triangulation::none;
   if (cycles) return 0;
   for (std::size_t v = 0; v < n; ++v) first[v + 1] += first[v];
   struct Arc {
@@ -353,7 +434,8 @@ std::size_t close_boundary_complex(const Triangulation& t, const std::vector<Poi
       todo.pop_back();
       for (std::size_t i = first[v]; i < first[v + 1]; ++i) {
         const Arc& a = arcs[i];
-        if (bridge[static_cast<std::size_t>(a.edge)] || block[a.to] != std::numeric_limits<Index>::max()) continue;
+        if (bridge[static_cast<std::size_t>(a.edge)] || block[a.to] != std::numeric_limits<Index>::max())
+          continue;
         block[a.to] = blocks;
         todo.push_back(a.to);
       }
@@ -401,19 +483,16 @@ std::size_t close_boundary_complex(const Triangulation& t, const std::vector<Poi
   // taken while they put bridges on a cycle. The blocks on the tree path between the two ends merge
   // into the block nearest the root, so every bridge is covered once. Ends first, a first pass
   // takes only edges between two leaves of the forest (the ends of chains).
-  std::vector<WeightedEdge> candidates;
-  for (HalfEdge h = 0; h < half_edges; ++h) {
-    const HalfEdge o = t.twin_of(h);
-    if (bc.has(h) || (o != Triangulation::none && o < h)) continue;
+  const std::vector<EdgeByLength> candidates = edges_by_length_where(t, points, [&](HalfEdge h) {
+    if (bc.has(h)) return false;
     const Index a = t.origin(h), b = t.target(h);
-    if (block[a] == std::numeric_limits<Index>::max() || block[b] == std::numeric_limits<Index>::max()) continue;
-    if (block[a] == block[b] || bc.component[a] != bc.component[b]) continue;
-    candidates.push_back({distance(points[a], points[b]), h, a, b});
-  }
-  sort_by_length(candidates, t);
+    return block[a] != block[b] && block[a] != std::numeric_limits<Index>::max() &&
+           block[b] != std::numeric_limits<Index>::max() && bc.component[a] == bc.component[b];
+  });
   auto cover = [&](BoundaryComplex& out, bool leaves_first) {
     std::vector<std::uint32_t> tree_degree(blocks);
-    for (Index b = 0; b < blocks; ++b) tree_degree[b] = static_cast<std::uint32_t>(tree_first[b + 1] - tree_first[b]);
+    for (Index b = 0; b < blocks; ++b)
+      tree_degree[b] = static_cast<std::uint32_t>(tree_first[b + 1] - tree_first[b]);
     DisjointSets merged(blocks);
     std::vector<Index> top(blocks);
     std::iota(top.begin(), top.end(), Index{0});
@@ -421,7 +500,7 @@ std::size_t close_boundary_complex(const Triangulation& t, const std::vector<Poi
     std::size_t open = bridges;
     for (const bool leaves_only : {true, false}) {
       if (leaves_only && !leaves_first) continue;
-      for (const WeightedEdge& e : candidates) {
+      for (const EdgeByLength& e : candidates) {
         if (open == 0) break;
         Index a = top[merged.find(block[e.a])], b = top[merged.find(block[e.b])];
         if (a == b || (leaves_only && (tree_degree[a] > 1 || tree_degree[b] > 1))) continue;
@@ -446,11 +525,13 @@ std::size_t close_boundary_complex(const Triangulation& t, const std::vector<Poi
     }
     return added;
   };
-  if (ends_first != nullptr) {
-    *ends_first = bc;
-    cover(*ends_first, true);
-  }
-  return cover(bc, false);
+  if (ends_first == nullptr) return cover(bc, false);
+  // The two closings share only what they read: side by side for large inputs.
+  *ends_first = bc;
+  std::size_t added = 0;
+  detail::run_both(
+      n, [&] { added = cover(bc, false); }, [&] { cover(*ends_first, true); });
+  return added;
 }
 
 std::size_t join_leaf_blocks(const Triangulation& t, const std::vector<Point>& points, BoundaryComplex& bc) {
@@ -469,7 +550,8 @@ std::size_t join_leaf_blocks(const Triangulation& t, const std::vector<Point>& p
     ++first[t.target(h) + 1];
   });
   bool cycles = true;  // every point with two edges: no point joins two blocks
-  for (Index v = 0; v < n && cycles; ++v) cycles = first[v + 1] == 2 || t.vertex_edge[v] == Triangulation::none;
+  for (Index v = 0; v < n && cycles; ++v)
+    cycles = first[v + 1] == 2 || t.vertex_edge[v] == Triangulation::none;
   if (cycles) return 0;
   for (std::size_t v = 0; v < n; ++v) first[v + 1] += first[v];
   struct Arc {
@@ -560,23 +642,24 @@ std::size_t join_leaf_blocks(const Triangulation& t, const std::vector<Point>& p
       }
     }
   }
+  // Chains open at a few gaps have few ends; a tree of blocks with many leaves is a mesh of small
+  // cycles (uniform random points give one leaf for every 50 points or so), left as it is.
+  std::size_t leaves = 0;
+  for (Index b = 0; b < blocks; ++b) leaves += joining[b] == 1;
+  if (leaves > max_leaf_blocks) return 0;
   auto leaf_of = [&](Index v) {
     return v < n && !joins[v] && only_block[v] != none && joining[only_block[v]] == 1 ? only_block[v] : none;
   };
-  std::vector<WeightedEdge> candidates;
-  for (HalfEdge h = 0; h < half_edges; ++h) {
-    const HalfEdge o = t.twin_of(h);
-    if (bc.has(h) || (o != Triangulation::none && o < h)) continue;
+  const std::vector<EdgeByLength> candidates = edges_by_length_where(t, points, [&](HalfEdge h) {
+    if (bc.has(h)) return false;
     const Index a = t.origin(h), b = t.target(h);
     const Index la = leaf_of(a), lb = leaf_of(b);
-    if (la == none || lb == none || la == lb || bc.component[a] != bc.component[b]) continue;
-    candidates.push_back({distance(points[a], points[b]), h, a, b});
-  }
-  sort_by_length(candidates, t);
+    return la != none && lb != none && la != lb && bc.component[a] == bc.component[b];
+  });
   // Shortest first, each leaf joined once: the ends of a chain that is open at a gap meet.
   std::vector<std::uint8_t> used(blocks, 0);
   std::size_t added = 0;
-  for (const WeightedEdge& e : candidates) {
+  for (const EdgeByLength& e : candidates) {
     const Index la = leaf_of(e.a), lb = leaf_of(e.b);
     if (used[la] || used[lb]) continue;
     used[la] = used[lb] = 1;
@@ -600,9 +683,8 @@ std::vector<Edge> edges_of(const Triangulation& t, const BoundaryComplex& bc) {
       out.push_back({std::min(a, b), std::max(a, b)});
     }
   }
-  std::sort(out.begin(), out.end(), [](const Edge& l, const Edge& r) {
-    return l.a != r.a ? l.a < r.a : l.b < r.b;
-  });
+  std::sort(out.begin(), out.end(),
+            [](const Edge& l, const Edge& r) { return l.a != r.a ? l.a < r.a : l.b < r.b; });
   return out;
 }
 

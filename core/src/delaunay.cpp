@@ -90,7 +90,7 @@ Prepared prepare(const std::vector<Point>& points) {
     highest = keys[i].i;
     i = j;
   }
-  keys = {};
+  std::vector<Key>().swap(keys);  // its memory back (assigning {} would keep it)
   out.distinct.reserve(points.size() - out.duplicates.size());
   for (std::size_t i = 0; i < points.size(); ++i) {
     if (!duplicate[i]) out.distinct.push_back(static_cast<Index>(i));

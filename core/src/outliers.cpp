@@ -140,7 +140,7 @@ std::vector<Index> suspects(const Triangulation& t, const std::vector<Point>& po
   // points of sparse parts; two of them on a curve are enough.
   std::vector<double> usual;
   second_smallest(usual, [&](Index, Index w) { return second[w]; });
-  first = {};
+  std::vector<double>().swap(first);  // its memory back (assigning {} would keep it)
   const double ratio2 = options.ratio * options.ratio;
   std::vector<Index> candidates;
   for (Index v = 0; v < n; ++v) {

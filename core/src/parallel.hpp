@@ -15,9 +15,14 @@ namespace connect2d::detail {
 // Below this many items one thread does it all: starting threads costs more than it saves.
 constexpr std::size_t kParallelFrom = 1 << 16;
 
+// Below this many points, two whole readings of the pipeline's later stages (a few milliseconds
+// each from here) run one after the other; from here a thread of their own costs far less than
+// they take.
+constexpr std::size_t kReadingsInParallelFrom = 1 << 12;
+
 // Threads for one call: the cores, at most 4 (the merges are sequential).
-inline std::size_t worker_count(std::size_t items) {
-  if (items < kParallelFrom) return 1;
+inline std::size_t worker_count(std::size_t items, std::size_t from = kParallelFrom) {
+  if (items < from) return 1;
   const unsigned cores = std::thread::hardware_concurrency();
   return std::clamp<std::size_t>(cores, 1, 4);
 }
@@ -38,11 +43,11 @@ void parallel_slices(std::size_t n, std::size_t parts, F&& f) {
   for (std::thread& t : threads) t.join();
 }
 
-// f() and g(), g on another thread when there are at least kParallelFrom items and another core;
+// f() and g(), g on another thread when there are at least `from` items and another core;
 // returns when both have, rethrowing what the first of them to throw threw (f's when both do).
 template <typename F, typename G>
-void run_both(std::size_t items, F&& f, G&& g) {
-  if (worker_count(items) <= 1) {
+void run_both(std::size_t items, F&& f, G&& g, std::size_t from = kParallelFrom) {
+  if (worker_count(items, from) <= 1) {
     f();
     g();
     return;

@@ -434,8 +434,11 @@ Result reconstruct_closed(const std::vector<Point>& points, const Options& optio
   stats.times.delaunay_ms = clock.lap_ms();
   check_cancel(options);
 
-  BoundaryComplex bc = boundary_complex(t, points, options.mode);
-  if (options.prune) stats.pruned_edges = prune_boundary_complex(t, points, options.mode, bc);
+  // The edges in length order, for BC0 and its pruning (freed once they have them).
+  std::vector<EdgeByLength> by_length = edges_by_length(t, points);
+  BoundaryComplex bc = boundary_complex(t, by_length, options.mode);
+  if (options.prune) stats.pruned_edges = prune_boundary_complex(t, points, by_length, options.mode, bc);
+  std::vector<EdgeByLength>().swap(by_length);  // its memory back (assigning {} would keep it)
   stats.times.boundary_complex_ms = clock.lap_ms();
   check_cancel(options);
 
@@ -499,10 +502,10 @@ Result reconstruct_closed(const std::vector<Point>& points, const Options& optio
       Result local = result;
       local.stats.closing_edges = added;
       stats.closing_edges = ends.edge_count - edges;
-      // The two closings are read independently: on large inputs side by side on two cores, and
-      // each stage then counts the longer of its two times (the time it held the call up).
+      // The two closings are read independently: from a few thousand points side by side on two
+      // cores, and each stage then counts the longer of its two times (the time it held the call up).
       StageTimes local_times, ends_times;
-      const bool side_by_side = detail::worker_count(t.vertex_count()) > 1;
+      const bool side_by_side = detail::worker_count(t.vertex_count(), detail::kReadingsInParallelFrom) > 1;
       // The repairs share the neighbour lists they build, except two running at once.
       DelaunayNeighbours own;
       DelaunayNeighbours& local_lists = side_by_side ? own : neighbours;
@@ -515,7 +518,8 @@ Result reconstruct_closed(const std::vector<Point>& points, const Options& optio
           [&] {
             Stopwatch watch;
             stages(ends, result, watch, ends_times, neighbours);
-          });
+          },
+          detail::kReadingsInParallelFrom);
       clock.lap_ms();
       for (double StageTimes::*stage : {&StageTimes::enclosing_boundary_ms, &StageTimes::inflate_ms,
                                         &StageTimes::sculpture_ms, &StageTimes::refine_ms}) {

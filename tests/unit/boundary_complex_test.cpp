@@ -2,7 +2,12 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <tuple>
+
 #include "connect2d/delaunay.hpp"
+#include "connect2d/predicates.hpp"
+#include "connect2d/testing/shapes.hpp"
 #include "test_util.hpp"
 
 using namespace connect2d;
@@ -130,9 +135,57 @@ TEST(JoinLeafBlocks, AChainOfBlocksOpenAtAGapIsClosedAcrossIt) {
   const EdgeSet now = test::edge_set(edges_of(t, bc));
   std::size_t across = 0;
   for (Index a : {0u, 1u}) {
-    for (Index b : {static_cast<Index>(2 * blocks - 1), static_cast<Index>(2 * blocks)}) across += now.count(key(a, b));
+    for (Index b : {static_cast<Index>(2 * blocks - 1), static_cast<Index>(2 * blocks)})
+      across += now.count(key(a, b));
   }
   EXPECT_EQ(across, 1u);
   // Closed now: a second call finds no two leaves.
   EXPECT_EQ(join_leaf_blocks(t, pts, bc), 0u);
+}
+
+// Uniform random points: after closing, BC0 is a mesh of small cycles whose blocks form a tree of
+// dozens of leaves (3,000 points: about 60). Joining pairs of them would read a mesh as a chain;
+// the complex is left as it is.
+TEST(JoinLeafBlocks, AMeshOfManyLeafBlocksIsLeftAlone) {
+  const auto pts = connect2d::testing::uniform_random(3000, 7);
+  const auto dg = delaunay(pts, {DelaunayEngine::cgal});
+  const Triangulation& t = dg.triangulation;
+  BoundaryComplex bc = boundary_complex(t, pts, Mode::single);
+  prune_boundary_complex(t, pts, Mode::single, bc);
+  close_boundary_complex(t, pts, bc);
+  const std::vector<Edge> before = edges_of(t, bc);
+  EXPECT_EQ(join_leaf_blocks(t, pts, bc), 0u);
+  EXPECT_TRUE(edges_of(t, bc) == before);
+}
+
+// The order BC0 takes edges in: every edge once, by length, ties by the lower vertex index, then
+// the higher. A 90 by 90 grid has thousands of edges of each of two lengths (the radix sort's
+// path) and a few hull edges without a twin.
+TEST(EdgesByLength, EveryEdgeOnceByLengthThenVertices) {
+  std::vector<Point> pts;
+  for (int y = 0; y < 90; ++y) {
+    for (int x = 0; x < 90; ++x) pts.push_back({x * 0.5, y * 0.5});
+  }
+  const auto dg = delaunay(pts, {DelaunayEngine::cgal});
+  const Triangulation& t = dg.triangulation;
+  const std::vector<EdgeByLength> edges = edges_by_length(t, pts);
+  using Key = std::tuple<double, Index, Index>;
+  std::vector<Key> expected, got;
+  for (Triangulation::HalfEdge h = 0; h < static_cast<Triangulation::HalfEdge>(t.twin.size()); ++h) {
+    const Triangulation::HalfEdge o = t.twin_of(h);
+    if (o != Triangulation::none && o < h) continue;
+    const Index a = t.origin(h), b = t.target(h);
+    expected.emplace_back(distance(pts[a], pts[b]), std::min(a, b), std::max(a, b));
+  }
+  std::sort(expected.begin(), expected.end());
+  ASSERT_GT(expected.size(), 8192u);
+  for (const EdgeByLength& e : edges) {
+    ASSERT_EQ(t.origin(e.h), e.a);
+    ASSERT_EQ(t.target(e.h), e.b);
+    const Triangulation::HalfEdge o = t.twin_of(e.h);
+    ASSERT_TRUE(o == Triangulation::none || e.h < o);
+    EXPECT_EQ(e.length, static_cast<float>(distance(pts[e.a], pts[e.b])));
+    got.emplace_back(distance(pts[e.a], pts[e.b]), std::min(e.a, e.b), std::max(e.a, e.b));
+  }
+  EXPECT_EQ(got, expected);
 }
