@@ -1,5 +1,6 @@
 #include "connect2d/io/points.hpp"
 
+#include <algorithm>
 #include <fstream>
 #include <limits>
 #include <sstream>
@@ -86,6 +87,50 @@ TEST(ParseText, ExampleDataFile) {
   std::stringstream text;
   text << in.rdbuf();
   EXPECT_EQ(parse_points(text.str(), "example-star.txt").size(), 20u);
+}
+
+// Texts of several megabytes are read in two halves at once; the points, the header rule and the
+// errors must be those of one reading from the start.
+std::string large_text(std::size_t lines, const std::string& first = "") {
+  std::string text = first;
+  for (std::size_t i = 0; i < lines; ++i) text += std::to_string(i) + ".125 -" + std::to_string(i % 7) + "\n";
+  return text;
+}
+
+TEST(ParseText, LargeTextsGiveEveryPointInOrder) {
+  const std::string text = large_text(400000, "x y  # a header\n");
+  ASSERT_GT(text.size(), std::size_t{5} << 20);
+  const Points p = parse_points(text, "t");
+  ASSERT_EQ(p.size(), 400000u);
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    ASSERT_EQ(p[i], (Point{static_cast<double>(i) + 0.125, -static_cast<double>(i % 7)})) << i;
+  }
+}
+
+TEST(ParseText, LargeTextsWithOnlyCommentsInTheirFirstHalf) {
+  std::string text(std::size_t{3} << 20, ' ');
+  for (std::size_t i = 0; i < text.size(); i += 64) text[i] = '\n';
+  text[1] = '#';  // the first line a comment, the others blank
+  text += "X Y\n" + large_text(200000);
+  const Points p = parse_points(text, "t");
+  ASSERT_EQ(p.size(), 200000u);  // the header after the blank half is still skipped
+  EXPECT_EQ(p[0], (Point{0.125, 0}));
+}
+
+TEST(ParseTextErrors, LargeTextsNameTheFirstErrorLine) {
+  std::string text = large_text(400000);
+  const std::size_t at = text.size() * 3 / 4;
+  const std::size_t line = static_cast<std::size_t>(std::count(
+                               text.begin(), text.begin() + static_cast<std::ptrdiff_t>(at), '\n')) +
+                           1;
+  const std::size_t start = text.rfind('\n', at) + 1;
+  text.replace(start, 1, "z");  // "z.125 -k": the line's first number is broken
+  const ParseError e = text_error(text);
+  EXPECT_EQ(e.line(), line);
+  EXPECT_EQ(e.column(), 1u);
+  // With an error in each half, the one in the first.
+  text.replace(0, 1, "q");
+  EXPECT_EQ(text_error(text).line(), 1u);
 }
 
 TEST(ParseTextErrors, NonNumericFieldNamesLineAndColumn) {
@@ -191,11 +236,27 @@ TEST(ParseJson, DomMatchesStreaming) {
 // Written with a key before "points", the same list goes through the general reader: both must
 // give the same doubles, bit for bit (-0 is an integer there, and so 0).
 TEST(ParseJson, UsualFormGivesTheGeneralReadersValues) {
-  const std::string numbers[] = {"0", "-0", "-0.0", "7", "-7", "123456789012345678", "18446744073709551615",
-                                 "18446744073709551616", "-9223372036854775808", "-9223372036854775809",
-                                 "0.1", "-639.66042420064991", "1e5", "1E+5", "2.5e-3", "-1.7976931348623157e308",
-                                 "4.9406564584124654e-324", "2.2250738585072014e-308", "123456789e-30",
-                                 "0.30000000000000004", "99999999999999999999999999999e-10"};
+  const std::string numbers[] = {"0",
+                                 "-0",
+                                 "-0.0",
+                                 "7",
+                                 "-7",
+                                 "123456789012345678",
+                                 "18446744073709551615",
+                                 "18446744073709551616",
+                                 "-9223372036854775808",
+                                 "-9223372036854775809",
+                                 "0.1",
+                                 "-639.66042420064991",
+                                 "1e5",
+                                 "1E+5",
+                                 "2.5e-3",
+                                 "-1.7976931348623157e308",
+                                 "4.9406564584124654e-324",
+                                 "2.2250738585072014e-308",
+                                 "123456789e-30",
+                                 "0.30000000000000004",
+                                 "99999999999999999999999999999e-10"};
   std::string list = "[";
   for (std::size_t i = 0; i < std::size(numbers); ++i) {
     list += (i ? ", [" : "[") + numbers[i] + ",\t" + numbers[(i * 7 + 3) % std::size(numbers)] + "]";
@@ -203,7 +264,9 @@ TEST(ParseJson, UsualFormGivesTheGeneralReadersValues) {
   list += "]";
   const Points general = parse_points(R"({"name": "first", "points": )" + list + "}", "j");
   ASSERT_EQ(general.size(), std::size(numbers));
-  for (const std::string& text : {list, "{\"points\": " + list + "}", "\xEF\xBB\xBF \n{ \"points\" :\r\n" + list + " , \"options\": {\"mode\": [1, 2]} }"}) {
+  for (const std::string& text :
+       {list, "{\"points\": " + list + "}",
+        "\xEF\xBB\xBF \n{ \"points\" :\r\n" + list + " , \"options\": {\"mode\": [1, 2]} }"}) {
     const PointsAndRest usual = parse_points_json_and_rest(text, "j");
     ASSERT_FALSE(usual.rest.empty()) << "not read in the usual form: " << text;
     ASSERT_EQ(usual.points.size(), general.size()) << text;
@@ -221,11 +284,13 @@ TEST(ParseJson, UsualFormGivesTheGeneralReadersValues) {
 
 // What is left for the reader of the other members: the document with the list written as [].
 TEST(ParseJson, RestIsTheDocumentWithoutItsPointList) {
-  EXPECT_EQ(parse_points_json_and_rest(R"({"points": [[0, 0], [1, 2]], "options": {"mode": "curves"}})", "j").rest,
-            R"({"points": [], "options": {"mode": "curves"}})");
+  EXPECT_EQ(
+      parse_points_json_and_rest(R"({"points": [[0, 0], [1, 2]], "options": {"mode": "curves"}})", "j").rest,
+      R"({"points": [], "options": {"mode": "curves"}})");
   EXPECT_EQ(parse_points_json_and_rest("[[0, 0], [1, 2]]\n", "j").rest, "[]\n");
   // Other forms are read by the general reader alone, and the document itself is what to read.
-  const PointsAndRest other = parse_points_json_and_rest(R"({"options": {}, "points": [[0, 0], [1, 2]]})", "j");
+  const PointsAndRest other =
+      parse_points_json_and_rest(R"({"options": {}, "points": [[0, 0], [1, 2]]})", "j");
   EXPECT_EQ(other.points.size(), 2u);
   EXPECT_TRUE(other.rest.empty());
   const PointsAndRest escaped = parse_points_json_and_rest(R"({"\u0070oints": [[0, 0], [1, 2]]})", "j");

@@ -6,6 +6,7 @@
 #include <cstdint>
 #include <optional>
 #include <system_error>
+#include <thread>
 #include <utility>
 
 #include <nlohmann/json.hpp>
@@ -460,8 +461,12 @@ std::vector<Point> points_from_list(const nlohmann::json& list, const JsonErrors
 // The plain form of most documents, read without the general parser: numbers as JSON writes them
 // (nlohmann's reader would convert each with strtod, the better part of the time of a request).
 // Anything else makes these give up, and the general reader decides, with its messages.
-bool is_json_space(char c) { return c == ' ' || c == '\t' || c == '\n' || c == '\r'; }
-bool is_digit(char c) { return c >= '0' && c <= '9'; }
+bool is_json_space(char c) {
+  return c == ' ' || c == '\t' || c == '\n' || c == '\r';
+}
+bool is_digit(char c) {
+  return c >= '0' && c <= '9';
+}
 
 void skip_json_space(std::string_view text, std::size_t& i) {
   while (i < text.size() && is_json_space(text[i])) ++i;
@@ -541,7 +546,7 @@ std::size_t plain_point_list(std::string_view text, std::size_t i, std::vector<P
 // when that is the first key of the top-level object. Returns the list's span [begin, end), or
 // nothing (and no points) when the document is not in that form.
 std::optional<std::pair<std::size_t, std::size_t>> plain_points(std::string_view text, std::size_t first,
-                                                                  std::vector<Point>& out) {
+                                                                std::vector<Point>& out) {
   std::size_t i = first;
   if (text[i] == '{') {
     constexpr std::string_view key = "\"points\"";
@@ -578,14 +583,17 @@ std::vector<Point> parse_points(std::string_view text, std::string_view source_n
   return parse_points_text(text, source_name);
 }
 
-std::vector<Point> parse_points_text(std::string_view text, std::string_view source_name) {
-  const std::string source(source_name);
-  std::vector<Point> points;
-  points.reserve(text.size() / 16);  // a typical line is a little longer than this
+namespace {
+
+// Reads the lines of `text` (the first one numbered first_line) into `points`; the first data line
+// may be a header when `header_allowed`. Returns whether there was a data line. Throws ParseError.
+bool parse_text_lines(std::string_view text, std::size_t first_line, bool header_allowed,
+                      const std::string& source, std::vector<Point>& points) {
   std::vector<Token> fields;
-  bool first_data_line = true;
-  std::size_t line_no = 0;
-  std::size_t pos = text.substr(0, 3) == "\xEF\xBB\xBF" ? 3 : 0;
+  bool first_data_line = header_allowed;
+  bool data = false;
+  std::size_t line_no = first_line - 1;
+  std::size_t pos = 0;
   while (pos < text.size()) {
     ++line_no;
     std::size_t end = text.find('\n', pos);
@@ -600,6 +608,7 @@ std::vector<Point> parse_points_text(std::string_view text, std::string_view sou
     if (well_formed && fields.empty()) continue;
     const bool header_candidate = first_data_line && well_formed && fields.size() == 2;
     first_data_line = false;
+    data = true;
 
     if (!well_formed || fields.size() != 2) {
       fail_line(source, line_no, well_formed && fields.size() > 2 ? fields[2].column : 1, wrong_shape(line));
@@ -627,6 +636,49 @@ std::vector<Point> parse_points_text(std::string_view text, std::string_view sou
     }
     points.push_back({v[0], v[1]});
   }
+  return data;
+}
+
+// Texts from this size are read in two halves on two cores (a million points are about 40 MB).
+constexpr std::size_t kTextInHalvesFrom = std::size_t{4} << 20;
+
+}  // namespace
+
+std::vector<Point> parse_points_text(std::string_view text, std::string_view source_name) {
+  const std::string source(source_name);
+  if (text.substr(0, 3) == "\xEF\xBB\xBF") text.remove_prefix(3);
+  std::vector<Point> points;
+  points.reserve(text.size() / 16);  // a typical line is a little longer than this
+  // Two halves, split at a line end: the second's header rule and line numbers depend on the
+  // first, so the halves are kept only when neither found an error and the first had a data line;
+  // otherwise the text is read again in one go, which reports the first error as always.
+  const std::size_t cut = text.size() >= kTextInHalvesFrom && std::thread::hardware_concurrency() > 1
+                              ? text.find('\n', text.size() / 2)
+                              : std::string_view::npos;
+  if (cut != std::string_view::npos) {
+    std::vector<Point> second;
+    bool second_read = false;
+    std::thread other([&] {
+      try {
+        second.reserve((text.size() - cut) / 16);
+        parse_text_lines(text.substr(cut + 1), 1, false, source, second);
+        second_read = true;
+      } catch (...) {
+      }
+    });
+    bool first_read = false;
+    try {
+      first_read = parse_text_lines(text.substr(0, cut + 1), 1, true, source, points);
+    } catch (...) {
+    }
+    other.join();
+    if (first_read && second_read) {
+      points.insert(points.end(), second.begin(), second.end());
+      return points;
+    }
+    points.clear();
+  }
+  parse_text_lines(text, 1, true, source, points);
   return points;
 }
 
