@@ -4,6 +4,8 @@
 #include <cstdio>
 #include <cstring>
 
+#include <sys/stat.h>
+
 #include "cli.hpp"
 
 namespace connect2d::cli {
@@ -24,11 +26,23 @@ std::string read_input(const std::string& path) {
   std::FILE* file = is_stdin ? stdin : std::fopen(path.c_str(), "rb");
   if (file == nullptr) throw IoError("cannot open " + path + ": " + reason(errno));
   std::string data;
-  char buffer[1 << 16];
-  for (;;) {
-    const std::size_t n = std::fread(buffer, 1, sizeof buffer, file);
-    data.append(buffer, n);
-    if (n < sizeof buffer) break;
+  // A regular file is read straight into a string of its size: growing one by appending copies
+  // the text several times and touches twice its memory (tens of megabytes for a million points).
+  struct stat info {};
+  std::size_t size = 0;
+  if (!is_stdin && fstat(fileno(file), &info) == 0 && S_ISREG(info.st_mode) && info.st_size > 0) {
+    size = static_cast<std::size_t>(info.st_size);
+  }
+  data.resize(size);
+  std::size_t got = size > 0 ? std::fread(data.data(), 1, size, file) : 0;
+  data.resize(got);
+  if (got == size) {  // the rest, if the file grew or its size was not known
+    char buffer[1 << 16];
+    for (;;) {
+      const std::size_t n = std::fread(buffer, 1, sizeof buffer, file);
+      data.append(buffer, n);
+      if (n < sizeof buffer) break;
+    }
   }
   const bool failed = std::ferror(file) != 0;
   const int err = errno;

@@ -204,6 +204,25 @@ TEST_F(Cli, StdinInput) {
   }
 }
 
+// A file is read at its size in one go, standard input as it comes: both whole, past any buffer.
+TEST_F(Cli, LargeFileAndStandardInputGiveTheSameCurve) {
+  std::string text;
+  constexpr int n = 9000;
+  for (int i = 0; i < n; ++i) {
+    const double a = 2 * 3.14159265358979323846 * i / n;
+    text += std::to_string(100 * std::cos(a)) + " " + std::to_string(60 * std::sin(a)) + "\n";
+  }
+  ASSERT_GT(text.size(), std::size_t{1} << 17);
+  const Outcome from_file = run({"reconstruct", file("ellipse.txt", text).string()});
+  const Outcome from_stdin = run({"reconstruct"}, text);
+  ASSERT_EQ(from_file.status, 0) << from_file.err;
+  ASSERT_EQ(from_stdin.status, 0) << from_stdin.err;
+  const nlohmann::json a = nlohmann::json::parse(from_file.out), b = nlohmann::json::parse(from_stdin.out);
+  EXPECT_EQ(a["stats"]["points"], n);
+  EXPECT_EQ(a["curves"], b["curves"]);
+  EXPECT_EQ(a["curves"][0]["indices"].size(), static_cast<std::size_t>(n));
+}
+
 TEST_F(Cli, PrettyIndents) {
   const Outcome r = run({"reconstruct", "--pretty"}, kSquare);
   ASSERT_EQ(r.status, 0) << r.err;
