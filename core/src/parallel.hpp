@@ -7,6 +7,7 @@
 #include <cstddef>
 #include <exception>
 #include <iterator>
+#include <system_error>
 #include <thread>
 #include <vector>
 
@@ -36,10 +37,16 @@ void parallel_slices(std::size_t n, std::size_t parts, F&& f) {
   }
   std::vector<std::thread> threads;
   threads.reserve(parts - 1);
+  std::vector<std::size_t> here;  // slices no thread could be had for (a process or container limit)
   for (std::size_t k = 1; k < parts; ++k) {
-    threads.emplace_back([&f, n, parts, k] { f(n * k / parts, n * (k + 1) / parts); });
+    try {
+      threads.emplace_back([&f, n, parts, k] { f(n * k / parts, n * (k + 1) / parts); });
+    } catch (const std::system_error&) {
+      here.push_back(k);
+    }
   }
   f(std::size_t{0}, n / parts);
+  for (std::size_t k : here) f(n * k / parts, n * (k + 1) / parts);
   for (std::thread& t : threads) t.join();
 }
 
@@ -53,13 +60,20 @@ void run_both(std::size_t items, F&& f, G&& g, std::size_t from = kParallelFrom)
     return;
   }
   std::exception_ptr g_failed;
-  std::thread other([&] {
-    try {
-      g();
-    } catch (...) {
-      g_failed = std::current_exception();
-    }
-  });
+  std::thread other;
+  try {
+    other = std::thread([&] {
+      try {
+        g();
+      } catch (...) {
+        g_failed = std::current_exception();
+      }
+    });
+  } catch (const std::system_error&) {  // no thread to be had (a process or container limit)
+    f();
+    g();
+    return;
+  }
   try {
     f();
   } catch (...) {
