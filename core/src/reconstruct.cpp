@@ -506,14 +506,11 @@ Result reconstruct_closed(const std::vector<Point>& points, const Options& optio
       // cores, and each stage then counts the longer of its two times (the time it held the call up).
       StageTimes local_times, ends_times;
       const bool side_by_side = detail::worker_count(t.vertex_count(), detail::kReadingsInParallelFrom) > 1;
-      // The repairs share the neighbour lists they build, except two running at once.
-      DelaunayNeighbours own;
-      DelaunayNeighbours& local_lists = side_by_side ? own : neighbours;
       detail::run_both(
           t.vertex_count(),
           [&] {
             Stopwatch watch;
-            stages_of_bc(local, watch, local_times, local_lists);
+            stages_of_bc(local, watch, local_times, neighbours);
           },
           [&] {
             Stopwatch watch;

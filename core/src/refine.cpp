@@ -285,7 +285,7 @@ class Repair {
   void expect_work_at(std::size_t points, DelaunayNeighbours* shared) {
     if (points <= vertices_ / 8) return;
     DelaunayNeighbours& all = shared != nullptr ? *shared : own_;
-    if (all.first.empty()) build_neighbours(t_, all);
+    std::call_once(all.built, [&] { build_neighbours(t_, all); });
     graph_.use(all);
   }
 

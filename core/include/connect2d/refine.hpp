@@ -11,6 +11,7 @@
 #pragma once
 
 #include <cstddef>
+#include <mutex>
 #include <optional>
 #include <vector>
 
@@ -26,10 +27,12 @@ struct RefineStats {
 };
 
 // The Delaunay neighbours of every point of a triangulation, each list ascending: those of v are
-// neighbour[first[v]] to neighbour[first[v + 1] - 1].
+// neighbour[first[v]] to neighbour[first[v + 1] - 1]. Built once, by the first repair that needs
+// them, also when repairs on two threads share them (the other waits for them).
 struct DelaunayNeighbours {
   std::vector<std::size_t> first;
   std::vector<Index> neighbour;
+  std::once_flag built;
 };
 
 // Repairs one closed boundary `curve` (a cycle of Delaunay edges of `t`) in place: points from
@@ -41,7 +44,7 @@ struct DelaunayNeighbours {
 //
 // A repair that starts at a large part of the points builds the neighbour lists of all of them;
 // with `shared` (empty, or built for `t`), they are built into it or taken from it, so that the
-// repairs of several boundaries on one triangulation build them once.
+// repairs of several boundaries on one triangulation, on one thread or several, build them once.
 RefineStats refine(const Triangulation& t, const std::vector<Point>& points, Curve& curve,
                    std::vector<Index>& uncovered, const std::vector<Index>& suspects,
                    DelaunayNeighbours* shared = nullptr);
