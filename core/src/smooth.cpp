@@ -37,6 +37,24 @@ constexpr double clear_change = 2.5;
 // Annealing runs from the same start; their best is kept (one run misses the smooth reading now
 // and then).
 constexpr std::size_t smooth_runs = 2;
+// Where two narrow parts meet, the energy can hardly tell the true reading, with its sharp corners,
+// from a smoother one that runs a long edge past a point of the other part: on the public set
+// complex_e1.2 the true reading is 2.73 above. That edge is not a Gabriel edge (the point lies in
+// the circle over it as diameter); every true edge of the public noise-free sets is one (seen from
+// every other point under at most 67 degrees). So a second, short annealing from the smooth reading
+// counts gabriel_cost more for each edge that is not a Gabriel edge, and its reading is taken when
+// it is at most near_energy above the smooth one in the energy without that cost. A cost in the
+// first search instead loses most smooth readings of sparse spirals, whose arms come closer than
+// their spacing: their true edges are often not Gabriel edges. Here, with a cost from 3 to 8 and a
+// margin from 3 to 6, the public sets give the same results; with 5 and 4, 2 of the 27 sparse
+// spiral cases of the robustness tables that take the smooth reading change (both were wrong, and
+// stay so).
+constexpr double gabriel_cost = 5;
+constexpr double near_energy = 4;
+// The second annealing starts cold from the smooth reading, so that it only moves near it, and takes
+// an eighth of the first one's steps.
+constexpr double near_temperature = 0.5;
+constexpr std::size_t near_steps_per_point = 1000;
 
 // atan2(y, x) for y >= 0 within 1.2e-5 radians (Abramowitz and Stegun 4.4.49 on [0, 1], then the
 // octant): the search evaluates it up to 64,000 times per point, and needs no more precision.
@@ -209,12 +227,17 @@ struct Graph {
   std::vector<std::uint32_t> first;  // the neighbours of v are neighbour[first[v]] .. neighbour[first[v + 1] - 1]
   std::vector<Index> neighbour;
   double per_length = 0;  // the weight of a unit of length
+  // Empty, or the cost of each edge beyond its length, along `neighbour` (both ways round).
+  std::vector<double> edge_cost;
 
   std::size_t size() const { return at.size(); }
-  bool delaunay_edge(Index a, Index b) const {
+  // Where b is among a's neighbours, or first[a + 1] when it is not one.
+  std::uint32_t slot(Index a, Index b) const {
     const auto from = neighbour.begin() + first[a], to = neighbour.begin() + first[a + 1];
-    return std::find(from, to, b) != to;
+    return static_cast<std::uint32_t>(std::find(from, to, b) - neighbour.begin());
   }
+  bool delaunay_edge(Index a, Index b) const { return slot(a, b) != first[a + 1]; }
+  double cost(Index a, Index b) const { return edge_cost[slot(a, b)]; }
   double turning(Index v, Index p, Index q) const { return squared_turning_at(at[p], at[v], at[q], angle_of); }
   double energy(const std::vector<Index>& cycle) const {
     const std::size_t m = cycle.size();
@@ -222,40 +245,68 @@ struct Graph {
     for (std::size_t i = 0; i < m; ++i) {
       const Index p = cycle[(i + m - 1) % m], v = cycle[i], q = cycle[(i + 1) % m];
       sum += turning(v, p, q) + per_length * distance(at[v], at[q]);
+      if (!edge_cost.empty()) sum += cost(v, q);
     }
     return sum;
   }
 };
 
-// One annealing run from the cycle 0, 1, .., m-1: the single cycle of lowest energy it met.
-std::vector<Index> anneal(const Graph& g, std::uint64_t seed) {
+// gabriel_cost for each edge a-b that is not a Gabriel edge: a point w sees it under more than a
+// right angle. For a Delaunay edge, if any point does, one of the two opposite corners of its
+// triangles does, and those are neighbours of both a and b.
+std::vector<double> gabriel_costs(const Graph& g) {
+  std::vector<double> cost(g.neighbour.size(), 0.0);
+  for (Index a = 0; a < g.size(); ++a) {
+    for (std::uint32_t s = g.first[a]; s < g.first[a + 1]; ++s) {
+      const Index b = g.neighbour[s];
+      const Point &pa = g.at[a], &pb = g.at[b];
+      for (std::uint32_t k = g.first[a]; k < g.first[a + 1]; ++k) {
+        const Index w = g.neighbour[k];
+        if (w == b || !g.delaunay_edge(b, w)) continue;
+        const Point& pw = g.at[w];
+        if ((pa.x - pw.x) * (pb.x - pw.x) + (pa.y - pw.y) * (pb.y - pw.y) < 0) {
+          cost[s] = gabriel_cost;
+          break;
+        }
+      }
+    }
+  }
+  return cost;
+}
+
+// One annealing run from the cycle `start` (local ids), from temperature `hottest` down in
+// per_point steps per point: the single cycle of lowest energy it met.
+std::vector<Index> anneal(const Graph& g, std::uint64_t seed, std::vector<Index> start, double hottest,
+                          std::size_t per_point) {
   const std::size_t m = g.size();
-  std::vector<Index> start(m);
-  for (Index i = 0; i < m; ++i) start[i] = i;
   Cycles cycles(start);
   std::vector<double> turning(m);
   for (Index v = 0; v < m; ++v) turning[v] = g.turning(v, cycles.pred(v), cycles.succ(v));
   SplitMix64 random{seed};
   double energy = 0, best = 0;  // relative to the start
   std::vector<Index> best_cycle = std::move(start);
-  const std::size_t steps = steps_per_point * m;
-  const double cooling = std::pow(end_temperature / start_temperature, 1.0 / static_cast<double>(steps));
-  double temperature = start_temperature;
+  const std::size_t steps = per_point * m;
+  const double cooling = std::pow(end_temperature / hottest, 1.0 / static_cast<double>(steps));
+  double temperature = hottest;
   for (std::size_t step = 0; step < steps; ++step, temperature *= cooling) {
     // Edges a-b and c-d give way to a-c and b-d, with a-c a Delaunay edge at a.
     const Index a = pick(random, static_cast<std::uint32_t>(m));
     const Index b = random.next() & 1 ? cycles.succ(a) : cycles.pred(a);
     const std::uint32_t degree = g.first[a + 1] - g.first[a];
-    const Index c = g.neighbour[g.first[a] + pick(random, degree)];
+    const std::uint32_t ac = g.first[a] + pick(random, degree);
+    const Index c = g.neighbour[ac];
     if (c == b || cycles.joined(a, c)) continue;
     const Index d = random.next() & 1 ? cycles.succ(c) : cycles.pred(c);
-    if (d == a || d == b || cycles.joined(b, d) || !g.delaunay_edge(b, d)) continue;
+    if (d == a || d == b || cycles.joined(b, d)) continue;
+    const std::uint32_t bd = g.slot(b, d);
+    if (bd == g.first[b + 1]) continue;
     const double ta = g.turning(a, cycles.other(a, b), c), tb = g.turning(b, cycles.other(b, a), d);
     const double tc = g.turning(c, cycles.other(c, d), a), td = g.turning(d, cycles.other(d, c), b);
-    const double delta = ta + tb + tc + td - turning[a] - turning[b] - turning[c] - turning[d] +
-                         g.per_length * (distance(g.at[a], g.at[c]) + distance(g.at[b], g.at[d]) -
-                                         distance(g.at[a], g.at[b]) - distance(g.at[c], g.at[d])) +
-                         cycle_cost * cycles.change(a, b, c, d);
+    double delta = ta + tb + tc + td - turning[a] - turning[b] - turning[c] - turning[d] +
+                   g.per_length * (distance(g.at[a], g.at[c]) + distance(g.at[b], g.at[d]) -
+                                   distance(g.at[a], g.at[b]) - distance(g.at[c], g.at[d])) +
+                   cycle_cost * cycles.change(a, b, c, d);
+    if (!g.edge_cost.empty()) delta += g.edge_cost[ac] + g.edge_cost[bd] - g.cost(a, b) - g.cost(c, d);
     // exp(-40) is below the resolution of unit(): no need to draw.
     if (delta > 0 && (delta > 40 * temperature || random.unit() >= std::exp(-delta / temperature))) continue;
     cycles.exchange(a, b, c, d);
@@ -315,26 +366,51 @@ SmoothStats smooth(const Triangulation& t, const std::vector<Point>& points, Cur
 
   // Independent runs, on the cores there are; the lowest energy wins, the first run on a tie, so
   // that the result does not depend on the number of threads.
-  std::vector<std::vector<Index>> runs(smooth_runs);
   const std::size_t threads = std::clamp<std::size_t>(std::thread::hardware_concurrency(), 1, smooth_runs);
-  detail::parallel_slices(smooth_runs, threads, [&](std::size_t from, std::size_t to) {
-    for (std::size_t k = from; k < to; ++k) runs[k] = anneal(g, SplitMix64{seed + k}.next());
-  });
-  std::size_t chosen = 0;
-  double lowest = g.energy(runs[0]);
-  for (std::size_t k = 1; k < runs.size(); ++k) {
-    const double e = g.energy(runs[k]);
-    if (e < lowest) {
-      lowest = e;
-      chosen = k;
+  const auto lowest_of = [&](const Graph& graph, const std::vector<Index>& start, double hottest,
+                             std::size_t per_point, std::uint64_t first_seed) {
+    std::vector<std::vector<Index>> runs(smooth_runs);
+    detail::parallel_slices(smooth_runs, threads, [&](std::size_t from, std::size_t to) {
+      for (std::size_t k = from; k < to; ++k) {
+        runs[k] = anneal(graph, SplitMix64{first_seed + k}.next(), start, hottest, per_point);
+      }
+    });
+    std::size_t chosen = 0;
+    double lowest = graph.energy(runs[0]);
+    for (std::size_t k = 1; k < runs.size(); ++k) {
+      const double e = graph.energy(runs[k]);
+      if (e < lowest) {
+        lowest = e;
+        chosen = k;
+      }
+    }
+    return std::move(runs[chosen]);
+  };
+  std::vector<Index> given(m);
+  for (Index i = 0; i < m; ++i) given[i] = i;
+  std::vector<Index> best = lowest_of(g, given, start_temperature, steps_per_point, seed);
+  const auto turning_of = [&](const std::vector<Index>& cycle) {
+    std::vector<Index> order(m);
+    for (std::size_t i = 0; i < m; ++i) order[i] = curve.indices[cycle[i]];
+    return squared_turning(points, order);
+  };
+  double after = turning_of(best);
+  if (stats.turning_before < clear_change * after) return stats;
+
+  // Near the smooth reading, one with Gabriel edges where the energy barely tells them apart.
+  Graph gabriel = g;
+  gabriel.edge_cost = gabriel_costs(g);
+  const std::vector<Index> near =
+      lowest_of(gabriel, best, near_temperature, near_steps_per_point, seed + smooth_runs);
+  if (near != best && g.energy(near) <= g.energy(best) + near_energy) {
+    const double near_after = turning_of(near);
+    if (stats.turning_before >= clear_change * near_after) {
+      best = near;
+      after = near_after;
     }
   }
-  const std::vector<Index>& best = runs[chosen];
-
   std::vector<Index> order(m);
   for (std::size_t i = 0; i < m; ++i) order[i] = curve.indices[best[i]];
-  const double after = squared_turning(points, order);
-  if (stats.turning_before < clear_change * after) return stats;
   // Edges of the smooth reading that the given boundary does not have (local ids follow it).
   for (std::size_t i = 0; i < m; ++i) {
     const Index u = best[i], w = best[(i + 1) % m];

@@ -14,6 +14,13 @@
 // crosses the barriers a search over single cycles cannot. It replaces the boundary only when the
 // boundary turns at least 2.5 times as much as the smooth one: a clear change of reading, not a
 // retouch.
+//
+// Where two narrow parts meet, the true reading can have sharp corners and sit barely above a
+// smoother one that runs a long edge past a point of the other part, inside the circle over that
+// edge as diameter (not a Gabriel edge). So a second, short annealing from the smooth reading counts
+// 5 more for each edge that is not a Gabriel edge; its reading is taken instead when it is at most 4
+// above the smooth one in the energy without that count, and still turns 2.5 times less than the
+// boundary.
 #pragma once
 
 #include <cstddef>
@@ -45,7 +52,8 @@ double squared_turning(const std::vector<Point>& points, const std::vector<Index
 // `t`, `curve` has at most smooth_point_limit points and turns by at least 1 squared radian per
 // point on average; otherwise left as it is. When replaced, the curve comes back the same way round,
 // from its lowest index. Deterministic: the annealing runs are seeded from `seed`, fixed by default
-// so that Options::seed does not change results. Two runs of 8,000 steps per point, in parallel.
+// so that Options::seed does not change results. Two runs of 8,000 steps per point, in parallel,
+// and when the boundary is replaced, two of 1,000 near the smooth reading.
 SmoothStats smooth(const Triangulation& t, const std::vector<Point>& points, Curve& curve,
                    std::uint64_t seed = 0x536d6f6f7468ULL);
 
