@@ -135,9 +135,9 @@ void run_sets(DelaunayEngine engine, std::size_t minimum_exact, std::size_t mini
 // The floors pin the quality reached so far; a change that loses an exact reconstruction fails here.
 TEST(EpsSampledQuality, Cgal) {
   if (!engine_available(DelaunayEngine::cgal)) GTEST_SKIP() << "built without CGAL";
-  run_sets(DelaunayEngine::cgal, 28, 19);
+  run_sets(DelaunayEngine::cgal, 29, 20);
 }
-TEST(EpsSampledQuality, Subdiv2d) { run_sets(DelaunayEngine::subdiv2d, 28, 19); }
+TEST(EpsSampledQuality, Subdiv2d) { run_sets(DelaunayEngine::subdiv2d, 29, 20); }
 
 // Mode::curves must leave closed curves as they are: every noise-free set that is exact with one
 // closed curve stays exact, as closed curves, with no open curve.

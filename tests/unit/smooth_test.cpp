@@ -1,9 +1,14 @@
 // The smooth reading of sparsely sampled curves (smooth.hpp): spiral bands sampled so sparsely that
-// the shortest boundary zigzags between the arms are read along them; dense samples, curves off the
-// triangulation and every engine and seed keep what they had.
+// the shortest boundary zigzags between the arms are read along them, and two narrow parts that
+// meet keep their corners; dense samples, curves off the triangulation and every engine and seed
+// keep what they had.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cstdio>
+#include <filesystem>
+#include <string>
+#include <tuple>
 #include <vector>
 
 #include "connect2d/delaunay.hpp"
@@ -20,6 +25,18 @@ namespace {
 
 t::Sample spiral_band_sample(double turns, double width, std::size_t n) {
   return t::shuffle(t::sample_uniform(t::spiral_band(turns, 1.0, width), n), 7);
+}
+
+// The edges of a closed curve as read_ply_edges gives them: a < b, sorted.
+std::vector<Edge> edges_of(const Curve& c) {
+  std::vector<Edge> out;
+  for (std::size_t i = 0; i < c.indices.size(); ++i) {
+    const Index u = c.indices[i], w = c.indices[(i + 1) % c.indices.size()];
+    out.push_back({std::min(u, w), std::max(u, w)});
+  }
+  std::sort(out.begin(), out.end(),
+            [](const Edge& l, const Edge& r) { return std::tie(l.a, l.b) < std::tie(r.a, r.b); });
+  return out;
 }
 
 }  // namespace
@@ -50,6 +67,43 @@ TEST(Smooth, SparseSpiralBandsAreReadAlongTheirArms) {
   }
   std::printf("readable: %zu, exact %zu, %zu of them by the smooth reading\n", readable, exact, smoothed_and_exact);
   EXPECT_GE(smoothed_and_exact, 7u);
+}
+
+// Where two narrow parts of the public set complex_e1.2 (epsilon 1.2) meet, the true reading has
+// five sharp corners and is 2.7 above a smoother one in the energy, which runs a long edge past a
+// point of the other part: an edge that is not a Gabriel edge. The true reading comes back with
+// either engine, and from the zigzag the paper's pipeline returns with each of several seeds.
+TEST(Smooth, NarrowPartsThatMeetKeepTheirCorners) {
+  const std::filesystem::path dir = std::filesystem::path(CONNECT2D_SHARED_DATA) / "eps-sampled";
+  if (!std::filesystem::is_regular_file(dir / "complex_e1.2.xy")) {
+    GTEST_SKIP() << "benchmark data not found at " << dir << "; skipping";
+  }
+  const std::vector<Point> points = t::read_xy((dir / "complex_e1.2.xy").string());
+  const std::vector<Edge> truth = t::read_ply_edges((dir / "complex_e1.2.ply").string());
+  ASSERT_EQ(truth.size(), points.size());
+  for (DelaunayEngine engine : {DelaunayEngine::subdiv2d, DelaunayEngine::cgal}) {
+    if (!engine_available(engine)) continue;
+    Options o;
+    o.delaunay = engine;
+    const Result r = reconstruct(points, o);
+    ASSERT_EQ(r.curves.size(), 1u) << to_string(engine);
+    EXPECT_GT(r.stats.smoothed_edges, 0u) << to_string(engine);
+    EXPECT_TRUE(edges_of(r.curves[0]) == truth) << to_string(engine);
+  }
+
+  Options plain;
+  plain.repair = false;
+  const Result zigzag = reconstruct(points, plain);
+  ASSERT_EQ(zigzag.curves.size(), 1u);
+  ASSERT_FALSE(edges_of(zigzag.curves[0]) == truth);
+  const DelaunayResult dg = delaunay(points);
+  for (std::uint64_t seed = 1; seed <= 6; ++seed) {
+    Result r = zigzag;
+    const SmoothStats stats = smooth(dg.triangulation, points, r.curves[0], seed);
+    EXPECT_GT(stats.changed, 0u) << "seed " << seed;
+    EXPECT_TRUE(edges_of(r.curves[0]) == truth) << "seed " << seed;
+    EXPECT_TRUE(check_invariants(points, r).ok()) << "seed " << seed;
+  }
 }
 
 // Dense samples: the boundary turns little, so it is not searched, and stays exact.
