@@ -8,6 +8,7 @@
 #include "connect2d/predicates.hpp"
 #include "disjoint_sets.hpp"
 #include "huge_pages.hpp"
+#include "parallel.hpp"
 #include "radix_sort.hpp"
 
 namespace connect2d {
@@ -41,25 +42,20 @@ std::uint32_t float_bits(float f) {
   return u;
 }
 
-// Appends to `out` the edges of `by_length` for which keep(edge) holds, in their order; on both
-// cores for long lists (each half filtered on its own, then joined in order).
+// Appends to `out` the edges of `by_length` for which keep(edge) holds, in their order.
 template <typename Keep>
 void filter_by_length(const std::vector<EdgeByLength>& by_length, std::vector<EdgeByLength>& out, Keep keep) {
-  const std::size_t parts = detail::worker_count(by_length.size()) > 1 ? 2 : 1;
-  std::vector<EdgeByLength> second;
-  detail::parallel_slices(by_length.size(), parts, [&](std::size_t from, std::size_t to) {
-    std::vector<EdgeByLength>& into = from == 0 ? out : second;
-    for (std::size_t i = from; i < to; ++i) {
-      if (keep(by_length[i])) into.push_back(by_length[i]);
-    }
-  });
-  out.insert(out.end(), second.begin(), second.end());
+  for (const EdgeByLength& e : by_length) {
+    if (keep(e)) out.push_back(e);
+  }
 }
 
 // Sorts edges by ascending length in double precision, ties by their vertex indices (a strict total
 // order, so the result is the one sorted order). First by the lengths rounded to float (rounding is
-// monotone): a radix sort on both cores for long lists, whose passes cost more than they save
-// below a few thousand edges. Then each run of equal float lengths is put in exact order.
+// monotone): a radix sort for long lists, whose passes cost more than they save below a few
+// thousand edges. Then each run of equal float lengths is put in exact order. On one core: the
+// stray-point tests have the other one while BC0 is built (two threads here made BC0 at 100,000
+// curve points 1.7 times as slow).
 void sort_by_length(std::vector<EdgeByLength>& edges, const Triangulation& t,
                     const std::vector<Point>& points) {
   if (edges.size() < 8192) {
@@ -68,8 +64,7 @@ void sort_by_length(std::vector<EdgeByLength>& edges, const Triangulation& t,
   } else {
     std::vector<EdgeByLength> buffer;
     detail::reserve_on_huge_pages(buffer, edges.size());
-    detail::radix_sort(edges, buffer, 32, 16, detail::worker_count(edges.size()),
-                       [](const EdgeByLength& e) { return float_bits(e.length); });
+    detail::radix_sort(edges, buffer, 32, 16, 1, [](const EdgeByLength& e) { return float_bits(e.length); });
   }
   std::vector<WeightedEdge> run;
   for (std::size_t i = 0; i < edges.size();) {
@@ -89,47 +84,28 @@ void sort_by_length(std::vector<EdgeByLength>& edges, const Triangulation& t,
 }
 
 // The edges h of the triangulation (each once, by its half-edge with the lower number) for which
-// keep(h) holds, sorted by length as above. On both cores for large triangulations: each slice of
-// half-edges marks and counts its edges, then writes them at its place in the list, which is
-// allocated at its exact size (the heap's pages are reused, so room reserved is memory used).
+// keep(h) holds, sorted by length as above: marked and counted first, so that the list is allocated
+// at its exact size (the heap's pages are reused, so room reserved is memory used).
 template <typename Keep>
 std::vector<EdgeByLength> edges_by_length_where(const Triangulation& t, const std::vector<Point>& points,
                                                 Keep keep) {
   using HalfEdge = Triangulation::HalfEdge;
-  const std::size_t half_edges = t.twin.size();
-  const std::size_t parts = detail::worker_count(half_edges);
-  auto slice = [&](std::size_t p) {
-    return std::make_pair(static_cast<HalfEdge>(half_edges * p / parts),
-                          static_cast<HalfEdge>(half_edges * (p + 1) / parts));
-  };
-  std::vector<std::uint8_t> kept(half_edges);
-  std::vector<std::size_t> place(parts + 1, 0);
-  detail::parallel_slices(parts, parts, [&](std::size_t from, std::size_t to) {
-    for (std::size_t p = from; p < to; ++p) {
-      std::size_t count = 0;
-      for (auto [h, end] = slice(p); h < end; ++h) {
-        const HalfEdge o = t.twin_of(h);
-        const bool k = (o == Triangulation::none || h < o) && keep(h);
-        kept[static_cast<std::size_t>(h)] = k;
-        count += k;
-      }
-      place[p + 1] = count;
-    }
-  });
-  for (std::size_t p = 0; p < parts; ++p) place[p + 1] += place[p];
+  const auto half_edges = static_cast<HalfEdge>(t.twin.size());
+  std::vector<std::uint8_t> kept(t.twin.size());
+  std::size_t count = 0;
+  for (HalfEdge h = 0; h < half_edges; ++h) {
+    const HalfEdge o = t.twin_of(h);
+    const bool k = (o == Triangulation::none || h < o) && keep(h);
+    kept[static_cast<std::size_t>(h)] = k;
+    count += k;
+  }
   std::vector<EdgeByLength> edges;
-  detail::reserve_on_huge_pages(edges, place[parts]);
-  edges.resize(place[parts]);
-  detail::parallel_slices(parts, parts, [&](std::size_t from, std::size_t to) {
-    for (std::size_t p = from; p < to; ++p) {
-      std::size_t i = place[p];
-      for (auto [h, end] = slice(p); h < end; ++h) {
-        if (!kept[static_cast<std::size_t>(h)]) continue;
-        const Index a = t.origin(h), b = t.target(h);
-        edges[i++] = {static_cast<float>(distance(points[a], points[b])), h, a, b};
-      }
-    }
-  });
+  detail::reserve_on_huge_pages(edges, count);
+  for (HalfEdge h = 0; h < half_edges; ++h) {
+    if (!kept[static_cast<std::size_t>(h)]) continue;
+    const Index a = t.origin(h), b = t.target(h);
+    edges.push_back({static_cast<float>(distance(points[a], points[b])), h, a, b});
+  }
   std::vector<std::uint8_t>().swap(kept);
   sort_by_length(edges, t, points);
   return edges;
@@ -273,20 +249,13 @@ std::size_t prune_boundary_complex(const Triangulation& t, const std::vector<Poi
   for (HalfEdge h = 0; branches && h < half_edges; ++h) {
     if (bc.has(h) && degree[t.target(h)] >= 3) can_drop[t.origin(h)] = 1;
   }
-  // Evaluated on both cores for large inputs (nothing changes while they are), each slice's
-  // candidates kept apart and then joined; their order comes from the sort below.
-  std::vector<WeightedEdge> candidates, more;
-  const std::size_t parts = branches && detail::worker_count(t.twin.size()) > 1 ? 2 : 1;
-  detail::parallel_slices(branches ? t.twin.size() : 0, parts, [&](std::size_t from, std::size_t to) {
-    std::vector<WeightedEdge>& into = from == 0 ? candidates : more;
-    for (auto h = static_cast<HalfEdge>(from); h < static_cast<HalfEdge>(to); ++h) {
-      const HalfEdge o = t.twin_of(h);
-      if ((o != Triangulation::none && o < h) || !can_drop[t.origin(h)] || !can_drop[t.target(h)]) continue;
-      const Exchange x = evaluate(h);
-      if (x.gain > 1e-12 * len(h)) into.push_back({x.gain, h});
-    }
-  });
-  candidates.insert(candidates.end(), more.begin(), more.end());
+  std::vector<WeightedEdge> candidates;
+  for (HalfEdge h = 0; branches && h < half_edges; ++h) {
+    const HalfEdge o = t.twin_of(h);
+    if ((o != Triangulation::none && o < h) || !can_drop[t.origin(h)] || !can_drop[t.target(h)]) continue;
+    const Exchange x = evaluate(h);
+    if (x.gain > 1e-12 * len(h)) candidates.push_back({x.gain, h});
+  }
   std::sort(candidates.begin(), candidates.end(), [&t](const WeightedEdge& l, const WeightedEdge& r) {
     return l.length != r.length ? l.length > r.length : edge_key(t, l.h) < edge_key(t, r.h);
   });
@@ -526,7 +495,8 @@ std::size_t close_boundary_complex(const Triangulation& t, const std::vector<Poi
     return added;
   };
   if (ends_first == nullptr) return cover(bc, false);
-  // The two closings share only what they read: side by side for large inputs.
+  // The two closings share only what they read: side by side for large inputs (by then the
+  // stray-point tests on the other core are done).
   *ends_first = bc;
   std::size_t added = 0;
   detail::run_both(
