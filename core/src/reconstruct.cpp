@@ -493,6 +493,7 @@ Result reconstruct_closed(const std::vector<Point>& points, const Options& optio
     EnclosingReadings readings = enclosing_readings(t, bc, options.mode, options.mode != Mode::curves && faces >= 2,
                                                     hole_triangles, 16 + t.vertex_count() / 1000);
     const std::size_t largest_region = readings.largest_region;
+    stats.times.enclosing_boundary_ms += clock.lap_ms();  // the readings' regions
     auto stages_of_bc = [&](Result& into, Stopwatch& watch, StageTimes& times, DelaunayNeighbours& lists) {
       run_stages(t, points, staged, bc, std::move(readings.inside), false, into, watch, times, lists);
     };
@@ -531,7 +532,9 @@ Result reconstruct_closed(const std::vector<Point>& points, const Options& optio
     // leaves only the small regions inside its blocks.
     if (options.mode == Mode::single && largest_region < stats.distinct_points / 4) {
       BoundaryComplex chain = added == 0 ? bc : ends;
-      if (join_leaf_blocks(t, points, chain) > 0) {
+      const std::size_t joins = join_leaf_blocks(t, points, chain);
+      stats.times.enclosing_boundary_ms += clock.lap_ms();  // finding the chain's ends
+      if (joins > 0) {
         Result joined = candidate();
         joined.stats.closing_edges = chain.edge_count - edges;
         stages(chain, joined, clock, stats.times, neighbours);
