@@ -1,6 +1,7 @@
 #include "connect2d/boundary_complex.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cstring>
 #include <limits>
 #include <numeric>
@@ -246,16 +247,67 @@ std::size_t prune_boundary_complex(const Triangulation& t, const std::vector<Poi
   };
   // Only edges between two vertices that each have a removable edge can be exchanged.
   std::vector<std::uint8_t> can_drop(n, 0);
+  // While the candidates are looked for nothing changes, so each vertex's two longest removable
+  // edges (far end with three edges or more; longest first, ties by the far end's index, as
+  // removable_at picks) are found once, and the gain of an exchange is read from them; a vertex
+  // walks its fan only when both are ruled out and it has a third.
+  constexpr Index no_far = std::numeric_limits<Index>::max();
+  std::vector<std::array<Index, 2>> longest(branches ? n : 0, {no_far, no_far});
+  std::vector<std::uint8_t> removable(branches ? n : 0, 0);  // how many, counted up to 3
+  auto offer = [&](Index v, Index far) {
+    if (degree[far] < 3) return;
+    if (removable[v] < 3) ++removable[v];
+    const double l = distance(points[v], points[far]);
+    auto before = [&](Index other) {
+      if (other == no_far) return true;
+      const double m = distance(points[v], points[other]);
+      return l > m || (l == m && far < other);
+    };
+    std::array<Index, 2>& top = longest[v];
+    if (before(top[0])) {
+      top[1] = top[0];
+      top[0] = far;
+    } else if (before(top[1])) {
+      top[1] = far;
+    }
+  };
   for (HalfEdge h = 0; branches && h < half_edges; ++h) {
-    if (bc.has(h) && degree[t.target(h)] >= 3) can_drop[t.origin(h)] = 1;
+    if (!bc.has(h)) continue;
+    const Index a = t.origin(h), b = t.target(h);
+    if (degree[b] >= 3) can_drop[a] = 1;
+    offer(a, b);
+    if (t.twin_of(h) == Triangulation::none) offer(b, a);  // a hull edge: its only half-edge
   }
+  // The far end of removable_at(v, other, shared_far), or no_far when there is none.
+  auto removable_far = [&](Index v, Index other, Index shared_far) {
+    for (const Index far : longest[v]) {
+      if (far == no_far) return no_far;
+      if (far == other || (far == shared_far && degree[far] < 4)) continue;
+      return far;
+    }
+    if (removable[v] < 3) return no_far;
+    const HalfEdge g = removable_at(v, other, shared_far).first;
+    if (g == Triangulation::none) return no_far;
+    return t.origin(g) == v ? t.target(g) : t.origin(g);
+  };
+  // evaluate(h).gain, from those edges.
+  auto gain_of = [&](HalfEdge h) {
+    const Index a = t.origin(h), b = t.target(h);
+    if (bc.has(h) || degree[a] < 2 || degree[b] < 2) return 0.0;
+    const Index far_a = removable_far(a, b, std::numeric_limits<Index>::max());
+    if (far_a == no_far) return 0.0;
+    const Index far_b = removable_far(b, a, far_a);
+    if (far_b == no_far) return 0.0;
+    return distance(points[a], points[far_a]) + distance(points[b], points[far_b]) - len(h);
+  };
   std::vector<WeightedEdge> candidates;
   for (HalfEdge h = 0; branches && h < half_edges; ++h) {
     const HalfEdge o = t.twin_of(h);
     if ((o != Triangulation::none && o < h) || !can_drop[t.origin(h)] || !can_drop[t.target(h)]) continue;
-    const Exchange x = evaluate(h);
-    if (x.gain > 1e-12 * len(h)) candidates.push_back({x.gain, h});
+    const double gain = gain_of(h);
+    if (gain > 1e-12 * len(h)) candidates.push_back({gain, h});
   }
+  std::vector<std::array<Index, 2>>().swap(longest);
   std::sort(candidates.begin(), candidates.end(), [&t](const WeightedEdge& l, const WeightedEdge& r) {
     return l.length != r.length ? l.length > r.length : edge_key(t, l.h) < edge_key(t, r.h);
   });
