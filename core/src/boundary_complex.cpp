@@ -29,26 +29,11 @@ struct WeightedEdge {
   Index a = 0, b = 0;
 };
 
-// Sorts edges by ascending length, ties by their vertex indices (a strict total order).
-void sort_by_length(std::vector<WeightedEdge>& edges, const Triangulation& t) {
-  std::sort(edges.begin(), edges.end(), [&](const WeightedEdge& l, const WeightedEdge& r) {
-    return l.length != r.length ? l.length < r.length : edge_key(t, l.h) < edge_key(t, r.h);
-  });
-}
-
 // The bits of a non-negative float, whose order as unsigned integers is the order of the values.
 std::uint32_t float_bits(float f) {
   std::uint32_t u;
   std::memcpy(&u, &f, sizeof u);
   return u;
-}
-
-// Appends to `out` the edges of `by_length` for which keep(edge) holds, in their order.
-template <typename Keep>
-void filter_by_length(const std::vector<EdgeByLength>& by_length, std::vector<EdgeByLength>& out, Keep keep) {
-  for (const EdgeByLength& e : by_length) {
-    if (keep(e)) out.push_back(e);
-  }
 }
 
 // Sorts edges by ascending length in double precision, ties by their vertex indices (a strict total
@@ -57,8 +42,7 @@ void filter_by_length(const std::vector<EdgeByLength>& by_length, std::vector<Ed
 // thousand edges. Then each run of equal float lengths is put in exact order. On one core: the
 // stray-point tests have the other one while BC0 is built (two threads here made BC0 at 100,000
 // curve points 1.7 times as slow).
-void sort_by_length(std::vector<EdgeByLength>& edges, const Triangulation& t,
-                    const std::vector<Point>& points) {
+void sort_by_length(std::vector<EdgeByLength>& edges, const std::vector<Point>& points) {
   if (edges.size() < 8192) {
     std::sort(edges.begin(), edges.end(),
               [](const EdgeByLength& l, const EdgeByLength& r) { return l.length < r.length; });
@@ -76,9 +60,10 @@ void sort_by_length(std::vector<EdgeByLength>& edges, const Triangulation& t,
       for (std::size_t k = i; k < j; ++k) {
         run.push_back({distance(points[edges[k].a], points[edges[k].b]), edges[k].h, edges[k].a, edges[k].b});
       }
-      sort_by_length(run, t);
-      for (std::size_t k = i; k < j; ++k)
-        edges[k] = {edges[i].length, run[k - i].h, run[k - i].a, run[k - i].b};
+      std::sort(run.begin(), run.end(), [](const WeightedEdge& l, const WeightedEdge& r) {
+        return l.length != r.length ? l.length < r.length : std::minmax(l.a, l.b) < std::minmax(r.a, r.b);
+      });
+      for (std::size_t k = i; k < j; ++k) edges[k] = {edges[i].length, run[k - i].h, run[k - i].a, run[k - i].b};
     }
     i = j;
   }
@@ -108,7 +93,7 @@ std::vector<EdgeByLength> edges_by_length_where(const Triangulation& t, const st
     edges.push_back({static_cast<float>(distance(points[a], points[b])), h, a, b});
   }
   std::vector<std::uint8_t>().swap(kept);
-  sort_by_length(edges, t, points);
+  sort_by_length(edges, points);
   return edges;
 }
 
@@ -337,8 +322,9 @@ std::size_t prune_boundary_complex(const Triangulation& t, const std::vector<Poi
   if (mode == Mode::single && removals > 0) {
     // Shortest first; edges of equal length with the higher vertex indices first.
     std::vector<EdgeByLength> removed;
-    filter_by_length(by_length, removed,
-                     [&](const EdgeByLength& e) { return dropped[static_cast<std::size_t>(e.h)] != 0; });
+    for (const EdgeByLength& e : by_length) {
+      if (dropped[static_cast<std::size_t>(e.h)]) removed.push_back(e);
+    }
     for (std::size_t i = 0; i < removed.size();) {
       const double l = distance(points[removed[i].a], points[removed[i].b]);
       std::size_t j = i + 1;
