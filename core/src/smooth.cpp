@@ -389,10 +389,13 @@ SmoothStats smooth(const Triangulation& t, const std::vector<Point>& points, Cur
   std::vector<Index> given(m);
   for (Index i = 0; i < m; ++i) given[i] = i;
   std::vector<Index> best = lowest_of(g, given, start_temperature, steps_per_point, seed);
-  const auto turning_of = [&](const std::vector<Index>& cycle) {
+  const auto in_input_indices = [&](const std::vector<Index>& cycle) {
     std::vector<Index> order(m);
     for (std::size_t i = 0; i < m; ++i) order[i] = curve.indices[cycle[i]];
-    return squared_turning(points, order);
+    return order;
+  };
+  const auto turning_of = [&](const std::vector<Index>& cycle) {
+    return squared_turning(points, in_input_indices(cycle));
   };
   double after = turning_of(best);
   if (stats.turning_before < clear_change * after) return stats;
@@ -409,8 +412,7 @@ SmoothStats smooth(const Triangulation& t, const std::vector<Point>& points, Cur
       after = near_after;
     }
   }
-  std::vector<Index> order(m);
-  for (std::size_t i = 0; i < m; ++i) order[i] = curve.indices[best[i]];
+  std::vector<Index> order = in_input_indices(best);
   // Edges of the smooth reading that the given boundary does not have (local ids follow it).
   for (std::size_t i = 0; i < m; ++i) {
     const Index u = best[i], w = best[(i + 1) % m];
