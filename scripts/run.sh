@@ -9,5 +9,13 @@ scripts/setup.sh
 scripts/build.sh release
 build/release/bin/connect2d reconstruct tests/data/example-star.txt --stages --svg build/example.svg --pretty
 echo "picture written to build/example.svg" >&2
-echo "starting connect2d-server; try: curl -s localhost:8080/healthz" >&2
+port=8080  # the daemon's default, unless the arguments give another
+args=("$@")
+for ((i = 0; i < ${#args[@]}; ++i)); do
+  case "${args[i]}" in
+    --port) port="${args[i + 1]:-$port}" ;;
+    --port=*) port="${args[i]#--port=}" ;;
+  esac
+done
+echo "starting connect2d-server; try: curl -s localhost:$port/healthz" >&2
 exec build/release/bin/connect2d-server "$@"
